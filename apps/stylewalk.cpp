@@ -1,0 +1,120 @@
+// stylewalk: the one command line of the project. `stylewalk --help` lists the subcommands.
+#include <CLI/CLI.hpp>
+
+#include <iostream>
+#include <optional>
+
+#include "stylewalk/io/Config.hpp"
+#include "stylewalk/robot/Posture.hpp"
+#include "stylewalk/sim/Renderer.hpp"
+#include "stylewalk/walking/Stand.hpp"
+
+namespace sw = stylewalk;
+
+namespace {
+
+// Options every run subcommand takes.
+struct RunArgs {
+  std::string config, out;
+  std::vector<std::string> pushes;
+  double duration = 10;
+};
+
+void addRunOptions(CLI::App* cmd, RunArgs& a, double default_duration) {
+  a.duration = default_duration;
+  cmd->add_option("--config", a.config, "TOML configuration (keys documented in config/default.toml)");
+  cmd->add_option("--out", a.out, "output folder: log.csv and summary.json")->required();
+  cmd->add_option("--duration", a.duration, "simulated time, s")->check(CLI::PositiveNumber);
+  cmd->add_option("--push", a.pushes, "t=S,f=N,dur=S,dir=left|right|forward|backward|DEG,body=NAME (repeatable)");
+}
+
+// Everything a closed-loop run needs, read and validated before any output is written.
+struct Setup {
+  sw::io::Config config;
+  sw::robot::MjModelPtr model;
+  sw::sim::PlantParams plant;
+  std::vector<sw::sim::Push> pushes;
+};
+
+Setup loadSetup(const RunArgs& a) {
+  Setup s;
+  for (const auto& p : a.pushes) s.pushes.push_back(sw::sim::parsePush(p));
+  if (!a.config.empty()) s.config = sw::io::Config::fromFile(a.config);
+  const auto model_path = s.config.path("model.path", sw::robot::defaultModelPath());
+  s.plant = sw::sim::PlantParams::fromConfig(s.config);
+  s.model = sw::robot::loadModel(model_path);
+  return s;
+}
+
+int stand(const RunArgs& a) {
+  Setup s = loadSetup(a);
+  s.config.rejectUnknown();
+  sw::sim::Plant plant(s.model, s.plant);
+  sw::walking::StandController controller(sw::robot::initialPosture());
+  sw::walking::RunOptions o;
+  o.command = "stand";
+  o.duration_s = a.duration;
+  o.pushes = s.pushes;
+  o.out = a.out;
+  const auto summary = sw::walking::run(plant, controller, o);
+  std::cout << "stand: " << (summary["fell"].get<bool>() ? "FELL" : "no fall") << ", "
+            << summary["sim_time_s"].get<double>() << " s simulated, summary in " << a.out << "/summary.json\n";
+  return 0;
+}
+
+struct RenderArgs {
+  std::string dir, model;
+  sw::sim::RenderParams p;
+  bool no_frames = false, no_video = false;
+};
+
+int render(RenderArgs& a) {
+  const std::filesystem::path dir = a.dir;
+  const auto model = sw::robot::loadModel(a.model.empty() ? sw::robot::defaultModelPath() : std::filesystem::path(a.model));
+  if (a.p.width > model->vis.global.offwidth || a.p.height > model->vis.global.offheight) {
+    throw sw::io::InputError("--width/--height exceed the model's offscreen buffer (" +
+                             std::to_string(model->vis.global.offwidth) + "x" +
+                             std::to_string(model->vis.global.offheight) + ")");
+  }
+  const auto log = sw::io::readLog(dir / "log.csv");
+  a.p.frames = !a.no_frames;
+  a.p.video = !a.no_video;
+  const auto res = sw::sim::renderLog(model, log, dir / "render", a.p);
+  std::cout << "render: " << res.frames << " frames, " << res.contact_sheet.string()
+            << (res.video.empty() ? std::string(" (no ffmpeg: no video)") : ", " + res.video.string()) << "\n";
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"stylewalk: stylistic humanoid walking with a DNN-driven nonlinear MPC (MuJoCo simulation)"};
+  app.require_subcommand(1);
+
+  RunArgs stand_args;
+  auto* stand_cmd = app.add_subcommand("stand", "hold the initial walking posture under position control");
+  addRunOptions(stand_cmd, stand_args, 10.0);
+
+  RenderArgs render_args;
+  auto* render_cmd = app.add_subcommand("render", "render a run's log into DIR/render: PNG frames, contact sheet, MP4");
+  render_cmd->add_option("DIR", render_args.dir, "run folder (holds log.csv)")->required()->check(CLI::ExistingDirectory);
+  render_cmd->add_option("--model", render_args.model, "MJCF (default: the shipped ergoCub model)");
+  render_cmd->add_option("--fps", render_args.p.fps, "frames per second of simulated time")->check(CLI::Range(1.0, 500.0));
+  render_cmd->add_option("--width", render_args.p.width, "image width, px (even)")->check(CLI::Range(64, 4096));
+  render_cmd->add_option("--height", render_args.p.height, "image height, px (even)")->check(CLI::Range(64, 4096));
+  render_cmd->add_flag("--no-frames", render_args.no_frames, "do not write the individual PNG frames");
+  render_cmd->add_flag("--no-video", render_args.no_video, "do not write video.mp4");
+
+  CLI11_PARSE(app, argc, argv);
+  try {
+    if (stand_cmd->parsed()) return stand(stand_args);
+    if (render_cmd->parsed()) return render(render_args);
+  } catch (const sw::io::InputError& e) {
+    std::cerr << "stylewalk: error: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "stylewalk: internal error: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,16 @@
+# One library per layer; arrows point down the stack only (see README "Layout").
+add_library(stylewalk_io
+  io/Config.cpp io/Files.cpp io/Image.cpp io/TickLog.cpp io/Timing.cpp)
+target_include_directories(stylewalk_io PUBLIC ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(stylewalk_io PUBLIC Eigen3::Eigen tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)
+
+add_library(stylewalk_robot robot/RobotModel.cpp robot/MujocoModel.cpp robot/Posture.cpp)
+target_include_directories(stylewalk_robot PUBLIC ${PROJECT_SOURCE_DIR}/src)
+target_compile_definitions(stylewalk_robot PUBLIC STYLEWALK_ROOT="${PROJECT_SOURCE_DIR}")
+target_link_libraries(stylewalk_robot PUBLIC Eigen3::Eigen mujoco::mujoco)
+
+add_library(stylewalk_sim sim/Plant.cpp sim/Push.cpp sim/Renderer.cpp)
+target_link_libraries(stylewalk_sim PUBLIC stylewalk_robot stylewalk_io PRIVATE PkgConfig::OSMESA)
+
+add_library(stylewalk_walking walking/Runner.cpp)
+target_link_libraries(stylewalk_walking PUBLIC stylewalk_sim stylewalk_io)

@@ -1,0 +1,117 @@
+#include "stylewalk/io/Config.hpp"
+
+#include <sstream>
+
+namespace stylewalk::io {
+
+Config Config::fromFile(const std::filesystem::path& file) {
+  if (!std::filesystem::is_regular_file(file)) throw InputError("config file not found: " + file.string());
+  Config c;
+  try {
+    c.table_ = toml::parse_file(file.string());
+  } catch (const toml::parse_error& e) {
+    std::ostringstream os;
+    os << "config " << file.string() << ":" << e.source().begin.line << ": " << e.description();
+    throw InputError(os.str());
+  }
+  c.origin_ = file.string();
+  c.dir_ = std::filesystem::absolute(file).parent_path();
+  return c;
+}
+
+Config Config::fromString(std::string_view text, std::string origin) {
+  Config c;
+  try {
+    c.table_ = toml::parse(text);
+  } catch (const toml::parse_error& e) {
+    throw InputError("config " + origin + ":" + std::to_string(e.source().begin.line) + ": " +
+                     std::string(e.description()));
+  }
+  c.origin_ = std::move(origin);
+  c.dir_ = std::filesystem::current_path();
+  return c;
+}
+
+void Config::fail(const std::string& key, const std::string& what) const {
+  throw InputError("config " + origin_ + ": key '" + key + "': " + what);
+}
+
+const toml::node* Config::find(const std::string& key) {
+  used_.insert(key);
+  return table_.at_path(key).node();
+}
+
+double Config::number(const std::string& key, double def, double lo, double hi) {
+  const toml::node* n = find(key);
+  double v = def;
+  if (n) {
+    if (auto d = n->value<double>(); d && (n->is_floating_point() || n->is_integer())) {
+      v = *d;
+    } else {
+      fail(key, "expected a number");
+    }
+  }
+  if (!(v >= lo && v <= hi)) {
+    std::ostringstream os;
+    os << "value " << v << " outside [" << lo << ", " << hi << "]";
+    fail(key, os.str());
+  }
+  return v;
+}
+
+int Config::integer(const std::string& key, int def, int lo, int hi) {
+  const toml::node* n = find(key);
+  long long v = def;
+  if (n) {
+    if (!n->is_integer()) fail(key, "expected an integer");
+    v = *n->value<long long>();
+  }
+  if (v < lo || v > hi) {
+    fail(key, "value " + std::to_string(v) + " outside [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+  }
+  return static_cast<int>(v);
+}
+
+bool Config::boolean(const std::string& key, bool def) {
+  const toml::node* n = find(key);
+  if (!n) return def;
+  if (!n->is_boolean()) fail(key, "expected true or false");
+  return *n->value<bool>();
+}
+
+std::string Config::string(const std::string& key, const std::string& def) {
+  const toml::node* n = find(key);
+  if (!n) return def;
+  if (!n->is_string()) fail(key, "expected a string");
+  return *n->value<std::string>();
+}
+
+std::filesystem::path Config::path(const std::string& key, const std::filesystem::path& def) {
+  const toml::node* n = find(key);
+  if (!n) return def;
+  std::filesystem::path p = string(key, "");
+  return p.is_absolute() ? p : dir_ / p;
+}
+
+namespace {
+void collectLeaves(const toml::table& t, const std::string& prefix, std::vector<std::string>& out) {
+  for (const auto& [k, v] : t) {
+    std::string key = prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
+    if (const auto* sub = v.as_table()) {
+      collectLeaves(*sub, key, out);
+    } else {
+      out.push_back(key);
+    }
+  }
+}
+}  // namespace
+
+void Config::rejectUnknown() const {
+  std::vector<std::string> leaves;
+  collectLeaves(table_, "", leaves);
+  for (const auto& k : leaves) {
+    if (!used_.count(k)) throw InputError("config " + origin_ + ": unknown key '" + k + "'");
+  }
+}
+
+}  // namespace stylewalk::io

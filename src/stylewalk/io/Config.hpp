@@ -1,0 +1,48 @@
+#pragma once
+// One configuration format for the whole project: TOML. A Config is read once, each block pulls its
+// own keys (with defaults and a valid range), and rejectUnknown() then fails on any key nobody asked for,
+// so a typo can never be silently ignored.
+#include <filesystem>
+#include <set>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+
+#include <toml++/toml.h>
+
+namespace stylewalk::io {
+
+// Bad input (config, file, option): the message names the key or file; the CLI exits non-zero.
+struct InputError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+class Config {
+ public:
+  Config() = default;  // empty: every getter returns its default
+  static Config fromFile(const std::filesystem::path& file);
+  static Config fromString(std::string_view toml_text, std::string origin = "<string>");
+
+  // Dotted keys, e.g. "plant.noise.encoder_std". Values outside [lo, hi] are rejected.
+  double number(const std::string& key, double def, double lo, double hi);
+  int integer(const std::string& key, int def, int lo, int hi);
+  bool boolean(const std::string& key, bool def);
+  std::string string(const std::string& key, const std::string& def);
+  // A path; relative values are taken relative to the config file's folder.
+  std::filesystem::path path(const std::string& key, const std::filesystem::path& def);
+
+  // Throws InputError naming the first key that no getter read.
+  void rejectUnknown() const;
+  const std::string& origin() const { return origin_; }
+
+ private:
+  const toml::node* find(const std::string& key);
+  [[noreturn]] void fail(const std::string& key, const std::string& what) const;
+
+  toml::table table_;
+  std::string origin_ = "<defaults>";
+  std::filesystem::path dir_;
+  std::set<std::string> used_;
+};
+
+}  // namespace stylewalk::io

@@ -1,0 +1,35 @@
+#pragma once
+// The one log format of the project: CSV, one row per control tick, a header row of column names,
+// SI units (see README "Log format"). Written atomically: log.csv appears only when the run finished.
+#include <filesystem>
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "stylewalk/io/Files.hpp"
+
+namespace stylewalk::io {
+
+class TickLog {
+ public:
+  TickLog(const std::filesystem::path& file, std::vector<std::string> columns);
+  void row(std::span<const double> values);  // values.size() == columns().size()
+  void commit() { file_.commit(); }
+  const std::vector<std::string>& columns() const { return columns_; }
+
+ private:
+  AtomicFile file_;
+  std::vector<std::string> columns_;
+  std::string line_;
+};
+
+// Reads a log written by TickLog: the column names and the rows (for render, plots and tests).
+struct LogTable {
+  std::vector<std::string> columns;
+  std::vector<std::vector<double>> rows;
+  int column(const std::string& name) const;  // throws InputError when absent
+};
+LogTable readLog(const std::filesystem::path& file);
+
+}  // namespace stylewalk::io

@@ -1,0 +1,123 @@
+#pragma once
+// The simulated robot: MuJoCo physics at `physics_dt`, joint position references taken every `control_dt`,
+// noisy sensor readings for the controller and the true state for evaluation. It knows no controller.
+#include <random>
+#include <vector>
+
+#include "stylewalk/io/Config.hpp"
+#include "stylewalk/robot/RobotModel.hpp"
+#include "stylewalk/sim/Push.hpp"
+
+namespace stylewalk::sim {
+
+// Sensor noise. Defaults: a 14-bit absolute joint encoder, F/T and IMU figures of small industrial sensors.
+struct NoiseParams {
+  double encoder_resolution_rad = 3.835e-4;  // 2 pi / 2^14
+  double encoder_std_rad = 1e-4;             // white noise before quantisation
+  double ft_force_std_n = 0.5;
+  double ft_torque_std_nm = 0.02;
+  double ft_force_bias_n = 1.0;              // std of a constant bias drawn per sensor at reset
+  double ft_torque_bias_nm = 0.05;
+  double gyro_std_rads = 0.005;
+  double acc_std_ms2 = 0.05;
+  double orientation_std_rad = 0.002;
+
+  static NoiseParams none() { return {0, 0, 0, 0, 0, 0, 0, 0, 0}; }
+};
+
+struct PlantParams {
+  double physics_dt = 0.001;   // s
+  double control_dt = 0.002;   // s, a multiple of physics_dt
+  double fall_height = 0.45;   // m: base below this height counts as a fall
+  unsigned seed = 1;           // sensor noise
+  NoiseParams noise;
+
+  // Reads the [plant] and [plant.noise] keys; throws io::InputError for a bad value.
+  static PlantParams fromConfig(io::Config& c);
+  int substeps() const;
+};
+
+struct Wrench {
+  Eigen::Vector3d force = Eigen::Vector3d::Zero();
+  Eigen::Vector3d torque = Eigen::Vector3d::Zero();
+};
+
+// What the controller gets. F/T wrench = the wrench the distal side (foot, arm) exerts on the proximal side,
+// in the sensor frame about its origin; for a foot that is the ground reaction, in the sole frame.
+struct Sensors {
+  double t = 0;
+  robot::JointVector s = robot::JointVector::Zero();  // encoders
+  Eigen::Vector3d gyro = Eigen::Vector3d::Zero(), acc = Eigen::Vector3d::Zero();  // base IMU, IMU frame
+  Eigen::Quaterniond imu_orientation = Eigen::Quaterniond::Identity();           // world_R_imu
+  Wrench l_foot, r_foot, l_arm, r_arm;
+};
+
+// Ground truth for evaluation and logging.
+struct TrueState {
+  double t = 0;
+  Eigen::Vector3d base_pos = Eigen::Vector3d::Zero();
+  Eigen::Quaterniond base_quat = Eigen::Quaterniond::Identity();
+  robot::Vector6d base_twist = robot::Vector6d::Zero();  // mixed, see RobotModel
+  robot::JointVector s = robot::JointVector::Zero(), ds = robot::JointVector::Zero();
+  Eigen::Vector3d com = Eigen::Vector3d::Zero(), com_vel = Eigen::Vector3d::Zero();
+  Eigen::Vector3d l_contact_force = Eigen::Vector3d::Zero(), r_contact_force = Eigen::Vector3d::Zero();  // world
+  int l_contacts = 0, r_contacts = 0;
+};
+
+class Plant {
+ public:
+  Plant(robot::MjModelPtr model, PlantParams params);
+
+  // Joint positions s0, both soles flat on the ground at z = 0, zero velocity; clears pushes and falls.
+  void reset(const robot::JointVector& s0);
+  // Advances one control period holding the joint position references.
+  void step(const robot::JointVector& s_ref);
+  void addPush(const Push& p);  // throws io::InputError for an unknown body
+
+  const Sensors& sensors() const { return sensors_; }
+  const TrueState& truth() const { return truth_; }
+  bool fallen() const { return fall_time_ >= 0; }
+  double fallTime() const { return fall_time_; }
+  double time() const;
+  const Eigen::Vector3d& pushForce() const { return push_force_; }  // world, currently applied
+  const PlantParams& params() const { return params_; }
+  const robot::MjModelPtr& model() const { return model_; }
+
+ private:
+  struct ActivePush {
+    Push push;
+    int body;
+    Eigen::Vector3d force_world = Eigen::Vector3d::Zero();
+    bool started = false;
+  };
+  struct FtSensor {
+    int force_adr, torque_adr;
+    Wrench bias;
+  };
+
+  void applyPushes();
+  void readSensors();
+  void readTruth();
+  void detectFall();
+  Wrench readFt(FtSensor& ft);
+  double gauss(double std) { return std > 0 ? std * normal_(rng_) : 0.0; }
+
+  robot::MjModelPtr model_;
+  PlantParams params_;
+  robot::MjDataPtr data_;
+  robot::RobotModel kin_;  // base-pose solving, CoM
+  std::vector<int> ctrl_of_joint_, enc_adr_;
+  std::vector<int> foot_geoms_[2];
+  int ground_geom_, root_body_;
+  int gyro_adr_, acc_adr_, quat_adr_;
+  FtSensor ft_[4];  // l_foot, r_foot, l_arm, r_arm
+  std::vector<ActivePush> pushes_;
+  Eigen::Vector3d push_force_ = Eigen::Vector3d::Zero();
+  double fall_time_ = -1;
+  std::mt19937_64 rng_;
+  std::normal_distribution<double> normal_{0.0, 1.0};
+  Sensors sensors_;
+  TrueState truth_;
+};
+
+}  // namespace stylewalk::sim

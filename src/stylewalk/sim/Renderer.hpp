@@ -1,0 +1,29 @@
+#pragma once
+// Offscreen rendering (OSMesa: no X needed) of a run's log into PNG frames, a contact sheet and, where
+// ffmpeg is installed, an MP4.
+#include <filesystem>
+
+#include "stylewalk/io/TickLog.hpp"
+#include "stylewalk/robot/MujocoModel.hpp"
+
+namespace stylewalk::sim {
+
+struct RenderParams {
+  int width = 640, height = 480;
+  double fps = 30;
+  bool frames = true;      // write frames/frame_NNNNN.png
+  bool video = true;       // write video.mp4 when ffmpeg is on PATH
+  int sheet_tiles = 12;    // frames in contact_sheet.png
+};
+
+struct RenderResult {
+  int frames = 0;
+  std::filesystem::path contact_sheet, video;  // video empty when not written
+};
+
+// Renders the robot state of each sampled log row (columns base_*, s_<joint>, push_f*); throws
+// io::InputError when the log lacks a column.
+RenderResult renderLog(const robot::MjModelPtr& model, const io::LogTable& log, const std::filesystem::path& out,
+                       const RenderParams& p);
+
+}  // namespace stylewalk::sim

@@ -1,0 +1,125 @@
+#include "stylewalk/walking/Runner.hpp"
+
+#include <chrono>
+
+#include "stylewalk/io/Files.hpp"
+#include "stylewalk/io/TickLog.hpp"
+
+namespace stylewalk::walking {
+
+namespace {
+
+std::vector<std::string> logColumns() {
+  std::vector<std::string> c = {"t", "base_x", "base_y", "base_z", "base_qw", "base_qx", "base_qy", "base_qz"};
+  for (auto n : robot::kJointNames) c.push_back("s_" + std::string(n));
+  for (auto n : robot::kJointNames) c.push_back("sref_" + std::string(n));
+  for (auto n : {"com_x", "com_y", "com_z", "comvel_x", "comvel_y", "comvel_z"}) c.push_back(n);
+  for (auto side : {"l", "r"}) {
+    for (auto a : {"fx", "fy", "fz"}) c.push_back(std::string(side) + "_contact_" + a);
+    c.push_back(std::string(side) + "_contacts");
+    for (auto a : {"fx", "fy", "fz", "tx", "ty", "tz"}) c.push_back(std::string(side) + "_foot_ft_" + a);
+  }
+  for (auto n : {"push_fx", "push_fy", "push_fz", "fallen"}) c.push_back(n);
+  return c;
+}
+
+void fillRow(const sim::Plant& plant, const robot::JointVector& ref, std::vector<double>& r) {
+  const sim::TrueState& t = plant.truth();
+  const sim::Sensors& s = plant.sensors();
+  size_t i = 0;
+  auto put = [&](auto const& v) {
+    for (int k = 0; k < v.size(); ++k) r[i++] = v[k];
+  };
+  r[i++] = t.t;
+  put(t.base_pos);
+  r[i++] = t.base_quat.w(), r[i++] = t.base_quat.x(), r[i++] = t.base_quat.y(), r[i++] = t.base_quat.z();
+  put(t.s);
+  put(ref);
+  put(t.com);
+  put(t.com_vel);
+  put(t.l_contact_force);
+  r[i++] = t.l_contacts;
+  put(s.l_foot.force);
+  put(s.l_foot.torque);
+  put(t.r_contact_force);
+  r[i++] = t.r_contacts;
+  put(s.r_foot.force);
+  put(s.r_foot.torque);
+  put(plant.pushForce());
+  r[i++] = plant.fallen() ? 1.0 : 0.0;
+}
+
+}  // namespace
+
+nlohmann::json run(sim::Plant& plant, Controller& controller, const RunOptions& o) {
+  for (const auto& p : o.pushes) plant.addPush(p);  // validates body names before any output exists
+  io::ensureDirectory(o.out);
+  io::TickLog log(o.out / "log.csv", logColumns());
+  std::vector<double> row(log.columns().size());
+  const double dt = plant.params().control_dt;
+  io::TimingTable timing;
+  timing.emplace("control", io::TimingStats(dt * 1e3));
+  robot::JointVector ref = plant.truth().s;
+
+  const Eigen::Vector3d base0 = plant.truth().base_pos, com0 = plant.truth().com;
+  const double t0 = plant.time();
+  double max_com_drift = 0;
+  int min_contacts[2] = {1 << 20, 1 << 20};
+  const auto wall0 = std::chrono::steady_clock::now();
+  const long ticks = std::lround(o.duration_s / dt);
+  for (long k = 0; k < ticks; ++k) {
+    {
+      io::ScopedTimer timer(timing.at("control"));
+      controller.step(plant.sensors(), ref);
+    }
+    plant.step(ref);
+    fillRow(plant, ref, row);
+    log.row(row);
+    const sim::TrueState& t = plant.truth();
+    max_com_drift = std::max(max_com_drift, (t.com - com0).head<2>().norm());
+    if (t.t - t0 >= o.settle_s && !plant.fallen()) {
+      min_contacts[0] = std::min(min_contacts[0], t.l_contacts);
+      min_contacts[1] = std::min(min_contacts[1], t.r_contacts);
+    }
+    if (plant.fallen() && plant.time() - plant.fallTime() >= o.stop_after_fall_s) break;
+  }
+  log.commit();
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  controller.addTimings(timing);
+
+  const sim::TrueState& end = plant.truth();
+  const double sim_time = plant.time() - t0;
+  nlohmann::json pushes = nlohmann::json::array();
+  for (const auto& p : o.pushes) {
+    const double t_end = p.t_s + p.duration_s;
+    pushes.push_back({{"t_s", p.t_s},
+                      {"force_n", p.force_n},
+                      {"duration_s", p.duration_s},
+                      {"dir_deg", p.dir_deg},
+                      {"body", p.body},
+                      {"applied", t0 + sim_time > p.t_s},
+                      {"survived", !(plant.fallen() && plant.fallTime() <= t_end + 3.0) && t0 + sim_time > p.t_s},
+                      {"observed_after_s", std::clamp(t0 + sim_time - t_end, 0.0, 3.0)}});
+  }
+  nlohmann::json s = {
+      {"command", o.command},
+      {"fell", plant.fallen()},
+      {"fall_time_s", plant.fallen() ? nlohmann::json(plant.fallTime()) : nlohmann::json(nullptr)},
+      {"sim_time_s", sim_time},
+      {"wall_time_s", wall},
+      {"realtime_factor", wall > 0 ? sim_time / wall : 0.0},
+      {"distance_m", (end.base_pos - base0).head<2>().norm()},
+      {"com_drift_xy_m", (end.com - com0).head<2>().norm()},
+      {"max_com_drift_xy_m", max_com_drift},
+      {"min_foot_contacts", {{"left", min_contacts[0] == (1 << 20) ? 0 : min_contacts[0]},
+                             {"right", min_contacts[1] == (1 << 20) ? 0 : min_contacts[1]}}},
+      {"pushes", pushes},
+      {"timing", io::summarize(timing)},
+      {"log", "log.csv"},
+  };
+  s.update(o.extra);
+  io::writeFileAtomically(o.out / "summary.json", s.dump(2) + "\n");
+  return s;
+}
+
+}  // namespace stylewalk::walking

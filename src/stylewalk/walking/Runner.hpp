@@ -1,0 +1,37 @@
+#pragma once
+// The closed-loop runner: plant + controller + scripted pushes, in lockstep, writing the tick log and
+// summary.json of a run (schema in the README).
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "stylewalk/io/Timing.hpp"
+#include "stylewalk/sim/Plant.hpp"
+
+namespace stylewalk::walking {
+
+// Anything that turns sensor readings into joint position references once per control tick.
+class Controller {
+ public:
+  virtual ~Controller() = default;
+  virtual void step(const sim::Sensors& sensors, robot::JointVector& s_ref) = 0;
+  // Per-layer timings the controller keeps itself (the runner adds "control" for the whole tick).
+  virtual void addTimings(io::TimingTable&) const {}
+};
+
+struct RunOptions {
+  std::string command;            // e.g. "stand"
+  double duration_s = 10;
+  std::vector<sim::Push> pushes;
+  std::filesystem::path out;      // created if missing
+  double stop_after_fall_s = 1.0; // the run ends this long after a fall
+  double settle_s = 0.5;          // contact statistics ignore the first seconds
+  nlohmann::json extra = nlohmann::json::object();  // merged into summary.json
+};
+
+// Runs from the plant's current state; returns the summary it wrote to out/summary.json.
+nlohmann::json run(sim::Plant& plant, Controller& controller, const RunOptions& options);
+
+}  // namespace stylewalk::walking

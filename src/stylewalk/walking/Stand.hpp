@@ -1,0 +1,16 @@
+#pragma once
+// `stylewalk stand`: hold the initial walking posture under position control.
+#include "stylewalk/walking/Runner.hpp"
+
+namespace stylewalk::walking {
+
+class StandController : public Controller {
+ public:
+  explicit StandController(const robot::JointVector& posture) : posture_(posture) {}
+  void step(const sim::Sensors&, robot::JointVector& s_ref) override { s_ref = posture_; }
+
+ private:
+  robot::JointVector posture_;
+};
+
+}  // namespace stylewalk::walking

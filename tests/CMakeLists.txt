@@ -1,0 +1,18 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# One executable per src/ folder (tests mirror src/); closed-loop tests carry the label "closed_loop".
+function(stylewalk_test name)
+  cmake_parse_arguments(T "" "LABEL" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE STYLEWALK_BINARY="$<TARGET_FILE:stylewalk>")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${T_LABEL}")
+endfunction()
+
+stylewalk_test(test_io SOURCES io/test_config.cpp io/test_files.cpp LIBS stylewalk_io LABEL unit)
+stylewalk_test(test_robot SOURCES robot/test_model.cpp robot/test_robot_model.cpp LIBS stylewalk_robot LABEL unit)
+stylewalk_test(test_sim SOURCES sim/test_push.cpp sim/test_plant.cpp sim/test_renderer.cpp LIBS stylewalk_sim LABEL unit)
+stylewalk_test(test_walking SOURCES walking/test_stand.cpp LIBS stylewalk_walking LABEL closed_loop)
+stylewalk_test(test_cli SOURCES apps/test_cli.cpp LIBS stylewalk_io LABEL cli)
+add_dependencies(test_cli stylewalk)
