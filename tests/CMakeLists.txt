@@ -6,7 +6,8 @@ function(stylewalk_test name)
   cmake_parse_arguments(T "" "LABEL" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest_main)
-  target_compile_definitions(${name} PRIVATE STYLEWALK_BINARY="$<TARGET_FILE:stylewalk>")
+  target_compile_definitions(${name} PRIVATE STYLEWALK_BINARY="$<TARGET_FILE:stylewalk>"
+                                             STYLEWALK_ROOT_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${T_LABEL}")
 endfunction()
 
@@ -14,5 +15,5 @@ stylewalk_test(test_io SOURCES io/test_config.cpp io/test_files.cpp LIBS stylewa
 stylewalk_test(test_robot SOURCES robot/test_model.cpp robot/test_robot_model.cpp LIBS stylewalk_robot LABEL unit)
 stylewalk_test(test_sim SOURCES sim/test_push.cpp sim/test_plant.cpp sim/test_renderer.cpp LIBS stylewalk_sim LABEL unit)
 stylewalk_test(test_walking SOURCES walking/test_stand.cpp LIBS stylewalk_walking LABEL closed_loop)
-stylewalk_test(test_cli SOURCES apps/test_cli.cpp LIBS stylewalk_io LABEL cli)
+stylewalk_test(test_cli SOURCES apps/test_cli.cpp LIBS nlohmann_json::nlohmann_json LABEL cli)
 add_dependencies(test_cli stylewalk)

@@ -99,9 +99,8 @@ RenderResult renderLog(const robot::MjModelPtr& model, const io::LogTable& log, 
   OffscreenContext ctx(m, p.width, p.height);
   mjvCamera cam;
   mjv_defaultCamera(&cam);
-  cam.type = mjCAMERA_TRACKING;
-  cam.trackbodyid = mj_name2id(m, mjOBJ_BODY, "root_link");
-  cam.distance = 3.2, cam.azimuth = 140, cam.elevation = -12;
+  cam.type = mjCAMERA_FREE;  // follows the base (set per frame), unfiltered so frame 0 is framed too
+  cam.distance = 2.6, cam.azimuth = 150, cam.elevation = -12;
 
   FILE* ffmpeg = nullptr;
   std::filesystem::path video_tmp = out / "video.tmp.mp4";
@@ -125,6 +124,7 @@ RenderResult renderLog(const robot::MjModelPtr& model, const io::LogTable& log, 
     for (int k = 0; k < 7; ++k) d->qpos[k] = r[base_col + k];
     for (size_t j = 0; j < joint_cols.size(); ++j) d->qpos[joint_adr[j]] = r[joint_cols[j]];
     mj_forward(m, d.get());
+    cam.lookat[0] = d->qpos[0], cam.lookat[1] = d->qpos[1], cam.lookat[2] = 0.6;
     const Eigen::Vector3d push(r[push_col], r[push_col + 1], r[push_col + 2]);
     char text[64];
     std::snprintf(text, sizeof text, "t = %.2f s", r[t_col]);

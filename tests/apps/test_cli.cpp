@@ -1,0 +1,105 @@
+// The command line as a user meets it: bad input fails early, names the culprit, writes nothing.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <fstream>
+
+#include <nlohmann/json.hpp>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Result {
+  int status;
+  std::string output;
+};
+
+Result runCli(const std::string& args) {
+  const std::string cmd = std::string(STYLEWALK_BINARY) + " " + args + " 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  Result r{-1, ""};
+  char buf[512];
+  while (fgets(buf, sizeof buf, p)) r.output += buf;
+  const int st = pclose(p);
+  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  return r;
+}
+
+fs::path fresh(const std::string& name) {
+  const auto d = fs::temp_directory_path() / name;
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+void expectRejected(const std::string& args, const std::string& needle, const fs::path& out) {
+  const Result r = runCli(args);
+  EXPECT_NE(r.status, 0) << args;
+  EXPECT_NE(r.output.find(needle), std::string::npos) << "output: " << r.output;
+  EXPECT_FALSE(fs::exists(out / "summary.json"));
+  EXPECT_FALSE(fs::exists(out / "log.csv"));
+}
+
+}  // namespace
+
+TEST(Cli, BadConfigValueIsNamed) {
+  const auto d = fresh("stylewalk_cli_badvalue");
+  std::ofstream(d / "c.toml") << "[plant]\nphysics_dt = -0.001\n";
+  expectRejected("stand --duration 0.1 --config " + (d / "c.toml").string() + " --out " + (d / "out").string(),
+                 "plant.physics_dt", d / "out");
+}
+
+TEST(Cli, UnknownConfigKeyIsNamed) {
+  const auto d = fresh("stylewalk_cli_unknown");
+  std::ofstream(d / "c.toml") << "[plant]\nfall_heigth = 0.3\n";
+  expectRejected("stand --duration 0.1 --config " + (d / "c.toml").string() + " --out " + (d / "out").string(),
+                 "unknown key 'plant.fall_heigth'", d / "out");
+}
+
+TEST(Cli, MissingModelFileIsNamed) {
+  const auto d = fresh("stylewalk_cli_model");
+  std::ofstream(d / "c.toml") << "[model]\npath = \"/nonexistent/robot.xml\"\n";
+  expectRejected("stand --duration 0.1 --config " + (d / "c.toml").string() + " --out " + (d / "out").string(),
+                 "/nonexistent/robot.xml", d / "out");
+}
+
+TEST(Cli, MissingConfigFileAndBadPushAreNamed) {
+  const auto d = fresh("stylewalk_cli_missing");
+  expectRejected("stand --config /nonexistent/c.toml --out " + (d / "out").string(), "/nonexistent/c.toml", d / "out");
+  expectRejected("stand --push t=1,f=x --out " + (d / "out").string(), "f must be a number", d / "out");
+  expectRejected("stand --push t=1,f=3,body=nose --out " + (d / "out").string(), "no body 'nose'", d / "out");
+}
+
+TEST(Cli, ShippedDefaultConfigIsValid) {
+  const auto d = fresh("stylewalk_cli_default");
+  const Result r = runCli("stand --duration 0.2 --config " + std::string(STYLEWALK_ROOT_DIR) +
+                          "/config/default.toml --out " + (d / "out").string());
+  EXPECT_EQ(r.status, 0) << r.output;
+  EXPECT_TRUE(fs::exists(d / "out" / "summary.json"));
+}
+
+TEST(Cli, StandWritesTheSummarySchema) {
+  const auto d = fresh("stylewalk_cli_stand");
+  const Result r = runCli("stand --duration 0.5 --push t=0.1,f=20,dur=0.1,dir=right --out " + (d / "out").string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  std::ifstream in(d / "out" / "summary.json");
+  const auto s = nlohmann::json::parse(in);
+  EXPECT_EQ(s["command"], "stand");
+  EXPECT_FALSE(s["fell"].get<bool>());
+  EXPECT_NEAR(s["sim_time_s"].get<double>(), 0.5, 1e-9);
+  EXPECT_LT(s["distance_m"].get<double>(), 0.01);
+  EXPECT_DOUBLE_EQ(s["pushes"][0]["dir_deg"].get<double>(), 270.0);
+  for (const char* k : {"calls", "median_ms", "p99_ms", "max_ms", "deadline_misses"})
+    EXPECT_TRUE(s["timing"]["control"].contains(k)) << k;
+  EXPECT_TRUE(fs::exists(d / "out" / "log.csv"));
+}
+
+TEST(Cli, RenderWritesAContactSheet) {
+  const auto d = fresh("stylewalk_cli_render");
+  ASSERT_EQ(runCli("stand --duration 0.3 --out " + (d / "run").string()).status, 0);
+  const Result r = runCli("render " + (d / "run").string() + " --fps 10 --width 160 --height 120 --no-video");
+  EXPECT_EQ(r.status, 0) << r.output;
+  EXPECT_TRUE(fs::exists(d / "run" / "render" / "contact_sheet.png"));
+  EXPECT_NE(runCli("render " + (d / "missing").string()).status, 0);
+}

@@ -1,0 +1,65 @@
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "stylewalk/io/Config.hpp"
+
+using stylewalk::io::Config;
+using stylewalk::io::InputError;
+
+namespace {
+std::string messageOf(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+}  // namespace
+
+TEST(Config, ReadsTypedValuesAndDefaults) {
+  Config c = Config::fromString("[plant]\nphysics_dt = 0.002\nseed = 3\n[x]\nflag = true\nname = \"a\"\n");
+  EXPECT_DOUBLE_EQ(c.number("plant.physics_dt", 0.001, 0, 1), 0.002);
+  EXPECT_EQ(c.integer("plant.seed", 1, 0, 10), 3);
+  EXPECT_TRUE(c.boolean("x.flag", false));
+  EXPECT_EQ(c.string("x.name", "b"), "a");
+  EXPECT_DOUBLE_EQ(c.number("plant.absent", 0.5, 0, 1), 0.5);
+  EXPECT_NO_THROW(c.rejectUnknown());
+}
+
+TEST(Config, IntegerIsAcceptedWhereANumberIsExpected) {
+  Config c = Config::fromString("a = 2\n");
+  EXPECT_DOUBLE_EQ(c.number("a", 0, 0, 5), 2.0);
+}
+
+TEST(Config, UnknownKeyIsNamed) {
+  Config c = Config::fromString("[plant]\nphysics_dt = 0.001\nphysics_dtt = 0.001\n");
+  c.number("plant.physics_dt", 0.001, 0, 1);
+  EXPECT_NE(messageOf([&] { c.rejectUnknown(); }).find("unknown key 'plant.physics_dtt'"), std::string::npos);
+}
+
+TEST(Config, OutOfRangeAndWrongTypeAreNamed) {
+  Config c = Config::fromString("[plant]\nphysics_dt = -1.0\nseed = \"x\"\n");
+  EXPECT_NE(messageOf([&] { c.number("plant.physics_dt", 0.001, 1e-4, 0.01); }).find("plant.physics_dt"),
+            std::string::npos);
+  EXPECT_NE(messageOf([&] { c.integer("plant.seed", 1, 0, 10); }).find("'plant.seed': expected an integer"),
+            std::string::npos);
+}
+
+TEST(Config, MissingAndMalformedFiles) {
+  EXPECT_NE(messageOf([] { Config::fromFile("/nonexistent/stylewalk.toml"); }).find("/nonexistent/stylewalk.toml"),
+            std::string::npos);
+  const auto f = std::filesystem::temp_directory_path() / "stylewalk_bad.toml";
+  std::ofstream(f) << "[plant\nx = 1\n";
+  const std::string msg = messageOf([&] { Config::fromFile(f); });
+  EXPECT_NE(msg.find(f.string() + ":1"), std::string::npos) << msg;
+}
+
+TEST(Config, RelativePathsAreRelativeToTheConfigFile) {
+  const auto dir = std::filesystem::temp_directory_path() / "stylewalk_cfg";
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / "c.toml") << "[model]\npath = \"m/robot.xml\"\n";
+  Config c = Config::fromFile(dir / "c.toml");
+  EXPECT_EQ(c.path("model.path", "x"), std::filesystem::absolute(dir) / "m/robot.xml");
+}

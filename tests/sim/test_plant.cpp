@@ -1,0 +1,112 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "stylewalk/robot/Posture.hpp"
+#include "stylewalk/sim/Plant.hpp"
+
+namespace robot = stylewalk::robot;
+namespace sim = stylewalk::sim;
+
+namespace {
+sim::Plant makePlant(sim::NoiseParams noise = sim::NoiseParams::none()) {
+  sim::PlantParams p;
+  p.noise = noise;
+  return sim::Plant(robot::loadModel(robot::defaultModelPath()), p);
+}
+}  // namespace
+
+TEST(Plant, ResetPutsBothSolesFlatOnTheGround) {
+  auto plant = makePlant();
+  robot::RobotModel kin(plant.model());
+  const auto& t = plant.truth();
+  kin.setState(t.base_pos, t.base_quat, t.s);
+  for (const char* sole : {"l_sole", "r_sole"}) {
+    const auto H = kin.framePose(kin.frame(sole));
+    EXPECT_NEAR(H.translation().z(), 0.0, 1e-3) << sole;
+    EXPECT_GT(H.linear()(2, 2), std::cos(0.2 * M_PI / 180)) << sole;
+  }
+  EXPECT_EQ(t.s, robot::initialPosture());
+  EXPECT_FALSE(plant.fallen());
+}
+
+TEST(Plant, FootWrenchesCarryTheWeightAndMatchTheContacts) {
+  auto plant = makePlant();
+  const robot::JointVector s = robot::initialPosture();
+  for (int k = 0; k < 500; ++k) plant.step(s);  // 1 s
+  const auto& t = plant.truth();
+  const double weight = 56.65 * 9.81;
+  EXPECT_NEAR(t.l_contact_force.z() + t.r_contact_force.z(), weight, 0.01 * weight);
+  // noise-free F/T (sole frame, nearly level) against the true contact forces
+  EXPECT_NEAR(plant.sensors().l_foot.force.z(), t.l_contact_force.z(), 5.0);
+  EXPECT_NEAR(plant.sensors().r_foot.force.z(), t.r_contact_force.z(), 5.0);
+  EXPECT_EQ(t.l_contacts, 4);
+  EXPECT_EQ(t.r_contacts, 4);
+  // encoders without noise read the true joints
+  EXPECT_LT((plant.sensors().s - t.s).norm(), 1e-12);
+}
+
+TEST(Plant, EncodersAreQuantisedAndNoisy) {
+  sim::NoiseParams n;
+  auto plant = makePlant(n);
+  plant.step(robot::initialPosture());
+  const auto& s = plant.sensors().s;
+  for (int i = 0; i < robot::kJoints; ++i) {
+    const double steps = s[i] / n.encoder_resolution_rad;
+    EXPECT_NEAR(steps, std::round(steps), 1e-6);
+    EXPECT_NEAR(s[i], plant.truth().s[i], n.encoder_resolution_rad + 6 * n.encoder_std_rad);
+  }
+}
+
+TEST(Plant, FtNoiseHasTheConfiguredSpread) {
+  sim::NoiseParams n = sim::NoiseParams::none();
+  n.ft_force_std_n = 2.0;
+  auto noisy = makePlant(n);
+  auto clean = makePlant();
+  const robot::JointVector s = robot::initialPosture();
+  double sum2 = 0;
+  const int N = 400;
+  for (int k = 0; k < N; ++k) {
+    noisy.step(s);
+    clean.step(s);
+    const double e = noisy.sensors().l_foot.force.x() - clean.sensors().l_foot.force.x();
+    sum2 += e * e;
+  }
+  EXPECT_NEAR(std::sqrt(sum2 / N), 2.0, 0.3);
+}
+
+TEST(Plant, PushIsAppliedInTheHeadingFrameForItsDuration) {
+  auto plant = makePlant();
+  plant.addPush({0.1, 50, 0.1, 90, "chest"});
+  const robot::JointVector s = robot::initialPosture();
+  const double yaw = [&] {
+    const auto R = plant.truth().base_quat.toRotationMatrix();
+    return std::atan2(R(1, 0), R(0, 0));
+  }();
+  double seen = 0;
+  for (int k = 0; k < 150; ++k) {
+    plant.step(s);
+    const auto& f = plant.pushForce();
+    if (f.norm() > 0) {
+      seen += plant.params().control_dt;
+      EXPECT_NEAR(f.norm(), 50, 1e-9);
+      EXPECT_NEAR(std::atan2(f.y(), f.x()), yaw + M_PI / 2, 5e-3);  // heading at push start; settling turns it a little
+    }
+  }
+  EXPECT_NEAR(seen, 0.1, 2.5e-3);
+  EXPECT_THROW(plant.addPush({0, 1, 1, 0, "no_body"}), std::exception);
+}
+
+TEST(Plant, StrongPushIsDetectedAsAFall) {
+  auto plant = makePlant();
+  plant.addPush({0.2, 400, 0.2, 0, "chest"});
+  const robot::JointVector s = robot::initialPosture();
+  for (int k = 0; k < 1500 && !plant.fallen(); ++k) plant.step(s);
+  EXPECT_TRUE(plant.fallen());
+  EXPECT_GT(plant.fallTime(), 0.2);
+}
+
+TEST(PlantParams, ControlPeriodMustBeAMultipleOfThePhysicsStep) {
+  auto c = stylewalk::io::Config::fromString("[plant]\ncontrol_dt = 0.0025\n");
+  EXPECT_THROW(sim::PlantParams::fromConfig(c), stylewalk::io::InputError);
+}
