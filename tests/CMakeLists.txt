@@ -11,6 +11,8 @@ function(stylewalk_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${T_LABEL}")
 endfunction()
 
+pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
+stylewalk_test(test_math SOURCES math/test_qp.cpp math/IpoptQp.cpp LIBS stylewalk_math PkgConfig::IPOPT LABEL unit)
 stylewalk_test(test_io SOURCES io/test_config.cpp io/test_files.cpp LIBS stylewalk_io LABEL unit)
 stylewalk_test(test_robot SOURCES robot/test_model.cpp robot/test_robot_model.cpp LIBS stylewalk_robot LABEL unit)
 stylewalk_test(test_sim SOURCES sim/test_push.cpp sim/test_plant.cpp sim/test_renderer.cpp LIBS stylewalk_sim LABEL unit)

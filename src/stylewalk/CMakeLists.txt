@@ -1,3 +1,7 @@
+add_library(stylewalk_math math/QpSolver.cpp)
+target_include_directories(stylewalk_math PUBLIC ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(stylewalk_math PUBLIC Eigen3::Eigen)
+
 # One library per layer; arrows point down the stack only (see README "Layout").
 add_library(stylewalk_io
   io/Config.cpp io/Files.cpp io/Image.cpp io/TickLog.cpp io/Timing.cpp)
