@@ -8,6 +8,7 @@
 #include "stylewalk/robot/Posture.hpp"
 #include "stylewalk/sim/Renderer.hpp"
 #include "stylewalk/walking/Stand.hpp"
+#include "stylewalk/walking/Walking.hpp"
 
 namespace sw = stylewalk;
 
@@ -24,7 +25,8 @@ void addRunOptions(CLI::App* cmd, RunArgs& a, double default_duration) {
   a.duration = default_duration;
   cmd->add_option("--config", a.config, "TOML configuration (keys documented in config/default.toml)");
   cmd->add_option("--out", a.out, "output folder: log.csv and summary.json")->required();
-  cmd->add_option("--duration", a.duration, "simulated time, s")->check(CLI::PositiveNumber);
+  cmd->add_option("--duration", a.duration, "simulated time, s (walk: 0 = until the plan ends)")
+      ->check(CLI::NonNegativeNumber);
   cmd->add_option("--push", a.pushes, "t=S,f=N,dur=S,dir=left|right|forward|backward|DEG,body=NAME (repeatable)");
 }
 
@@ -62,6 +64,30 @@ int stand(const RunArgs& a) {
   return 0;
 }
 
+struct WalkArgs {
+  RunArgs run;
+  std::string planner = "simple";
+};
+
+int walk(const WalkArgs& a) {
+  Setup s = loadSetup(a.run);
+  const auto params = sw::walking::WalkingParams::fromConfig(s.config);
+  s.config.rejectUnknown();
+  sw::sim::Plant plant(s.model, s.plant);
+  sw::walking::SimpleWalking controller(s.model, params, s.plant.control_dt);
+  sw::walking::RunOptions o;
+  o.command = "walk";
+  o.duration_s = a.run.duration > 0 ? a.run.duration : controller.duration();
+  o.pushes = s.pushes;
+  o.out = a.run.out;
+  const auto summary = sw::walking::run(plant, controller, o);
+  std::cout << "walk: " << (summary["fell"].get<bool>() ? "FELL" : "no fall") << ", " << summary["steps"]
+            << " steps, " << summary["distance_m"].get<double>() << " m from the start, final base "
+            << summary["final_base_error_m"].get<double>() << " m from the plan; summary in " << a.run.out
+            << "/summary.json\n";
+  return 0;
+}
+
 struct RenderArgs {
   std::string dir, model;
   sw::sim::RenderParams p;
@@ -95,6 +121,12 @@ int main(int argc, char** argv) {
   auto* stand_cmd = app.add_subcommand("stand", "hold the initial walking posture under position control");
   addRunOptions(stand_cmd, stand_args, 10.0);
 
+  WalkArgs walk_args;
+  auto* walk_cmd = app.add_subcommand("walk", "walk a scripted plan: forward, a 90 deg turn, lateral steps, stop");
+  addRunOptions(walk_cmd, walk_args.run, 0.0);
+  walk_cmd->add_option("--planner", walk_args.planner, "plan source: simple (model-based footsteps + DCM)")
+      ->check(CLI::IsMember({"simple"}));
+
   RenderArgs render_args;
   auto* render_cmd = app.add_subcommand("render", "render a run's log into DIR/render: PNG frames, contact sheet, MP4");
   render_cmd->add_option("DIR", render_args.dir, "run folder (holds log.csv)")->required()->check(CLI::ExistingDirectory);
@@ -108,6 +140,7 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   try {
     if (stand_cmd->parsed()) return stand(stand_args);
+    if (walk_cmd->parsed()) return walk(walk_args);
     if (render_cmd->parsed()) return render(render_args);
   } catch (const sw::io::InputError& e) {
     std::cerr << "stylewalk: error: " << e.what() << "\n";

@@ -20,15 +20,17 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
 # group: (kp [Nm/rad], torque limit [Nm], damping [Nm s/rad], armature [kg m^2])
 GROUPS = {
-    "hip_pitch": (3000, 150, 20, 0.10), "hip_roll": (3000, 150, 20, 0.10),
-    "hip_yaw": (1500, 80, 10, 0.06), "knee": (3000, 150, 20, 0.10),
-    "ankle_pitch": (2000, 100, 15, 0.08), "ankle_roll": (1500, 60, 10, 0.06),
-    "torso_pitch": (2000, 100, 20, 0.10), "torso_roll": (2000, 100, 20, 0.10),
-    "torso_yaw": (1000, 60, 10, 0.06),
-    "neck_pitch": (60, 10, 0.5, 0.01), "neck_roll": (60, 10, 0.5, 0.01), "neck_yaw": (60, 10, 0.5, 0.01),
-    "shoulder_pitch": (300, 50, 2, 0.03), "shoulder_roll": (300, 50, 2, 0.03),
-    "shoulder_yaw": (200, 30, 1.5, 0.02), "elbow": (200, 30, 1.5, 0.02),
+    "hip_pitch": (8000, 150, 200, 0.10), "hip_roll": (8000, 150, 200, 0.10),
+    "hip_yaw": (4000, 80, 60, 0.06), "knee": (8000, 150, 200, 0.10),
+    "ankle_pitch": (8000, 100, 300, 0.08), "ankle_roll": (6000, 60, 200, 0.06),
+    "torso_pitch": (4000, 100, 100, 0.10), "torso_roll": (4000, 100, 100, 0.10),
+    "torso_yaw": (2000, 60, 40, 0.06),
+    "neck_pitch": (60, 10, 1, 0.01), "neck_roll": (60, 10, 1, 0.01), "neck_yaw": (60, 10, 1, 0.01),
+    "shoulder_pitch": (300, 50, 6, 0.03), "shoulder_roll": (300, 50, 6, 0.03),
+    "shoulder_yaw": (200, 30, 4, 0.02), "elbow": (200, 30, 4, 0.02),
 }
+
+MAX_JOINT_SPEED = 4.18879  # rad/s, 240 deg/s (ergoCub firmware jntVelMax)
 
 # collision groups (contype, conaffinity): ground collides with all; the legs with each other; no other
 # self-collision (the upper body is kept apart by the controllers' posture tasks).
@@ -209,6 +211,14 @@ def main():
         lines.append(f'    <position name="{b["joint"]}" joint="{b["joint"]}" kp="{kp}" ctrllimited="true" '
                      f'ctrlrange="{b["limit_lower"]:.9g} {b["limit_upper"]:.9g}" forcelimited="true" '
                      f'forcerange="{-tau} {tau}"/>')
+    # velocity feed-forward of the servo: damping * dq_ref (the joint damping supplies -damping * dq implicitly),
+    # so that servo = kp (q_ref - q) + damping (dq_ref - dq), stable at 1 kHz with large damping. Its range is
+    # damping * the 240 deg/s joint speed limit: the two damping terms cancel while the joint tracks.
+    for b in joints:
+        _, tau, damp, _ = GROUPS[group_of(b["joint"])]
+        ff = damp * MAX_JOINT_SPEED
+        lines.append(f'    <motor name="{b["joint"]}_ff" joint="{b["joint"]}" ctrllimited="true" '
+                     f'ctrlrange="{-ff:.6g} {ff:.6g}"/>')
     lines.append("  </actuator>")
     lines.append("  <sensor>")
     for b in joints:

@@ -22,27 +22,27 @@
       <geom type="box" pos="0 0 0.01" size="0.06 0.10 0.06" contype="8" conaffinity="1" rgba="0.85 0.86 0.88 1"/>
       <body name="l_hip_1" pos="0.0211 0.0505 0" quat="1 0 0 0">
         <inertial pos="-0.00401542249 0.0282472806 -0.000681114399" mass="2.23176887" diaginertia="0.00270282121 0.002461623 0.0022028419" quat="0.551421617 0.506603986 0.463768751 0.47350306"/>
-        <joint name="l_hip_pitch" type="hinge" axis="0 -1 0" limited="true" range="-0.767944871 1.91986218" damping="20" armature="0.1"/>
+        <joint name="l_hip_pitch" type="hinge" axis="0 -1 0" limited="true" range="-0.767944871 1.91986218" damping="200" armature="0.1"/>
         <geom type="capsule" fromto="0 0 0 -0.04725 0.0331 -0.009" size="0.045" contype="2" conaffinity="5" rgba="0.75 0.77 0.80 1"/>
         <body name="l_hip_2" pos="-0.04725 0.0331 -0.009" quat="1 0 0 0">
           <inertial pos="0.0206874172 -0.00690174261 -0.0935736693" mass="3.9813633" diaginertia="0.0265635013 0.0238960696 0.00864072445" quat="0.176626932 0.695738852 0.684837512 0.125490868"/>
-          <joint name="l_hip_roll" type="hinge" axis="1 0 0" limited="true" range="-0.34906585 1.93731547" damping="20" armature="0.1"/>
+          <joint name="l_hip_roll" type="hinge" axis="1 0 0" limited="true" range="-0.34906585 1.93731547" damping="200" armature="0.1"/>
           <geom type="capsule" fromto="0 0 0 0.0367 -0.015 -0.1624" size="0.045" contype="2" conaffinity="5" rgba="0.75 0.77 0.80 1"/>
           <body name="l_upper_leg" pos="0.0367 -0.015 -0.1624" quat="1 0 0 0">
             <inertial pos="0.00850349469 0.0144848747 -0.126746598" mass="2.78492343" diaginertia="0.0121284751 0.0118795366 0.0022077173" quat="0.00760122665 0.666541423 0.74467549 0.0335136961"/>
-            <joint name="l_hip_yaw" type="hinge" axis="0 0 1" limited="true" range="-1.41371669 1.41371669" damping="10" armature="0.06"/>
+            <joint name="l_hip_yaw" type="hinge" axis="0 0 1" limited="true" range="-1.41371669 1.41371669" damping="60" armature="0.06"/>
             <geom type="capsule" fromto="0 0 0 0.0106 -0.0079 -0.1797" size="0.055" contype="2" conaffinity="5" rgba="0.75 0.77 0.80 1"/>
             <body name="l_lower_leg" pos="0.0106 -0.0079 -0.1797" quat="1 0 0 0">
               <inertial pos="0.00142017681 0.00618633374 -0.213832989" mass="3.76758115" diaginertia="0.0478459005 0.0464845621 0.00474840402" quat="0.0215702623 -0.692247066 -0.72128848 -0.00846478636"/>
-              <joint name="l_knee" type="hinge" axis="0 -1 0" limited="true" range="-1.83259571 0.122173048" damping="20" armature="0.1"/>
+              <joint name="l_knee" type="hinge" axis="0 -1 0" limited="true" range="-1.83259571 0.122173048" damping="200" armature="0.1"/>
               <geom type="capsule" fromto="0 0 0 0 0.0319 -0.321" size="0.045" contype="2" conaffinity="5" rgba="0.75 0.77 0.80 1"/>
               <body name="l_ankle_1" pos="0 0.0319 -0.321" quat="1 0 0 0">
                 <inertial pos="-0.00138521251 0.00066018696 -0.0140874325" mass="0.348127895" diaginertia="0.000597974049 0.000440680882 0.000246676114" quat="0.592893322 0.375473703 0.580009786 0.413625017"/>
-                <joint name="l_ankle_pitch" type="hinge" axis="0 1 0" limited="true" range="-0.785398163 0.785398163" damping="15" armature="0.08"/>
+                <joint name="l_ankle_pitch" type="hinge" axis="0 1 0" limited="true" range="-0.785398163 0.785398163" damping="300" armature="0.08"/>
                 <geom type="capsule" fromto="0 0 0 -0.05275 -0.0182 -0.035" size="0.03" contype="0" conaffinity="0" rgba="0.75 0.77 0.80 1"/>
                 <body name="l_ankle_2" pos="-0.05275 -0.0182 -0.035" quat="1 0 0 0">
                   <inertial pos="0.0484772571 -7.60863035e-05 -0.0336846219" mass="1.98403098" diaginertia="0.0126364004 0.0123083666 0.00280439107" quat="0.454174517 0.540239753 0.555241949 0.439969198"/>
-                  <joint name="l_ankle_roll" type="hinge" axis="1 0 0" limited="true" range="-0.436332313 0.436332313" damping="10" armature="0.06"/>
+                  <joint name="l_ankle_roll" type="hinge" axis="1 0 0" limited="true" range="-0.436332313 0.436332313" damping="200" armature="0.06"/>
                   <geom type="capsule" fromto="0 0 0 0.037815 0 -0.0422" size="0.03" contype="0" conaffinity="0" rgba="0.30 0.45 0.70 1"/>
                   <body name="l_foot" pos="0.07563 0 -0.0722" quat="1 0 0 0">
                     <geom name="l_foot" type="box" pos="-5e-06 0 0.01" size="0.118125 0.05 0.01" mass="0" contype="2" conaffinity="5" friction="1.0 0.02 0.001" rgba="0.25 0.27 0.30 1"/>
@@ -57,27 +57,27 @@
       </body>
       <body name="r_hip_1" pos="0.0211 -0.0505 0" quat="1 0 0 0">
         <inertial pos="-0.00403211773 -0.0282493859 -0.000673901972" mass="2.23208526" diaginertia="0.00270347332 0.00246138251 0.00220383722" quat="0.471581982 0.463949776 0.507255505 0.552315935"/>
-        <joint name="r_hip_pitch" type="hinge" axis="0 -1 0" limited="true" range="-0.767944871 1.91986218" damping="20" armature="0.1"/>
+        <joint name="r_hip_pitch" type="hinge" axis="0 -1 0" limited="true" range="-0.767944871 1.91986218" damping="200" armature="0.1"/>
         <geom type="capsule" fromto="0 0 0 -0.04725 -0.0331 -0.009" size="0.045" contype="4" conaffinity="3" rgba="0.75 0.77 0.80 1"/>
         <body name="r_hip_2" pos="-0.04725 -0.0331 -0.009" quat="1 0 0 0">
           <inertial pos="0.0205233847 0.0068872778 -0.0932417882" mass="3.99043747" diaginertia="0.0266055308 0.0239579894 0.00863215955" quat="0.126539392 0.685111413 0.694950602 0.177915137"/>
-          <joint name="r_hip_roll" type="hinge" axis="-1 0 0" limited="true" range="-0.34906585 1.93731547" damping="20" armature="0.1"/>
+          <joint name="r_hip_roll" type="hinge" axis="-1 0 0" limited="true" range="-0.34906585 1.93731547" damping="200" armature="0.1"/>
           <geom type="capsule" fromto="0 0 0 0.0367 0.015 -0.1624" size="0.045" contype="4" conaffinity="3" rgba="0.75 0.77 0.80 1"/>
           <body name="r_upper_leg" pos="0.0367 0.015 -0.1624" quat="1 0 0 6.09657888e-07">
             <inertial pos="0.00851747402 -0.0144684657 -0.126749606" mass="2.78492343" diaginertia="0.0121300123 0.0118861004 0.00221412384" quat="0.033877795 0.752214882 0.658002551 0.00759665876"/>
-            <joint name="r_hip_yaw" type="hinge" axis="0 0 -1" limited="true" range="-1.41371669 1.41371669" damping="10" armature="0.06"/>
+            <joint name="r_hip_yaw" type="hinge" axis="0 0 -1" limited="true" range="-1.41371669 1.41371669" damping="60" armature="0.06"/>
             <geom type="capsule" fromto="0 0 0 0.0106000096 0.00789998708 -0.1797" size="0.055" contype="4" conaffinity="3" rgba="0.75 0.77 0.80 1"/>
             <body name="r_lower_leg" pos="0.0106000096 0.00789998708 -0.1797" quat="1 0 0 -6.09657885e-07">
               <inertial pos="0.00121576892 -0.00618473459 -0.213727599" mass="3.76215326" diaginertia="0.0478186065 0.0464555543 0.00474660394" quat="0.00820679084 0.725761386 0.687551701 -0.0218109542"/>
-              <joint name="r_knee" type="hinge" axis="1.21931578e-06 -1 0" limited="true" range="-1.83259571 0.122173048" damping="20" armature="0.1"/>
+              <joint name="r_knee" type="hinge" axis="1.21931578e-06 -1 0" limited="true" range="-1.83259571 0.122173048" damping="200" armature="0.1"/>
               <geom type="capsule" fromto="0 0 0 0 -0.0319 -0.321" size="0.045" contype="4" conaffinity="3" rgba="0.75 0.77 0.80 1"/>
               <body name="r_ankle_1" pos="0 -0.0319 -0.321" quat="1 0 0 0">
                 <inertial pos="-0.00136723097 -0.000660186959 -0.0140874324" mass="0.348127895" diaginertia="0.000597968366 0.000440980902 0.000246416236" quat="0.416588351 0.576861609 0.372395688 0.595824036"/>
-                <joint name="r_ankle_pitch" type="hinge" axis="0 1 0" limited="true" range="-0.785398163 0.785398163" damping="15" armature="0.08"/>
+                <joint name="r_ankle_pitch" type="hinge" axis="0 1 0" limited="true" range="-0.785398163 0.785398163" damping="300" armature="0.08"/>
                 <geom type="capsule" fromto="0 0 0 -0.05275 0.0182 -0.035" size="0.03" contype="0" conaffinity="0" rgba="0.75 0.77 0.80 1"/>
                 <body name="r_ankle_2" pos="-0.05275 0.0182 -0.035" quat="1 0 0 0">
                   <inertial pos="0.0484804181 -6.7163006e-05 -0.0336846219" mass="1.98403098" diaginertia="0.012638056 0.0123127638 0.00281249333" quat="0.464499652 0.527313821 0.567415987 0.429207764"/>
-                  <joint name="r_ankle_roll" type="hinge" axis="-1 0 0" limited="true" range="-0.436332313 0.436332313" damping="10" armature="0.06"/>
+                  <joint name="r_ankle_roll" type="hinge" axis="-1 0 0" limited="true" range="-0.436332313 0.436332313" damping="200" armature="0.06"/>
                   <geom type="capsule" fromto="0 0 0 0.037815 0 -0.0422" size="0.03" contype="0" conaffinity="0" rgba="0.30 0.45 0.70 1"/>
                   <body name="r_foot" pos="0.07563 0 -0.0722" quat="1 0 0 0">
                     <geom name="r_foot" type="box" pos="-5e-06 0 0.01" size="0.118125 0.05 0.01" mass="0" contype="4" conaffinity="3" friction="1.0 0.02 0.001" rgba="0.25 0.27 0.30 1"/>
@@ -92,46 +92,46 @@
       </body>
       <body name="torso_1" pos="0 0 0.0605" quat="1 0 0 0">
         <inertial pos="-0.00963997362 0.000616849474 0.0824423129" mass="2.0645667" diaginertia="0.007406086 0.0059470733 0.0031780111" quat="1 0 0 0"/>
-        <joint name="torso_roll" type="hinge" axis="-1 0 0" limited="true" range="-0.436332313 0.436332313" damping="20" armature="0.1"/>
+        <joint name="torso_roll" type="hinge" axis="-1 0 0" limited="true" range="-0.436332313 0.436332313" damping="100" armature="0.1"/>
         <geom type="capsule" fromto="0 0 0 0 0 0.118" size="0.06" contype="8" conaffinity="1" rgba="0.85 0.86 0.88 1"/>
         <body name="torso_2" pos="0 0 0.118" quat="1 0 0 0">
           <inertial pos="0.00157246748 0.00362234668 0.0260195047" mass="0.705162706" diaginertia="0.00125928786 0.00115567986 0.000657437362" quat="0.755585194 0.654636 0.0181111742 -0.0146529432"/>
-          <joint name="torso_pitch" type="hinge" axis="0 1 0" limited="true" range="-0.34906585 1.13446401" damping="20" armature="0.1"/>
+          <joint name="torso_pitch" type="hinge" axis="0 1 0" limited="true" range="-0.34906585 1.13446401" damping="100" armature="0.1"/>
           <body name="chest" pos="0 0 0.06447" quat="1 0 0 0">
             <inertial pos="-0.0107210517 -0.000348206405 0.0761106352" mass="8.06547163" diaginertia="0.0484692598 0.0449309389 0.0306810731" quat="0.999632259 -0.00421447246 0.00885268171 0.0252826897"/>
-            <joint name="torso_yaw" type="hinge" axis="0 0 -1" limited="true" range="-0.785398163 0.785398163" damping="10" armature="0.06"/>
+            <joint name="torso_yaw" type="hinge" axis="0 0 -1" limited="true" range="-0.785398163 0.785398163" damping="40" armature="0.06"/>
             <geom type="box" pos="-0.02 0 0.11" size="0.09 0.12 0.11" contype="8" conaffinity="1" rgba="0.85 0.86 0.88 1"/>
             <site name="chest" pos="0 0 0"/>
             <body name="neck_2" pos="0.00486151235 0 0.2253" quat="1 0 0 0">
               <inertial pos="-0.00630577396 3.01413144e-05 0.00637318845" mass="0.121003149" diaginertia="5.09334697e-05 3.84841393e-05 3.19847629e-05" quat="0.959372778 0.00736289574 -0.282045493 -3.24248999e-05"/>
-              <joint name="neck_pitch" type="hinge" axis="0 -1 0" limited="true" range="-0.785398163 0.383972435" damping="0.5" armature="0.01"/>
+              <joint name="neck_pitch" type="hinge" axis="0 -1 0" limited="true" range="-0.785398163 0.383972435" damping="1" armature="0.01"/>
               <geom type="capsule" fromto="0 0 0 0 0 0.0095" size="0.03" contype="8" conaffinity="1" rgba="0.85 0.86 0.88 1"/>
               <body name="neck_3" pos="0 0 0.0095" quat="1 0 0 0">
                 <inertial pos="0.000759051166 -4.09169069e-05 0.0360355165" mass="0.178113768" diaginertia="0.000107601787 9.76646959e-05 3.56510581e-05" quat="0.0362232375 0.711625071 0.700793973 0.0341385919"/>
-                <joint name="neck_roll" type="hinge" axis="1 0 0" limited="true" range="-0.34906585 0.34906585" damping="0.5" armature="0.01"/>
+                <joint name="neck_roll" type="hinge" axis="1 0 0" limited="true" range="-0.34906585 0.34906585" damping="1" armature="0.01"/>
                 <body name="head" pos="0 0 0.06915" quat="1 0 0 0">
                   <inertial pos="-0.0132364994 -0.00195101567 0.0370826469" mass="2.0694321" diaginertia="0.0106408354 0.00884133739 0.00797679852" quat="0.669777837 0.311228799 0.316550668 0.595256213"/>
-                  <joint name="neck_yaw" type="hinge" axis="0 0 1" limited="true" range="-0.785398163 0.785398163" damping="0.5" armature="0.01"/>
+                  <joint name="neck_yaw" type="hinge" axis="0 0 1" limited="true" range="-0.785398163 0.785398163" damping="1" armature="0.01"/>
                   <geom type="sphere" pos="0.0 0 0.07" size="0.10" contype="8" conaffinity="1" rgba="0.20 0.22 0.25 1"/>
                 </body>
               </body>
             </body>
             <body name="l_shoulder_1" pos="-0.0135186768 0.0670476112 0.123519811" quat="0.982708319 0.121687725 -0.0429059718 -0.132798849">
               <inertial pos="0.000148242754 0.0678297182 0.000503619646" mass="0.791375661" diaginertia="0.00120905425 0.00119543331 0.000329563057" quat="0.711183745 0.702852913 -0.00865356892 0.0118566062"/>
-              <joint name="l_shoulder_pitch" type="hinge" axis="0 1 0" limited="true" range="-2.96705973 0.610865238" damping="2" armature="0.03"/>
+              <joint name="l_shoulder_pitch" type="hinge" axis="0 1 0" limited="true" range="-2.96705973 0.610865238" damping="6" armature="0.03"/>
               <geom type="capsule" fromto="0 0 0 0.005 0.0933 0" size="0.04" contype="8" conaffinity="1" rgba="0.85 0.86 0.88 1"/>
               <body name="l_shoulder_2" pos="0.005 0.0933 0" quat="1 0 0 0">
                 <inertial pos="0.00302812731 0.000127591593 -0.0364068942" mass="0.712399465" diaginertia="0.000824776295 0.000759016913 0.000323852508" quat="0.173188453 -0.686860814 -0.684325592 0.172992678"/>
-                <joint name="l_shoulder_roll" type="hinge" axis="1 0 0" limited="true" range="-0.261799388 2.61799388" damping="2" armature="0.03"/>
+                <joint name="l_shoulder_roll" type="hinge" axis="1 0 0" limited="true" range="-0.261799388 2.61799388" damping="6" armature="0.03"/>
                 <geom type="capsule" fromto="0 0 0 -0.00435 0 -0.0768" size="0.04" contype="8" conaffinity="1" rgba="0.85 0.86 0.88 1"/>
                 <body name="l_upper_arm" pos="-0.00435 0 -0.0768" quat="1 0 0 0">
                   <inertial pos="0.000130492651 0.00225301854 -0.050065039" mass="1.77085275" diaginertia="0.00352385729 0.00341018207 0.00156562926" quat="0.0102957518 -0.610157926 -0.791790007 -0.0258821897"/>
-                  <joint name="l_shoulder_yaw" type="hinge" axis="0 0 -1" limited="true" range="-0.907571211 1.43116999" damping="1.5" armature="0.02"/>
+                  <joint name="l_shoulder_yaw" type="hinge" axis="0 0 -1" limited="true" range="-0.907571211 1.43116999" damping="4" armature="0.02"/>
                   <geom type="capsule" fromto="0 0 0 0.01 -0.0015 -0.1237" size="0.04" contype="8" conaffinity="1" rgba="0.85 0.86 0.88 1"/>
                   <site name="l_arm_ft" pos="0 0 0.0225" quat="0 -0.707106781 0.707106781 0"/>
                   <body name="l_forearm" pos="0.01 -0.0015 -0.1237" quat="1 0 0 0">
                     <inertial pos="-0.0163010091 0.00227904862 -0.125011509" mass="1.92988718" diaginertia="0.0134136869 0.0129770432 0.00197314971" quat="0.0135182375 0.720682319 0.693005432 0.0133313365"/>
-                    <joint name="l_elbow" type="hinge" axis="0 -1 0" limited="true" range="-0.0872664626 2.0943951" damping="1.5" armature="0.02"/>
+                    <joint name="l_elbow" type="hinge" axis="0 -1 0" limited="true" range="-0.0872664626 2.0943951" damping="4" armature="0.02"/>
                     <geom type="capsule" fromto="0 0 0 -0.015 0.002 -0.19435" size="0.035" contype="8" conaffinity="1" rgba="0.85 0.86 0.88 1"/>
                     <geom type="sphere" pos="-0.015 0.002 -0.19435" size="0.045" contype="8" conaffinity="1" rgba="0.20 0.22 0.25 1"/>
                   </body>
@@ -140,20 +140,20 @@
             </body>
             <body name="r_shoulder_1" pos="-0.0135186768 -0.0670476112 0.123519811" quat="0.982708319 -0.121687725 -0.0429059718 0.132798849">
               <inertial pos="0.000172435699 -0.0678404032 0.000476000945" mass="0.792282288" diaginertia="0.00120972375 0.00119589376 0.000330536138" quat="0.702638516 0.710851141 -0.0237939397 0.020581994"/>
-              <joint name="r_shoulder_pitch" type="hinge" axis="0 1 0" limited="true" range="-2.96705973 0.610865238" damping="2" armature="0.03"/>
+              <joint name="r_shoulder_pitch" type="hinge" axis="0 1 0" limited="true" range="-2.96705973 0.610865238" damping="6" armature="0.03"/>
               <geom type="capsule" fromto="0 0 0 0.0075 -0.0933 0" size="0.04" contype="8" conaffinity="1" rgba="0.85 0.86 0.88 1"/>
               <body name="r_shoulder_2" pos="0.0075 -0.0933 0" quat="1 0 0 0">
                 <inertial pos="0.000512081768 -0.000143564345 -0.0364078709" mass="0.710693479" diaginertia="0.000821728878 0.000757936748 0.000320622676" quat="0.173036198 -0.681213554 -0.690385833 0.17138836"/>
-                <joint name="r_shoulder_roll" type="hinge" axis="-1 0 0" limited="true" range="-0.261799388 2.61799388" damping="2" armature="0.03"/>
+                <joint name="r_shoulder_roll" type="hinge" axis="-1 0 0" limited="true" range="-0.261799388 2.61799388" damping="6" armature="0.03"/>
                 <geom type="capsule" fromto="0 0 0 -0.00685 0 -0.0768" size="0.04" contype="8" conaffinity="1" rgba="0.85 0.86 0.88 1"/>
                 <body name="r_upper_arm" pos="-0.00685 0 -0.0768" quat="1 0 0 0">
                   <inertial pos="0.000146997865 -0.00233549384 -0.0501171127" mass="1.77223485" diaginertia="0.00352538064 0.00341399049 0.00156997594" quat="0.0270156404 0.797518772 0.602586293 -0.0111231163"/>
-                  <joint name="r_shoulder_yaw" type="hinge" axis="0 0 1" limited="true" range="-0.907571211 1.43116999" damping="1.5" armature="0.02"/>
+                  <joint name="r_shoulder_yaw" type="hinge" axis="0 0 1" limited="true" range="-0.907571211 1.43116999" damping="4" armature="0.02"/>
                   <geom type="capsule" fromto="0 0 0 0.01 0.0015 -0.1237" size="0.04" contype="8" conaffinity="1" rgba="0.85 0.86 0.88 1"/>
                   <site name="r_arm_ft" pos="0 0 0.0225" quat="0 0.707106781 0.707106781 0"/>
                   <body name="r_forearm" pos="0.01 0.0015 -0.1237" quat="1 0 0 0">
                     <inertial pos="-0.0161492917 -0.00222091123 -0.123865514" mass="1.94386907" diaginertia="0.0136604398 0.013219328 0.00198697109" quat="0.012056429 0.69011637 0.723491228 0.0124290998"/>
-                    <joint name="r_elbow" type="hinge" axis="0 -1 0" limited="true" range="-0.0872664626 2.0943951" damping="1.5" armature="0.02"/>
+                    <joint name="r_elbow" type="hinge" axis="0 -1 0" limited="true" range="-0.0872664626 2.0943951" damping="4" armature="0.02"/>
                     <geom type="capsule" fromto="0 0 0 -0.015 -0.002 -0.19435" size="0.035" contype="8" conaffinity="1" rgba="0.85 0.86 0.88 1"/>
                     <geom type="sphere" pos="-0.015 -0.002 -0.19435" size="0.045" contype="8" conaffinity="1" rgba="0.20 0.22 0.25 1"/>
                   </body>
@@ -166,21 +166,21 @@
     </body>
   </worldbody>
   <actuator>
-    <position name="l_hip_pitch" joint="l_hip_pitch" kp="3000" ctrllimited="true" ctrlrange="-0.767944871 1.91986218" forcelimited="true" forcerange="-150 150"/>
-    <position name="l_hip_roll" joint="l_hip_roll" kp="3000" ctrllimited="true" ctrlrange="-0.34906585 1.93731547" forcelimited="true" forcerange="-150 150"/>
-    <position name="l_hip_yaw" joint="l_hip_yaw" kp="1500" ctrllimited="true" ctrlrange="-1.41371669 1.41371669" forcelimited="true" forcerange="-80 80"/>
-    <position name="l_knee" joint="l_knee" kp="3000" ctrllimited="true" ctrlrange="-1.83259571 0.122173048" forcelimited="true" forcerange="-150 150"/>
-    <position name="l_ankle_pitch" joint="l_ankle_pitch" kp="2000" ctrllimited="true" ctrlrange="-0.785398163 0.785398163" forcelimited="true" forcerange="-100 100"/>
-    <position name="l_ankle_roll" joint="l_ankle_roll" kp="1500" ctrllimited="true" ctrlrange="-0.436332313 0.436332313" forcelimited="true" forcerange="-60 60"/>
-    <position name="r_hip_pitch" joint="r_hip_pitch" kp="3000" ctrllimited="true" ctrlrange="-0.767944871 1.91986218" forcelimited="true" forcerange="-150 150"/>
-    <position name="r_hip_roll" joint="r_hip_roll" kp="3000" ctrllimited="true" ctrlrange="-0.34906585 1.93731547" forcelimited="true" forcerange="-150 150"/>
-    <position name="r_hip_yaw" joint="r_hip_yaw" kp="1500" ctrllimited="true" ctrlrange="-1.41371669 1.41371669" forcelimited="true" forcerange="-80 80"/>
-    <position name="r_knee" joint="r_knee" kp="3000" ctrllimited="true" ctrlrange="-1.83259571 0.122173048" forcelimited="true" forcerange="-150 150"/>
-    <position name="r_ankle_pitch" joint="r_ankle_pitch" kp="2000" ctrllimited="true" ctrlrange="-0.785398163 0.785398163" forcelimited="true" forcerange="-100 100"/>
-    <position name="r_ankle_roll" joint="r_ankle_roll" kp="1500" ctrllimited="true" ctrlrange="-0.436332313 0.436332313" forcelimited="true" forcerange="-60 60"/>
-    <position name="torso_pitch" joint="torso_pitch" kp="2000" ctrllimited="true" ctrlrange="-0.34906585 1.13446401" forcelimited="true" forcerange="-100 100"/>
-    <position name="torso_roll" joint="torso_roll" kp="2000" ctrllimited="true" ctrlrange="-0.436332313 0.436332313" forcelimited="true" forcerange="-100 100"/>
-    <position name="torso_yaw" joint="torso_yaw" kp="1000" ctrllimited="true" ctrlrange="-0.785398163 0.785398163" forcelimited="true" forcerange="-60 60"/>
+    <position name="l_hip_pitch" joint="l_hip_pitch" kp="8000" ctrllimited="true" ctrlrange="-0.767944871 1.91986218" forcelimited="true" forcerange="-150 150"/>
+    <position name="l_hip_roll" joint="l_hip_roll" kp="8000" ctrllimited="true" ctrlrange="-0.34906585 1.93731547" forcelimited="true" forcerange="-150 150"/>
+    <position name="l_hip_yaw" joint="l_hip_yaw" kp="4000" ctrllimited="true" ctrlrange="-1.41371669 1.41371669" forcelimited="true" forcerange="-80 80"/>
+    <position name="l_knee" joint="l_knee" kp="8000" ctrllimited="true" ctrlrange="-1.83259571 0.122173048" forcelimited="true" forcerange="-150 150"/>
+    <position name="l_ankle_pitch" joint="l_ankle_pitch" kp="8000" ctrllimited="true" ctrlrange="-0.785398163 0.785398163" forcelimited="true" forcerange="-100 100"/>
+    <position name="l_ankle_roll" joint="l_ankle_roll" kp="6000" ctrllimited="true" ctrlrange="-0.436332313 0.436332313" forcelimited="true" forcerange="-60 60"/>
+    <position name="r_hip_pitch" joint="r_hip_pitch" kp="8000" ctrllimited="true" ctrlrange="-0.767944871 1.91986218" forcelimited="true" forcerange="-150 150"/>
+    <position name="r_hip_roll" joint="r_hip_roll" kp="8000" ctrllimited="true" ctrlrange="-0.34906585 1.93731547" forcelimited="true" forcerange="-150 150"/>
+    <position name="r_hip_yaw" joint="r_hip_yaw" kp="4000" ctrllimited="true" ctrlrange="-1.41371669 1.41371669" forcelimited="true" forcerange="-80 80"/>
+    <position name="r_knee" joint="r_knee" kp="8000" ctrllimited="true" ctrlrange="-1.83259571 0.122173048" forcelimited="true" forcerange="-150 150"/>
+    <position name="r_ankle_pitch" joint="r_ankle_pitch" kp="8000" ctrllimited="true" ctrlrange="-0.785398163 0.785398163" forcelimited="true" forcerange="-100 100"/>
+    <position name="r_ankle_roll" joint="r_ankle_roll" kp="6000" ctrllimited="true" ctrlrange="-0.436332313 0.436332313" forcelimited="true" forcerange="-60 60"/>
+    <position name="torso_pitch" joint="torso_pitch" kp="4000" ctrllimited="true" ctrlrange="-0.34906585 1.13446401" forcelimited="true" forcerange="-100 100"/>
+    <position name="torso_roll" joint="torso_roll" kp="4000" ctrllimited="true" ctrlrange="-0.436332313 0.436332313" forcelimited="true" forcerange="-100 100"/>
+    <position name="torso_yaw" joint="torso_yaw" kp="2000" ctrllimited="true" ctrlrange="-0.785398163 0.785398163" forcelimited="true" forcerange="-60 60"/>
     <position name="neck_pitch" joint="neck_pitch" kp="60" ctrllimited="true" ctrlrange="-0.785398163 0.383972435" forcelimited="true" forcerange="-10 10"/>
     <position name="neck_roll" joint="neck_roll" kp="60" ctrllimited="true" ctrlrange="-0.34906585 0.34906585" forcelimited="true" forcerange="-10 10"/>
     <position name="neck_yaw" joint="neck_yaw" kp="60" ctrllimited="true" ctrlrange="-0.785398163 0.785398163" forcelimited="true" forcerange="-10 10"/>
@@ -192,6 +192,32 @@
     <position name="r_shoulder_roll" joint="r_shoulder_roll" kp="300" ctrllimited="true" ctrlrange="-0.261799388 2.61799388" forcelimited="true" forcerange="-50 50"/>
     <position name="r_shoulder_yaw" joint="r_shoulder_yaw" kp="200" ctrllimited="true" ctrlrange="-0.907571211 1.43116999" forcelimited="true" forcerange="-30 30"/>
     <position name="r_elbow" joint="r_elbow" kp="200" ctrllimited="true" ctrlrange="-0.0872664626 2.0943951" forcelimited="true" forcerange="-30 30"/>
+    <motor name="l_hip_pitch_ff" joint="l_hip_pitch" ctrllimited="true" ctrlrange="-837.758 837.758"/>
+    <motor name="l_hip_roll_ff" joint="l_hip_roll" ctrllimited="true" ctrlrange="-837.758 837.758"/>
+    <motor name="l_hip_yaw_ff" joint="l_hip_yaw" ctrllimited="true" ctrlrange="-251.327 251.327"/>
+    <motor name="l_knee_ff" joint="l_knee" ctrllimited="true" ctrlrange="-837.758 837.758"/>
+    <motor name="l_ankle_pitch_ff" joint="l_ankle_pitch" ctrllimited="true" ctrlrange="-1256.64 1256.64"/>
+    <motor name="l_ankle_roll_ff" joint="l_ankle_roll" ctrllimited="true" ctrlrange="-837.758 837.758"/>
+    <motor name="r_hip_pitch_ff" joint="r_hip_pitch" ctrllimited="true" ctrlrange="-837.758 837.758"/>
+    <motor name="r_hip_roll_ff" joint="r_hip_roll" ctrllimited="true" ctrlrange="-837.758 837.758"/>
+    <motor name="r_hip_yaw_ff" joint="r_hip_yaw" ctrllimited="true" ctrlrange="-251.327 251.327"/>
+    <motor name="r_knee_ff" joint="r_knee" ctrllimited="true" ctrlrange="-837.758 837.758"/>
+    <motor name="r_ankle_pitch_ff" joint="r_ankle_pitch" ctrllimited="true" ctrlrange="-1256.64 1256.64"/>
+    <motor name="r_ankle_roll_ff" joint="r_ankle_roll" ctrllimited="true" ctrlrange="-837.758 837.758"/>
+    <motor name="torso_pitch_ff" joint="torso_pitch" ctrllimited="true" ctrlrange="-418.879 418.879"/>
+    <motor name="torso_roll_ff" joint="torso_roll" ctrllimited="true" ctrlrange="-418.879 418.879"/>
+    <motor name="torso_yaw_ff" joint="torso_yaw" ctrllimited="true" ctrlrange="-167.552 167.552"/>
+    <motor name="neck_pitch_ff" joint="neck_pitch" ctrllimited="true" ctrlrange="-4.18879 4.18879"/>
+    <motor name="neck_roll_ff" joint="neck_roll" ctrllimited="true" ctrlrange="-4.18879 4.18879"/>
+    <motor name="neck_yaw_ff" joint="neck_yaw" ctrllimited="true" ctrlrange="-4.18879 4.18879"/>
+    <motor name="l_shoulder_pitch_ff" joint="l_shoulder_pitch" ctrllimited="true" ctrlrange="-25.1327 25.1327"/>
+    <motor name="l_shoulder_roll_ff" joint="l_shoulder_roll" ctrllimited="true" ctrlrange="-25.1327 25.1327"/>
+    <motor name="l_shoulder_yaw_ff" joint="l_shoulder_yaw" ctrllimited="true" ctrlrange="-16.7552 16.7552"/>
+    <motor name="l_elbow_ff" joint="l_elbow" ctrllimited="true" ctrlrange="-16.7552 16.7552"/>
+    <motor name="r_shoulder_pitch_ff" joint="r_shoulder_pitch" ctrllimited="true" ctrlrange="-25.1327 25.1327"/>
+    <motor name="r_shoulder_roll_ff" joint="r_shoulder_roll" ctrllimited="true" ctrlrange="-25.1327 25.1327"/>
+    <motor name="r_shoulder_yaw_ff" joint="r_shoulder_yaw" ctrllimited="true" ctrlrange="-16.7552 16.7552"/>
+    <motor name="r_elbow_ff" joint="r_elbow" ctrllimited="true" ctrlrange="-16.7552 16.7552"/>
   </actuator>
   <sensor>
     <jointpos name="enc_l_hip_pitch" joint="l_hip_pitch"/>

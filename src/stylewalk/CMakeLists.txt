@@ -1,4 +1,4 @@
-add_library(stylewalk_math math/QpSolver.cpp)
+add_library(stylewalk_math math/QpSolver.cpp math/Spline.cpp)
 target_include_directories(stylewalk_math PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(stylewalk_math PUBLIC Eigen3::Eigen)
 
@@ -16,5 +16,16 @@ target_link_libraries(stylewalk_robot PUBLIC Eigen3::Eigen mujoco::mujoco)
 add_library(stylewalk_sim sim/Plant.cpp sim/Push.cpp sim/Renderer.cpp)
 target_link_libraries(stylewalk_sim PUBLIC stylewalk_robot stylewalk_io PRIVATE PkgConfig::OSMESA)
 
-add_library(stylewalk_walking walking/Runner.cpp)
-target_link_libraries(stylewalk_walking PUBLIC stylewalk_sim stylewalk_io)
+add_library(stylewalk_control control/Plan.cpp control/SwingFootPlanner.cpp control/ComZmpController.cpp
+  control/QpInverseKinematics.cpp control/TrajectoryController.cpp control/FootAdmittance.cpp)
+target_link_libraries(stylewalk_control PUBLIC stylewalk_robot stylewalk_math stylewalk_io)
+
+add_library(stylewalk_estimation estimation/LeggedOdometry.cpp)
+target_link_libraries(stylewalk_estimation PUBLIC stylewalk_robot stylewalk_math)
+
+add_library(stylewalk_generation generation/SimplePlanner.cpp)
+target_link_libraries(stylewalk_generation PUBLIC stylewalk_control)
+
+add_library(stylewalk_walking walking/Runner.cpp walking/Walking.cpp)
+target_link_libraries(stylewalk_walking PUBLIC stylewalk_sim stylewalk_io stylewalk_control stylewalk_estimation
+  stylewalk_generation)

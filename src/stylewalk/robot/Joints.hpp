@@ -3,10 +3,13 @@
 #include <array>
 #include <string_view>
 
+#include <Eigen/Core>
+
 namespace stylewalk::robot {
 
 inline constexpr int kJoints = 26;
 inline constexpr int kDofs = 6 + kJoints;  // floating base + joints
+using JointVector = Eigen::Matrix<double, kJoints, 1>;
 
 inline constexpr std::array<std::string_view, kJoints> kJointNames = {
     "l_hip_pitch",      "l_hip_roll",      "l_hip_yaw",      "l_knee",   "l_ankle_pitch",    "l_ankle_roll",

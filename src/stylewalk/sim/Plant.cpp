@@ -16,6 +16,7 @@ PlantParams PlantParams::fromConfig(io::Config& c) {
   p.physics_dt = c.number("plant.physics_dt", p.physics_dt, 1e-4, 0.01);
   p.control_dt = c.number("plant.control_dt", p.control_dt, 1e-4, 0.1);
   p.fall_height = c.number("plant.fall_height", p.fall_height, 0.0, 1.0);
+  p.servo_integral_time = c.number("plant.servo_integral_time", p.servo_integral_time, 0.0, 10.0);
   p.seed = static_cast<unsigned>(c.integer("plant.seed", static_cast<int>(p.seed), 0, 1 << 30));
   NoiseParams& n = p.noise;
   n.encoder_resolution_rad = c.number("plant.noise.encoder_resolution_rad", n.encoder_resolution_rad, 0, 0.1);
@@ -72,6 +73,12 @@ Plant::Plant(robot::MjModelPtr model, PlantParams params)
     const int a = mj_name2id(m, mjOBJ_ACTUATOR, name.c_str());
     if (a < 0) throw io::InputError("model has no actuator '" + name + "'");
     ctrl_of_joint_.push_back(a);
+    const int ff = mj_name2id(m, mjOBJ_ACTUATOR, (name + "_ff").c_str());
+    if (ff < 0) throw io::InputError("model has no actuator '" + name + "_ff'");
+    ff_of_joint_.push_back(ff);
+    damping_[i] = m->dof_damping[m->jnt_dofadr[mj_name2id(m, mjOBJ_JOINT, name.c_str())]];
+    kp_[i] = m->actuator_gainprm[a * mjNGAIN];
+    tau_max_[i] = m->actuator_forcerange[2 * a + 1];
     enc_adr_.push_back(sensorAdr(m, "enc_" + name));
   }
   const int feet[2] = {bodyId(m, "l_foot"), bodyId(m, "r_foot")};
@@ -105,6 +112,7 @@ void Plant::reset(const robot::JointVector& s0) {
   for (int i = 0; i < kJoints; ++i) {
     d->qpos[kin_.qposAddress(i)] = s0[i];
     d->ctrl[ctrl_of_joint_[i]] = s0[i];
+    d->ctrl[ff_of_joint_[i]] = 0;
   }
   rng_.seed(params_.seed);
   for (auto& ft : ft_) {
@@ -113,6 +121,7 @@ void Plant::reset(const robot::JointVector& s0) {
       ft.bias.torque[a] = gauss(params_.noise.ft_torque_bias_nm);
     }
   }
+  integral_.setZero();
   pushes_.clear();
   push_force_.setZero();
   fall_time_ = -1;
@@ -144,11 +153,21 @@ void Plant::applyPushes() {
   }
 }
 
-void Plant::step(const robot::JointVector& s_ref) {
+void Plant::step(const robot::JointVector& s_ref, const robot::JointVector& ds_ref) {
   const mjModel* m = model_.get();
   mjData* d = data_.get();
   for (int i = 0; i < kJoints; ++i) d->ctrl[ctrl_of_joint_[i]] = s_ref[i];
+  const double ti = params_.servo_integral_time, dt = params_.physics_dt;
   for (int k = 0, n = params_.substeps(); k < n; ++k) {
+    for (int i = 0; i < kJoints; ++i) {
+      double integral_torque = 0;
+      if (ti > 0) {
+        const double limit = 0.5 * tau_max_[i] * ti / kp_[i];
+        integral_[i] = std::clamp(integral_[i] + dt * (s_ref[i] - d->qpos[kin_.qposAddress(i)]), -limit, limit);
+        integral_torque = kp_[i] / ti * integral_[i];
+      }
+      d->ctrl[ff_of_joint_[i]] = damping_[i] * ds_ref[i] + integral_torque;
+    }
     applyPushes();
     // mj_step2 (acceleration, acceleration sensors, integration) + mj_step1 (position and velocity of the new
     // state) = one Euler mj_step, with position/velocity sensors and kinematics of the current state after it.

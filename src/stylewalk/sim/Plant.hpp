@@ -27,6 +27,7 @@ struct NoiseParams {
 
 struct PlantParams {
   double physics_dt = 0.001;   // s
+  double servo_integral_time = 0.0;  // s, T_i of the joint servos' integral action (kp / T_i); 0 = none
   double control_dt = 0.002;   // s, a multiple of physics_dt
   double fall_height = 0.45;   // m: base below this height counts as a fall
   unsigned seed = 1;           // sensor noise
@@ -70,8 +71,10 @@ class Plant {
 
   // Joint positions s0, both soles flat on the ground at z = 0, zero velocity; clears pushes and falls.
   void reset(const robot::JointVector& s0);
-  // Advances one control period holding the joint position references.
-  void step(const robot::JointVector& s_ref);
+  // Advances one control period holding the joint references. Each joint's 1 kHz servo (a position-controlled
+  // robot's firmware PID) applies kp (s_ref - s) + damping (ds_ref - ds) + (kp / T_i) * integral of (s_ref - s),
+  // kp, damping and the torque limit from the model; the integral is clamped to half the torque limit.
+  void step(const robot::JointVector& s_ref, const robot::JointVector& ds_ref = robot::JointVector::Zero());
   void addPush(const Push& p);  // throws io::InputError for an unknown body
 
   const Sensors& sensors() const { return sensors_; }
@@ -106,7 +109,8 @@ class Plant {
   PlantParams params_;
   robot::MjDataPtr data_;
   robot::RobotModel kin_;  // base-pose solving, CoM
-  std::vector<int> ctrl_of_joint_, enc_adr_;
+  std::vector<int> ctrl_of_joint_, ff_of_joint_, enc_adr_;
+  robot::JointVector damping_, kp_, tau_max_, integral_;
   std::vector<int> foot_geoms_[2];
   int ground_geom_, root_body_;
   int gyro_adr_, acc_adr_, quat_adr_;

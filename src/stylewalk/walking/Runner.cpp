@@ -20,6 +20,8 @@ std::vector<std::string> logColumns() {
     for (auto a : {"fx", "fy", "fz", "tx", "ty", "tz"}) c.push_back(std::string(side) + "_foot_ft_" + a);
   }
   for (auto n : {"push_fx", "push_fy", "push_fz", "fallen"}) c.push_back(n);
+  for (auto side : {"l", "r"})
+    for (auto a : {"x", "y", "z", "yaw", "tilt"}) c.push_back(std::string(side) + "_sole_" + a);
   return c;
 }
 
@@ -49,17 +51,58 @@ void fillRow(const sim::Plant& plant, const robot::JointVector& ref, std::vector
   r[i++] = plant.fallen() ? 1.0 : 0.0;
 }
 
+// Slip of each foot while it carries weight (true state): the largest horizontal distance of the sole from
+// where it was when the stance began.
+class SlipMeter {
+ public:
+  explicit SlipMeter(const robot::MjModelPtr& m) : kin_(m), soles_{kin_.frame("l_sole"), kin_.frame("r_sole")} {}
+  // Writes x, y, z, yaw, tilt (angle of the sole normal from vertical) of both true soles.
+  void update(const sim::TrueState& t, double* out, bool measure) {
+    kin_.setState(t.base_pos, t.base_quat, t.s);
+    for (int k = 0; k < 2; ++k) {
+      const Eigen::Isometry3d H = kin_.framePose(soles_[k]);
+      out[5 * k] = H.translation().x(), out[5 * k + 1] = H.translation().y(), out[5 * k + 2] = H.translation().z();
+      out[5 * k + 3] = std::atan2(H.linear()(1, 0), H.linear()(0, 0));
+      out[5 * k + 4] = std::acos(std::clamp(H.linear()(2, 2), -1.0, 1.0));
+    }
+    const int contacts[2] = {t.l_contacts, t.r_contacts};
+    const double fz[2] = {t.l_contact_force.z(), t.r_contact_force.z()};
+    for (int k = 0; k < 2 && measure; ++k) {
+      const Eigen::Vector2d xy(out[5 * k], out[5 * k + 1]);
+      const bool stance = contacts[k] >= 3 && fz[k] > kMinStanceForce;
+      if (stance && !in_stance_[k]) start_[k] = xy;
+      if (stance) max_slip_ = std::max(max_slip_, (xy - start_[k]).norm());
+      in_stance_[k] = stance;
+    }
+  }
+  double maxSlip() const { return max_slip_; }
+
+ private:
+  static constexpr double kMinStanceForce = 50.0;  // N
+  robot::RobotModel kin_;
+  robot::Frame soles_[2];
+  bool in_stance_[2] = {false, false};
+  Eigen::Vector2d start_[2];
+  double max_slip_ = 0;
+};
+
 }  // namespace
 
 nlohmann::json run(sim::Plant& plant, Controller& controller, const RunOptions& o) {
   for (const auto& p : o.pushes) plant.addPush(p);  // validates body names before any output exists
   io::ensureDirectory(o.out);
-  io::TickLog log(o.out / "log.csv", logColumns());
-  std::vector<double> row(log.columns().size());
+  std::vector<std::string> columns = logColumns();
+  const size_t own_columns = columns.size();
+  for (auto& c : controller.logColumns()) columns.push_back(c);
+  io::TickLog log(o.out / "log.csv", columns);
+  std::vector<double> row(columns.size());
+  SlipMeter slip(plant.model());
+  robot::RobotModel limits(plant.model());
+  long limit_violations = 0;
   const double dt = plant.params().control_dt;
   io::TimingTable timing;
   timing.emplace("control", io::TimingStats(dt * 1e3));
-  robot::JointVector ref = plant.truth().s;
+  robot::JointVector ref = plant.truth().s, ref_vel = robot::JointVector::Zero();
 
   const Eigen::Vector3d base0 = plant.truth().base_pos, com0 = plant.truth().com;
   const double t0 = plant.time();
@@ -70,12 +113,15 @@ nlohmann::json run(sim::Plant& plant, Controller& controller, const RunOptions& 
   for (long k = 0; k < ticks; ++k) {
     {
       io::ScopedTimer timer(timing.at("control"));
-      controller.step(plant.sensors(), ref);
+      controller.step(plant.sensors(), ref, ref_vel);
     }
-    plant.step(ref);
+    plant.step(ref, ref_vel);
     fillRow(plant, ref, row);
-    log.row(row);
     const sim::TrueState& t = plant.truth();
+    slip.update(t, row.data() + own_columns - 10, !plant.fallen());
+    controller.logValues(row.data() + own_columns);
+    log.row(row);
+    limit_violations += ((ref - limits.jointLower()).minCoeff() < -1e-9 || (limits.jointUpper() - ref).minCoeff() < -1e-9);
     max_com_drift = std::max(max_com_drift, (t.com - com0).head<2>().norm());
     if (t.t - t0 >= o.settle_s && !plant.fallen()) {
       min_contacts[0] = std::min(min_contacts[0], t.l_contacts);
@@ -113,10 +159,13 @@ nlohmann::json run(sim::Plant& plant, Controller& controller, const RunOptions& 
       {"max_com_drift_xy_m", max_com_drift},
       {"min_foot_contacts", {{"left", min_contacts[0] == (1 << 20) ? 0 : min_contacts[0]},
                              {"right", min_contacts[1] == (1 << 20) ? 0 : min_contacts[1]}}},
+      {"max_stance_slip_m", slip.maxSlip()},
+      {"joint_limit_violations", limit_violations},
       {"pushes", pushes},
       {"timing", io::summarize(timing)},
       {"log", "log.csv"},
   };
+  controller.addSummary(s, end);
   s.update(o.extra);
   io::writeFileAtomically(o.out / "summary.json", s.dump(2) + "\n");
   return s;

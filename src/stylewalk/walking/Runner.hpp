@@ -12,13 +12,18 @@
 
 namespace stylewalk::walking {
 
-// Anything that turns sensor readings into joint position references once per control tick.
+// Anything that turns sensor readings into joint references (positions and velocities) once per control tick.
 class Controller {
  public:
   virtual ~Controller() = default;
-  virtual void step(const sim::Sensors& sensors, robot::JointVector& s_ref) = 0;
+  virtual void step(const sim::Sensors& sensors, robot::JointVector& s_ref, robot::JointVector& ds_ref) = 0;
   // Per-layer timings the controller keeps itself (the runner adds "control" for the whole tick).
   virtual void addTimings(io::TimingTable&) const {}
+  // Extra log columns (names once, values every tick after step()).
+  virtual std::vector<std::string> logColumns() const { return {}; }
+  virtual void logValues(double*) const {}
+  // Extra summary keys, given the final true state.
+  virtual void addSummary(nlohmann::json&, const sim::TrueState&) const {}
 };
 
 struct RunOptions {

@@ -7,7 +7,10 @@ namespace stylewalk::walking {
 class StandController : public Controller {
  public:
   explicit StandController(const robot::JointVector& posture) : posture_(posture) {}
-  void step(const sim::Sensors&, robot::JointVector& s_ref) override { s_ref = posture_; }
+  void step(const sim::Sensors&, robot::JointVector& s_ref, robot::JointVector& ds_ref) override {
+    s_ref = posture_;
+    ds_ref.setZero();
+  }
 
  private:
   robot::JointVector posture_;

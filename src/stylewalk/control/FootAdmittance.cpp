@@ -1,0 +1,37 @@
+#include "stylewalk/control/FootAdmittance.hpp"
+
+#include <algorithm>
+
+
+namespace stylewalk::control {
+
+FootAdmittanceParams FootAdmittanceParams::fromConfig(io::Config& c) {
+  FootAdmittanceParams p;
+  const std::string k = "control.foot_admittance.";
+  p.force_gain = c.number(k + "force_gain", p.force_gain, 0, 0.01);
+  p.leak_time = c.number(k + "leak_time", p.leak_time, 0.01, 100);
+  p.max_height = c.number(k + "max_height", p.max_height, 0, 0.1);
+  return p;
+}
+
+void FootAdmittance::reset() { height_diff_ = 0; }
+
+void FootAdmittance::step(FootState feet[2], const FootWrench measured[2], const Eigen::Vector2d& zmp_ref,
+                          double weight, double dt) {
+  const bool double_support = feet[0].in_contact && feet[1].in_contact;
+  double rate = -height_diff_ / p_.leak_time;
+  if (double_support) {
+    // desired normal-force share of the left foot: the desired ZMP projected on the segment between the feet
+    const Eigen::Vector2d l = feet[0].pose.translation().head<2>(), r = feet[1].pose.translation().head<2>();
+    const Eigen::Vector2d d = l - r;
+    const double share_left = std::clamp((zmp_ref - r).dot(d) / std::max(d.squaredNorm(), 1e-9), 0.0, 1.0);
+    const double diff_meas = measured[0].force.z() - measured[1].force.z();
+    const double diff_des = weight * (2 * share_left - 1);
+    rate += p_.force_gain * (diff_meas - diff_des);  // the foot pushing too much moves up
+  }
+  height_diff_ = std::clamp(height_diff_ + dt * rate, -p_.max_height, p_.max_height);
+  for (int k = 0; k < 2; ++k)
+    if (feet[k].in_contact) feet[k].pose.translation().z() += (k == 0 ? 0.5 : -0.5) * height_diff_;
+}
+
+}  // namespace stylewalk::control

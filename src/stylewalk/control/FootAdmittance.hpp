@@ -1,0 +1,39 @@
+#pragma once
+// Foot force admittance for a position-controlled robot (the foot force difference control of Kajita et al.
+// 2010's stabiliser): with stiff joints, millimetres of mismatch between the planned and the real ground decide
+// how the weight is shared in double support. The feet therefore move up/down against each other to bring the
+// difference of their normal forces to the one the desired ZMP implies. The offset leaks back to zero, so the
+// plan is followed on average.
+#include <Eigen/Geometry>
+
+#include "stylewalk/control/SwingFootPlanner.hpp"
+#include "stylewalk/io/Config.hpp"
+
+namespace stylewalk::control {
+
+struct FootAdmittanceParams {
+  double force_gain = 2e-4;     // m / (N s), on the normal-force difference in double support
+  double leak_time = 0.5;       // s
+  double max_height = 0.02;     // m
+  static FootAdmittanceParams fromConfig(io::Config& c);
+};
+
+struct FootWrench {
+  Eigen::Vector3d force = Eigen::Vector3d::Zero(), torque = Eigen::Vector3d::Zero();  // ground on foot, sole frame
+};
+
+class FootAdmittance {
+ public:
+  explicit FootAdmittance(FootAdmittanceParams p = {}) : p_(p) {}
+  // feet: desired foot states (heights modified in place in double support); measured: F/T per foot;
+  // zmp_ref: desired ZMP; weight: m g.
+  void step(FootState feet[2], const FootWrench measured[2], const Eigen::Vector2d& zmp_ref, double weight,
+            double dt);
+  void reset();
+
+ private:
+  FootAdmittanceParams p_;
+  double height_diff_ = 0;  // z_left - z_right
+};
+
+}  // namespace stylewalk::control

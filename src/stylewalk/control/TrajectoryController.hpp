@@ -1,0 +1,64 @@
+#pragma once
+// The trajectory control layer (paper III-C) at 500 Hz: swing-foot planner -> CoM-ZMP controller -> QP-IK ->
+// integration into joint position references.
+#include "stylewalk/control/ComZmpController.hpp"
+#include "stylewalk/control/FootAdmittance.hpp"
+#include "stylewalk/control/Plan.hpp"
+#include "stylewalk/control/QpInverseKinematics.hpp"
+#include "stylewalk/control/SwingFootPlanner.hpp"
+
+namespace stylewalk::control {
+
+struct TrajectoryControlParams {
+  SwingFootParams swing;
+  ComZmpParams com_zmp;
+  IkParams ik;
+  FootAdmittanceParams admittance;
+  bool measured_tilt = true;   // run the IK at the measured base roll/pitch (else its own integrated ones)
+  static TrajectoryControlParams fromConfig(io::Config& c);
+};
+
+// Feedback from the estimator for one tick.
+struct ControlFeedback {
+  Eigen::Vector2d com_xy = Eigen::Vector2d::Zero();  // measured CoM, ground plane
+  Eigen::Vector2d zmp = Eigen::Vector2d::Zero();     // measured ZMP
+  bool zmp_valid = false;                            // false: no foot loaded, the ZMP term is dropped
+  FootWrench feet[2];                                // measured foot F/T (ground on foot, sole frame)
+  bool feet_valid = false;                           // false: no foot admittance this tick
+  Eigen::Matrix3d base_orientation = Eigen::Matrix3d::Identity();  // estimated world_R_base
+  bool base_orientation_valid = false;
+};
+
+// What the layer decided this tick (for logs and tests).
+struct ControlOutput {
+  robot::JointVector s_ref = robot::JointVector::Zero();
+  Eigen::Vector2d com_des = Eigen::Vector2d::Zero(), com_vel_des = Eigen::Vector2d::Zero();
+  CentroidalSample reference;
+  FootState feet[2];
+  math::QpStatus ik_status = math::QpStatus::Optimal;
+};
+
+class TrajectoryController {
+ public:
+  TrajectoryController(robot::MjModelPtr model, TrajectoryControlParams p = {});
+  // Starts the integrator at the robot's state; the CoM setpoint starts at its CoM.
+  void reset(const Eigen::Isometry3d& base, const robot::JointVector& s);
+  const ControlOutput& step(const Plan& plan, double t, const ControlFeedback& fb, double dt);
+
+  const QpInverseKinematics& ik() const { return ik_; }
+  int swingReplans() const { return swing_[0].replans() + swing_[1].replans(); }
+
+ private:
+  TrajectoryControlParams p_;
+  SwingFootPlanner swing_[2];
+  ComZmpController com_zmp_;
+  QpInverseKinematics ik_;
+  FootAdmittance admittance_;
+  IkTargets targets_;
+  ControlOutput out_;
+  double root_minus_com_z_ = 0;
+  // initial chest and root orientations without their yaw
+  Eigen::Matrix3d chest_tilt_ = Eigen::Matrix3d::Identity(), root_tilt_ = Eigen::Matrix3d::Identity();
+};
+
+}  // namespace stylewalk::control

@@ -1,0 +1,22 @@
+#include "stylewalk/estimation/LeggedOdometry.hpp"
+
+#include "stylewalk/math/SO3.hpp"
+
+namespace stylewalk::estimation {
+
+LeggedOdometry::LeggedOdometry(robot::MjModelPtr model) : model_(std::move(model)) {
+  soles_[0] = model_.frame("l_sole");
+  soles_[1] = model_.frame("r_sole");
+}
+
+void LeggedOdometry::update(const robot::JointVector& s, int anchor, const Eigen::Isometry3d& anchor_pose,
+                            const Eigen::Matrix3d& imu) {
+  model_.setState(Eigen::Vector3d::Zero(), Eigen::Quaterniond::Identity(), s);
+  const Eigen::Isometry3d sole_in_base = model_.framePose(soles_[anchor]);
+  const Eigen::Matrix3d R_kin = anchor_pose.linear() * sole_in_base.linear().transpose();
+  base_.linear() = math::rotZ(math::yawOf(R_kin)) * math::rotZ(-math::yawOf(imu)) * imu;
+  base_.translation() = anchor_pose.translation() - base_.linear() * sole_in_base.translation();
+  model_.setState(base_.translation(), Eigen::Quaterniond(base_.linear()), s);
+}
+
+}  // namespace stylewalk::estimation
