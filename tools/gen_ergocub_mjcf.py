@@ -185,7 +185,7 @@ def main():
         "<!-- Facts from icub-tech-iit/ergocub-software (BSD-3-Clause); see PROVENANCE.md beside this file. -->",
         '<mujoco model="ergocub_reduced">',
         '  <compiler angle="radian" inertiafromgeom="auto"/>',
-        '  <option timestep="0.001" integrator="Euler" cone="pyramidal"/>',
+        '  <option timestep="0.001" integrator="Euler" cone="pyramidal" noslip_iterations="4"/>',
         '  <size njmax="600" nconmax="150"/>',
         '  <visual><global offwidth="1280" offheight="960"/><quality shadowsize="2048"/></visual>',
         "  <asset>",

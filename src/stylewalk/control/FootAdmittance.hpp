@@ -12,7 +12,7 @@
 namespace stylewalk::control {
 
 struct FootAdmittanceParams {
-  double force_gain = 2e-4;     // m / (N s), on the normal-force difference in double support
+  double force_gain = 5e-4;     // m / (N s), on the normal-force difference in double support
   double leak_time = 0.5;       // s
   double max_height = 0.02;     // m
   static FootAdmittanceParams fromConfig(io::Config& c);

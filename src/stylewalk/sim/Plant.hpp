@@ -27,7 +27,7 @@ struct NoiseParams {
 
 struct PlantParams {
   double physics_dt = 0.001;   // s
-  double servo_integral_time = 0.0;  // s, T_i of the joint servos' integral action (kp / T_i); 0 = none
+  double servo_integral_time = 0.2;  // s, T_i of the joint servos' integral action (kp / T_i); 0 = none
   double control_dt = 0.002;   // s, a multiple of physics_dt
   double fall_height = 0.45;   // m: base below this height counts as a fall
   unsigned seed = 1;           // sensor noise
