@@ -12,10 +12,14 @@ function(stylewalk_test name)
 endfunction()
 
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
-stylewalk_test(test_math SOURCES math/test_qp.cpp math/IpoptQp.cpp LIBS stylewalk_math PkgConfig::IPOPT LABEL unit)
+stylewalk_test(test_math SOURCES math/test_qp.cpp math/test_spline.cpp math/IpoptQp.cpp LIBS stylewalk_math PkgConfig::IPOPT
+  LABEL unit)
+stylewalk_test(test_control SOURCES control/test_swing_foot.cpp control/test_com_zmp.cpp control/test_ik.cpp
+  LIBS stylewalk_control LABEL unit)
+stylewalk_test(test_generation SOURCES generation/test_simple_planner.cpp LIBS stylewalk_generation LABEL unit)
 stylewalk_test(test_io SOURCES io/test_config.cpp io/test_files.cpp LIBS stylewalk_io LABEL unit)
 stylewalk_test(test_robot SOURCES robot/test_model.cpp robot/test_robot_model.cpp LIBS stylewalk_robot LABEL unit)
 stylewalk_test(test_sim SOURCES sim/test_push.cpp sim/test_plant.cpp sim/test_renderer.cpp LIBS stylewalk_sim LABEL unit)
-stylewalk_test(test_walking SOURCES walking/test_stand.cpp LIBS stylewalk_walking LABEL closed_loop)
+stylewalk_test(test_walking SOURCES walking/test_stand.cpp walking/test_walk.cpp LIBS stylewalk_walking LABEL closed_loop)
 stylewalk_test(test_cli SOURCES apps/test_cli.cpp LIBS nlohmann_json::nlohmann_json LABEL cli)
 add_dependencies(test_cli stylewalk)

@@ -1,0 +1,77 @@
+#include <gtest/gtest.h>
+
+#include "stylewalk/control/QpInverseKinematics.hpp"
+#include "stylewalk/robot/Posture.hpp"
+
+namespace control = stylewalk::control;
+namespace robot = stylewalk::robot;
+
+namespace {
+
+struct IkFixture : ::testing::Test {
+  robot::MjModelPtr model = robot::loadModel(robot::defaultModelPath());
+  control::QpInverseKinematics ik{model};
+  control::IkTargets targets;
+  robot::RobotModel kin{model};
+  Eigen::Vector3d com0;
+
+  void SetUp() override {
+    const robot::JointVector s0 = robot::initialPosture();
+    const Eigen::Isometry3d base = robot::standingBasePose(kin, s0);
+    ik.reset(base, s0);
+    kin.setState(base.translation(), Eigen::Quaterniond(base.linear()), s0);
+    targets.feet[0].pose = kin.framePose(kin.frame("l_sole"));
+    targets.feet[1].pose = kin.framePose(kin.frame("r_sole"));
+    com0 = kin.comPosition();
+    targets.com_xy = com0.head<2>();
+    targets.root_z = base.translation().z();
+    targets.chest = kin.framePose(kin.frame("chest")).linear();
+    targets.root = base.linear();
+    targets.posture = s0;
+  }
+  Eigen::Isometry3d pose(const char* frame) {
+    kin.setState(ik.base().translation(), Eigen::Quaterniond(ik.base().linear()), ik.joints());
+    return kin.framePose(kin.frame(frame));
+  }
+};
+
+}  // namespace
+
+TEST_F(IkFixture, HardTasksAreTrackedAndJointLimitsHold) {
+  targets.com_xy += Eigen::Vector2d(0.01, 0.03);  // shift the CoM over the left foot
+  targets.root_z -= 0.02;                          // and lower the pelvis
+  for (int k = 0; k < 1000; ++k) {
+    ASSERT_EQ(ik.step(targets, 0.002), stylewalk::math::QpStatus::Optimal);
+    const auto& s = ik.joints();
+    ASSERT_TRUE(((s.array() >= ik.model().jointLower().array()) && (s.array() <= ik.model().jointUpper().array())).all());
+  }
+  EXPECT_LT((pose("l_sole").translation() - targets.feet[0].pose.translation()).norm(), 1e-4);
+  EXPECT_LT((pose("r_sole").translation() - targets.feet[1].pose.translation()).norm(), 1e-4);
+  kin.setState(ik.base().translation(), Eigen::Quaterniond(ik.base().linear()), ik.joints());
+  EXPECT_LT((kin.comPosition().head<2>() - targets.com_xy).norm(), 1e-4);
+  EXPECT_NEAR(ik.base().translation().z(), targets.root_z, 1e-4);
+  EXPECT_EQ(ik.failures(), 0);
+}
+
+TEST_F(IkFixture, APosturalBeyondALimitStopsAtTheLimit) {
+  const int elbow = ik.model().jointIndex("l_elbow");
+  targets.posture[elbow] = 10.0;  // far beyond the 2.09 rad limit
+  double max_speed = 0;
+  for (int k = 0; k < 1500; ++k) {
+    const double before = ik.joints()[elbow];
+    ASSERT_EQ(ik.step(targets, 0.002), stylewalk::math::QpStatus::Optimal);
+    max_speed = std::max(max_speed, std::abs(ik.joints()[elbow] - before) / 0.002);
+    ASSERT_LE(ik.joints()[elbow], ik.model().jointUpper()[elbow]);
+  }
+  EXPECT_NEAR(ik.joints()[elbow], ik.model().jointUpper()[elbow], 1e-3);
+  EXPECT_LE(max_speed, control::IkParams{}.max_joint_velocity + 1e-9);
+}
+
+TEST_F(IkFixture, AnUnreachableTargetFallsBackWithoutNaN) {
+  targets.com_xy += Eigen::Vector2d(3.0, 0.0);  // 3 m away: the hard CoM task cannot be met within the speed limits
+  for (int k = 0; k < 50; ++k) ik.step(targets, 0.002);
+  EXPECT_GT(ik.failures(), 0);
+  EXPECT_TRUE(ik.joints().allFinite());
+  EXPECT_TRUE(ik.velocity().allFinite());
+  EXPECT_LE(ik.velocity().tail<robot::kJoints>().cwiseAbs().maxCoeff(), control::IkParams{}.max_joint_velocity + 1e-9);
+}

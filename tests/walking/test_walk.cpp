@@ -1,0 +1,50 @@
+// Closed loop in MuJoCo: the trajectory control layer walks the model-based plan (forward, 90 deg turn,
+// lateral steps, stop) under position control with noisy sensors.
+#include <gtest/gtest.h>
+
+#include "stylewalk/io/TickLog.hpp"
+#include "stylewalk/math/SO3.hpp"
+#include "stylewalk/walking/Walking.hpp"
+
+namespace sw = stylewalk;
+
+TEST(Walk, ScriptedPlanForwardTurnLateralStop) {
+  const auto model = sw::robot::loadModel(sw::robot::defaultModelPath());
+  sw::sim::Plant plant(model, sw::sim::PlantParams{});
+  const sw::walking::WalkingParams params;
+  sw::walking::SimpleWalking walker(model, params, plant.params().control_dt);
+  sw::walking::RunOptions o;
+  o.command = "walk";
+  o.duration_s = walker.duration();
+  o.out = std::filesystem::temp_directory_path() / "stylewalk_walk";
+  std::filesystem::remove_all(o.out);
+  const auto s = sw::walking::run(plant, walker, o);
+
+  EXPECT_FALSE(s["fell"].get<bool>());
+  EXPECT_LT(s["final_base_error_m"].get<double>(), 0.10);
+  EXPECT_LT(s["max_stance_slip_m"].get<double>(), 0.005);
+  EXPECT_EQ(s["joint_limit_violations"], 0);
+  EXPECT_EQ(s["ik_failures"], 0);
+
+  const auto log = sw::io::readLog(o.out / "log.csv");
+  const int t = log.column("t"), x = log.column("base_x"), y = log.column("base_y");
+  const int qw = log.column("base_qw");
+  auto row = [&](double time) { return log.rows.at(static_cast<size_t>(std::lround(time / 0.002)) - 1); };
+  auto yaw = [&](const std::vector<double>& r) {
+    return sw::math::yawOf(Eigen::Quaterniond(r[qw], r[qw + 1], r[qw + 2], r[qw + 3]).toRotationMatrix());
+  };
+  const auto& p = params.planner;
+  const double period = p.swing_time + p.double_support_time;
+  // >= 20 forward steps at >= 0.15 m/s
+  ASSERT_GE(p.forward_steps, 20);
+  const double t0 = p.initial_wait, t1 = t0 + p.forward_steps * period;
+  EXPECT_GE((row(t1)[x] - row(t0)[x]) / (t1 - t0), 0.15);
+  EXPECT_LT(std::abs(row(t1)[y] - row(t0)[y]), 0.05);
+  // the 90 deg turn to the left
+  EXPECT_NEAR(sw::math::wrapAngle(yaw(log.rows.back()) - yaw(row(t0))), M_PI / 2, 5 * M_PI / 180);
+  // 5 lateral steps to the robot's left, i.e. along -x after the turn (0.05 m each)
+  ASSERT_GE(p.lateral_steps, 5);
+  const double t_lateral = log.rows.back()[t] - p.final_wait - 2 * p.lateral_steps * period;
+  EXPECT_LT(row(t_lateral)[x] - log.rows.back()[x] - p.lateral_steps * p.lateral_step, 0.03);
+  EXPECT_GT(row(t_lateral)[x] - log.rows.back()[x], 0.8 * p.lateral_steps * p.lateral_step);
+}
