@@ -35,6 +35,7 @@ struct Setup {
   sw::io::Config config;
   sw::robot::MjModelPtr model;
   sw::sim::PlantParams plant;
+  sw::walking::WalkingParams walking;
   std::vector<sw::sim::Push> pushes;
 };
 
@@ -44,13 +45,14 @@ Setup loadSetup(const RunArgs& a) {
   if (!a.config.empty()) s.config = sw::io::Config::fromFile(a.config);
   const auto model_path = s.config.path("model.path", sw::robot::defaultModelPath());
   s.plant = sw::sim::PlantParams::fromConfig(s.config);
+  s.walking = sw::walking::WalkingParams::fromConfig(s.config);  // one config file serves every subcommand
+  s.config.rejectUnknown();
   s.model = sw::robot::loadModel(model_path);
   return s;
 }
 
 int stand(const RunArgs& a) {
   Setup s = loadSetup(a);
-  s.config.rejectUnknown();
   sw::sim::Plant plant(s.model, s.plant);
   sw::walking::StandController controller(sw::robot::initialPosture());
   sw::walking::RunOptions o;
@@ -71,10 +73,8 @@ struct WalkArgs {
 
 int walk(const WalkArgs& a) {
   Setup s = loadSetup(a.run);
-  const auto params = sw::walking::WalkingParams::fromConfig(s.config);
-  s.config.rejectUnknown();
   sw::sim::Plant plant(s.model, s.plant);
-  sw::walking::SimpleWalking controller(s.model, params, s.plant.control_dt);
+  sw::walking::SimpleWalking controller(s.model, s.walking, s.plant.control_dt);
   sw::walking::RunOptions o;
   o.command = "walk";
   o.duration_s = a.run.duration > 0 ? a.run.duration : controller.duration();

@@ -1,3 +1,7 @@
 find_package(benchmark REQUIRED)
 add_executable(bench_robot bench_robot.cpp)
 target_link_libraries(bench_robot PRIVATE stylewalk_sim benchmark::benchmark)
+
+pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
+add_executable(bench_control bench_control.cpp ../tests/math/IpoptQp.cpp)
+target_link_libraries(bench_control PRIVATE stylewalk_walking PkgConfig::IPOPT benchmark::benchmark)

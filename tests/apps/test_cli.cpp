@@ -103,3 +103,17 @@ TEST(Cli, RenderWritesAContactSheet) {
   EXPECT_TRUE(fs::exists(d / "run" / "render" / "contact_sheet.png"));
   EXPECT_NE(runCli("render " + (d / "missing").string()).status, 0);
 }
+
+TEST(Cli, WalkWritesTheSummaryOfThePlan) {
+  const auto d = fresh("stylewalk_cli_walk");
+  const Result r = runCli("walk --planner simple --duration 3 --out " + (d / "out").string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  std::ifstream in(d / "out" / "summary.json");
+  const auto s = nlohmann::json::parse(in);
+  EXPECT_EQ(s["command"], "walk");
+  EXPECT_EQ(s["planner"], "simple");
+  for (const char* k : {"steps", "final_base_error_m", "max_stance_slip_m", "joint_limit_violations", "ik_failures"})
+    EXPECT_TRUE(s.contains(k)) << k;
+  EXPECT_GT(s["timing"]["control"]["calls"].get<int>(), 1000);
+  EXPECT_NE(runCli("walk --planner mann --out " + (d / "out2").string()).status, 0);  // not available yet
+}

@@ -53,6 +53,7 @@ class QpInverseKinematics {
   const robot::DofVector& velocity() const { return nu_; }
   robot::RobotModel& model() { return model_; }  // kinematics at the integrated state
   long failures() const { return failures_; }
+  const math::QpProblem& lastProblem() const { return qp_; }  // the QP of the last tick (benchmarks)
   long fallbacks() const { return fallbacks_; }
 
  private:

@@ -8,6 +8,7 @@ WalkingParams WalkingParams::fromConfig(io::Config& c) {
   WalkingParams p;
   p.planner = generation::SimplePlannerParams::fromConfig(c);
   p.control = control::TrajectoryControlParams::fromConfig(c);
+  p.min_foot_force = c.number("control.min_foot_force", p.min_foot_force, 0, 500);
   return p;
 }
 

@@ -27,6 +27,7 @@ class SimpleWalking : public Controller {
 
   const generation::SimplePlan& plan() const { return plan_; }
   double duration() const { return plan_.end_time; }
+  const math::QpProblem& lastIkProblem() const { return control_.ik().lastProblem(); }
 
  private:
   int anchorFoot(double t) const;
