@@ -16,6 +16,8 @@ stylewalk_test(test_math SOURCES math/test_qp.cpp math/test_spline.cpp math/Ipop
   LABEL unit)
 stylewalk_test(test_control SOURCES control/test_swing_foot.cpp control/test_com_zmp.cpp control/test_ik.cpp
   LIBS stylewalk_control LABEL unit)
+stylewalk_test(test_adjustment SOURCES adjustment/test_centroidal_mpc.cpp LIBS stylewalk_adjustment stylewalk_generation
+  LABEL unit)
 stylewalk_test(test_generation SOURCES generation/test_simple_planner.cpp LIBS stylewalk_generation LABEL unit)
 stylewalk_test(test_io SOURCES io/test_config.cpp io/test_files.cpp LIBS stylewalk_io LABEL unit)
 stylewalk_test(test_robot SOURCES robot/test_model.cpp robot/test_robot_model.cpp LIBS stylewalk_robot LABEL unit)

@@ -23,6 +23,11 @@ target_link_libraries(stylewalk_control PUBLIC stylewalk_robot stylewalk_math st
 add_library(stylewalk_estimation estimation/LeggedOdometry.cpp)
 target_link_libraries(stylewalk_estimation PUBLIC stylewalk_robot stylewalk_math)
 
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
+add_library(stylewalk_adjustment adjustment/CentroidalMpc.cpp)
+target_link_libraries(stylewalk_adjustment PUBLIC stylewalk_control PRIVATE PkgConfig::IPOPT ${CMAKE_DL_LIBS})
+
 add_library(stylewalk_generation generation/SimplePlanner.cpp)
 target_link_libraries(stylewalk_generation PUBLIC stylewalk_control)
 

@@ -1,0 +1,734 @@
+#include "stylewalk/adjustment/CentroidalMpc.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <dlfcn.h>
+#include <limits>
+#include <map>
+
+#include <coin/IpIpoptApplication.hpp>
+#include <coin/IpSolveStatistics.hpp>
+#include <coin/IpTNLP.hpp>
+
+namespace stylewalk::adjustment {
+
+namespace {
+constexpr double kInf = 2e19;  // Ipopt's infinity
+constexpr double kG = 9.81;
+constexpr double kForceBound = 1e3;  // per unit mass, m/s^2: far above any real corner force
+constexpr int kNx = 15, kNu = 30;
+const double kCornerSign[4][2] = {{1, 1}, {1, -1}, {-1, -1}, {-1, 1}};
+
+Eigen::Matrix3d skew(const Eigen::Vector3d& v) {
+  Eigen::Matrix3d S;
+  S << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
+  return S;
+}
+
+// MUMPS inside Ipopt must not share threads with OpenBLAS/OpenMP (deadlocks or oversubscription on 2 cores).
+void pinBlasThreads() {
+  static const bool done = [] {
+    for (const char* f : {"openblas_set_num_threads", "goto_set_num_threads", "omp_set_num_threads"}) {
+      if (auto fn = reinterpret_cast<void (*)(int)>(dlsym(RTLD_DEFAULT, f))) fn(1);
+    }
+    return true;
+  }();
+  (void)done;
+}
+}  // namespace
+
+CentroidalMpcParams CentroidalMpcParams::fromConfig(io::Config& c) {
+  CentroidalMpcParams p;
+  const std::string k = "adjustment.";
+  p.knots = c.integer(k + "knots", p.knots, 2, 200);
+  p.sampling_time = c.number(k + "sampling_time", p.sampling_time, 0.005, 0.5);
+  p.adjustment_prevention_time = c.number(k + "adjustment_prevention_time", p.adjustment_prevention_time, 0, 2);
+  p.friction = c.number(k + "friction", p.friction, 0.01, 2);
+  p.corner_half.x() = c.number(k + "corner_half_length", p.corner_half.x(), 0.001, 0.3);
+  p.corner_half.y() = c.number(k + "corner_half_width", p.corner_half.y(), 0.001, 0.2);
+  p.box_x.x() = c.number(k + "box_x_min", p.box_x.x(), -0.5, 0);
+  p.box_x.y() = c.number(k + "box_x_max", p.box_x.y(), 0, 0.5);
+  p.box_y_outward.x() = c.number(k + "box_y_inward", p.box_y_outward.x(), -0.5, 0);
+  p.box_y_outward.y() = c.number(k + "box_y_outward", p.box_y_outward.y(), 0, 0.5);
+  for (int a = 0; a < 3; ++a) {
+    const std::string ax = std::string(1, "xyz"[a]);
+    p.com_weight[a] = c.number(k + "com_weight_" + ax, p.com_weight[a], 0, 1e6);
+    p.force_rate_weight[a] = c.number(k + "force_rate_weight_" + ax, p.force_rate_weight[a], 0, 1e6);
+  }
+  p.angular_momentum_weight = c.number(k + "angular_momentum_weight", p.angular_momentum_weight, 0, 1e6);
+  p.contact_position_weight = c.number(k + "contact_position_weight", p.contact_position_weight, 0, 1e6);
+  p.force_symmetry_weight = c.number(k + "force_symmetry_weight", p.force_symmetry_weight, 0, 1e6);
+  p.force_weight = c.number(k + "force_weight", p.force_weight, 0, 1e6);
+  p.cbf = c.boolean(k + "cbf", p.cbf);
+  p.com_z_min = c.number(k + "com_z_min", p.com_z_min, 0.2, 1.5);
+  p.com_z_max = c.number(k + "com_z_max", p.com_z_max, 0.2, 1.5);
+  p.cbf_horizon = c.integer(k + "cbf_horizon", p.cbf_horizon, 1, 200);
+  p.cbf_gamma = c.number(k + "cbf_gamma", p.cbf_gamma, 1e-6, 1);
+  p.tolerance = c.number(k + "tolerance", p.tolerance, 1e-10, 1);
+  p.max_iterations = c.integer(k + "max_iterations", p.max_iterations, 1, 10000);
+  p.validate();
+  return p;
+}
+
+void CentroidalMpcParams::validate() const {
+  if (com_z_min >= com_z_max) throw io::InputError("adjustment.com_z_min must be below adjustment.com_z_max");
+  if (cbf_horizon > knots) throw io::InputError("adjustment.cbf_horizon exceeds adjustment.knots");
+}
+
+// ---------------------------------------------------------------------------------------------------------------
+// The NLP: variable/constraint layout, per-solve data, evaluation with exact derivatives.
+struct CentroidalMpc::Impl : CentroidalMpc::Evaluator {
+  struct Residual {  // w * (sum coef_a x[idx_a] - target)^2
+    int n = 0;
+    int idx[4] = {0, 0, 0, 0};
+    double coef[4] = {0, 0, 0, 0};
+    double target = 0, w = 0;
+    int slot[10];    // Hessian slots of the pairs (a >= b), in the order a = 0..n-1, b = 0..a
+  };
+
+  CentroidalMpcParams p;
+  int N, nx_total, n_vars, m_cons;
+  // per solve
+  std::vector<std::array<bool, 2>> en;        // N + 1 knots: foot i in contact
+  std::vector<std::array<bool, 2>> frozen;    // N transitions
+  std::vector<std::array<Eigen::Vector3d, 2>> pnom;   // N + 1
+  std::vector<std::array<double, 2>> yaw;     // N + 1 (nominal contact frame)
+  std::vector<std::array<double, 2>> share;   // N
+  std::vector<Eigen::Vector3d> cref;          // N + 1
+  Eigen::Matrix<double, kNx, 1> x0;
+  Eigen::Vector3d fext = Eigen::Vector3d::Zero(), text = Eigen::Vector3d::Zero();
+  std::vector<Residual> residuals;
+  // derivative structure
+  std::vector<int> jac_rows, jac_cols, hess_rows, hess_cols;
+  std::vector<std::array<int, 18>> hess_dyn_slots;  // per (k, i, j): 9 (f, p) + 9 (f, c) slots
+  std::vector<int> hess_cbf_slots;                  // per knot 0..H: z-z slot
+  // solution and warm start
+  Eigen::VectorXd x, zl, zu, lambda;
+  bool have_solution = false;
+  Ipopt::SmartPtr<Ipopt::IpoptApplication> app;
+  Ipopt::SmartPtr<Ipopt::TNLP> nlp;
+  bool first_solve = true;
+
+  explicit Impl(const CentroidalMpcParams& params);
+
+  // indices
+  int sx(int k) const { return kNx * k; }
+  int su(int k) const { return nx_total + kNu * k; }
+  int fi(int k, int i, int j) const { return su(k) + 12 * i + 3 * j; }
+  int vi(int k, int i) const { return su(k) + 24 + 3 * i; }
+  int pi(int k, int i) const { return sx(k) + 9 + 3 * i; }
+  int rowDyn(int k) const { return kNx + kNx * k; }
+  int rowFric(int k, int i, int j) const { return kNx * (N + 1) + ((k * 2 + i) * 4 + j) * 4; }
+  int rowBox(int k, int i) const { return kNx * (N + 1) + 32 * N + (k * 2 + i) * 3; }
+  int rowCbf(int k) const { return kNx * (N + 1) + 32 * N + 6 * (N + 1) + k; }
+  int cbfRows() const { return p.cbf ? p.cbf_horizon : 0; }
+
+  Eigen::Vector3d corner(int k, int i, int j) const {  // R_i v_j in world (nominal yaw)
+    const double c = std::cos(yaw[k][i]), s = std::sin(yaw[k][i]);
+    const double vx = kCornerSign[j][0] * p.corner_half.x(), vy = kCornerSign[j][1] * p.corner_half.y();
+    return {c * vx - s * vy, s * vx + c * vy, 0.0};
+  }
+  double cbfG(double z) const { return -(z - p.com_z_min) * (z - p.com_z_max); }
+  double cbfDg(double z) const { return -(2 * z - p.com_z_min - p.com_z_max); }
+
+  template <typename Emit>
+  void emitJacobian(const double* X, Emit&& emit) const;
+  void evalConstraints(const double* X, double* g) const;
+  void buildResidualSkeleton();
+  void buildHessianPattern();
+  void hessianValues(const double* X, double sigma, const double* lam, double* values) const;
+
+  // Evaluator
+  int n() const override { return n_vars; }
+  int m() const override { return m_cons; }
+  double objective(const Eigen::VectorXd& X) const override;
+  Eigen::VectorXd gradient(const Eigen::VectorXd& X) const override;
+  Eigen::VectorXd constraints(const Eigen::VectorXd& X) const override {
+    Eigen::VectorXd g(m_cons);
+    evalConstraints(X.data(), g.data());
+    return g;
+  }
+  Eigen::MatrixXd jacobian(const Eigen::VectorXd& X) const override {
+    Eigen::MatrixXd J = Eigen::MatrixXd::Zero(m_cons, n_vars);
+    emitJacobian(X.data(), [&](int r, int c, double v) { J(r, c) += v; });
+    return J;
+  }
+  Eigen::MatrixXd hessian(const Eigen::VectorXd& X, double sigma, const Eigen::VectorXd& lam) const override {
+    std::vector<double> v(hess_rows.size());
+    hessianValues(X.data(), sigma, lam.data(), v.data());
+    Eigen::MatrixXd H = Eigen::MatrixXd::Zero(n_vars, n_vars);
+    for (size_t s = 0; s < v.size(); ++s) {
+      H(hess_rows[s], hess_cols[s]) += v[s];
+      if (hess_rows[s] != hess_cols[s]) H(hess_cols[s], hess_rows[s]) += v[s];
+    }
+    return H;
+  }
+  Eigen::VectorXd solution() const override { return x; }
+  void bounds(Eigen::VectorXd& xl, Eigen::VectorXd& xu, Eigen::VectorXd& gl, Eigen::VectorXd& gu) const override;
+};
+
+CentroidalMpc::Impl::Impl(const CentroidalMpcParams& params) : p(params), N(params.knots) {
+  nx_total = kNx * (N + 1);
+  n_vars = nx_total + kNu * N;
+  m_cons = kNx * (N + 1) + 32 * N + 6 * (N + 1) + cbfRows();
+  en.assign(N + 1, {false, false});
+  frozen.assign(N, {true, true});
+  pnom.assign(N + 1, {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()});
+  yaw.assign(N + 1, {0.0, 0.0});
+  share.assign(N, {0.5, 0.5});
+  cref.assign(N + 1, Eigen::Vector3d::Zero());
+  x = Eigen::VectorXd::Zero(n_vars);
+  zl = zu = Eigen::VectorXd::Zero(n_vars);
+  lambda = Eigen::VectorXd::Zero(m_cons);
+  emitJacobian(x.data(), [&](int r, int c, double) {
+    jac_rows.push_back(r);
+    jac_cols.push_back(c);
+  });
+  buildResidualSkeleton();
+  buildHessianPattern();
+}
+
+template <typename Emit>
+void CentroidalMpc::Impl::emitJacobian(const double* X, Emit&& emit) const {
+  const double T = p.sampling_time;
+  for (int r = 0; r < kNx; ++r) emit(r, r, 1.0);  // initial state
+  for (int k = 0; k < N; ++k) {
+    const int row = rowDyn(k), a = sx(k), b = sx(k + 1);
+    for (int r = 0; r < kNx; ++r) {  // x_{k+1} - x_k - ...
+      emit(row + r, b + r, 1.0);
+      emit(row + r, a + r, -1.0);
+    }
+    for (int r = 0; r < 3; ++r) emit(row + r, a + 3 + r, -T);  // c: -T cdot
+    const Eigen::Map<const Eigen::Vector3d> c(X + a);
+    for (int i = 0; i < 2; ++i) {
+      const double e = en[k][i] ? 1.0 : 0.0;
+      const Eigen::Map<const Eigen::Vector3d> pc(X + pi(k, i));
+      Eigen::Vector3d fsum = Eigen::Vector3d::Zero();
+      for (int j = 0; j < 4; ++j) {
+        const int f = fi(k, i, j);
+        const Eigen::Map<const Eigen::Vector3d> fj(X + f);
+        fsum += fj;
+        for (int r = 0; r < 3; ++r) emit(row + 3 + r, f + r, -T * e);  // cdot: -T f
+        // h: -T (arm x f): d/df = -T [arm]x, d/dp = +T [f]x, d/dc = -T [f]x
+        const Eigen::Matrix3d Sa = skew(corner(k, i, j) + pc - c);
+        for (int r = 0; r < 3; ++r)
+          for (int q = 0; q < 3; ++q) emit(row + 6 + r, f + q, -T * e * Sa(r, q));
+      }
+      const Eigen::Matrix3d Sf = skew(fsum);
+      for (int r = 0; r < 3; ++r)
+        for (int q = 0; q < 3; ++q) {
+          emit(row + 6 + r, pi(k, i) + q, T * e * Sf(r, q));
+          emit(row + 6 + r, a + q, -T * e * Sf(r, q));
+        }
+      const double mv = frozen[k][i] ? 0.0 : 1.0;
+      for (int r = 0; r < 3; ++r) emit(row + 9 + 3 * i + r, vi(k, i) + r, -T * mv);
+      // friction pyramid: (+-e_x or +-e_y - mu e_z)' R' f <= 0, per corner
+      const double cy = std::cos(yaw[k][i]), sy = std::sin(yaw[k][i]);
+      const Eigen::Vector3d ex(cy, sy, 0), ey(-sy, cy, 0), ez(0, 0, 1);
+      const Eigen::Vector3d rows[4] = {ex - p.friction * ez, -ex - p.friction * ez, ey - p.friction * ez,
+                                       -ey - p.friction * ez};
+      for (int j = 0; j < 4; ++j)
+        for (int l = 0; l < 4; ++l)
+          for (int q = 0; q < 3; ++q) emit(rowFric(k, i, j) + l, fi(k, i, j) + q, rows[l][q]);
+    }
+  }
+  for (int k = 0; k <= N; ++k)  // box: R_nom' (p - p_nom)
+    for (int i = 0; i < 2; ++i) {
+      const double cy = std::cos(yaw[k][i]), sy = std::sin(yaw[k][i]);
+      const int row = rowBox(k, i), col = pi(k, i);
+      emit(row, col, cy), emit(row, col + 1, sy);
+      emit(row + 1, col, -sy), emit(row + 1, col + 1, cy);
+      emit(row + 2, col + 2, 1.0);
+    }
+  for (int k = 0; k < cbfRows(); ++k) {  // g(z_{k+1}) + (gamma - 1) g(z_k)
+    emit(rowCbf(k), sx(k + 1) + 2, cbfDg(X[sx(k + 1) + 2]));
+    emit(rowCbf(k), sx(k) + 2, (p.cbf_gamma - 1) * cbfDg(X[sx(k) + 2]));
+  }
+}
+
+void CentroidalMpc::Impl::evalConstraints(const double* X, double* g) const {
+  const double T = p.sampling_time;
+  const Eigen::Map<const Eigen::VectorXd> xv(X, n_vars);
+  for (int r = 0; r < kNx; ++r) g[r] = X[r] - x0[r];
+  for (int k = 0; k < N; ++k) {
+    const int row = rowDyn(k), a = sx(k), b = sx(k + 1);
+    Eigen::Map<Eigen::Matrix<double, kNx, 1>> gk(g + row);
+    gk = xv.segment<kNx>(b) - xv.segment<kNx>(a);
+    const Eigen::Vector3d c = xv.segment<3>(a);
+    Eigen::Vector3d acc(0, 0, -kG), torque = Eigen::Vector3d::Zero();
+    if (k == 0) acc += fext, torque += text;
+    for (int i = 0; i < 2; ++i) {
+      if (!en[k][i]) continue;
+      const Eigen::Vector3d pc = xv.segment<3>(pi(k, i));
+      for (int j = 0; j < 4; ++j) {
+        const Eigen::Vector3d f = xv.segment<3>(fi(k, i, j));
+        acc += f;
+        torque += (corner(k, i, j) + pc - c).cross(f);
+      }
+    }
+    gk.segment<3>(0) -= T * xv.segment<3>(a + 3);
+    gk.segment<3>(3) -= T * acc;
+    gk.segment<3>(6) -= T * torque;
+    for (int i = 0; i < 2; ++i)
+      if (!frozen[k][i]) gk.segment<3>(9 + 3 * i) -= T * xv.segment<3>(vi(k, i));
+    for (int i = 0; i < 2; ++i) {
+      const double cy = std::cos(yaw[k][i]), sy = std::sin(yaw[k][i]);
+      for (int j = 0; j < 4; ++j) {
+        const Eigen::Vector3d f = xv.segment<3>(fi(k, i, j));
+        const double fx = cy * f.x() + sy * f.y(), fy = -sy * f.x() + cy * f.y();
+        double* out = g + rowFric(k, i, j);
+        out[0] = fx - p.friction * f.z(), out[1] = -fx - p.friction * f.z();
+        out[2] = fy - p.friction * f.z(), out[3] = -fy - p.friction * f.z();
+      }
+    }
+  }
+  for (int k = 0; k <= N; ++k)
+    for (int i = 0; i < 2; ++i) {
+      const Eigen::Vector3d d = xv.segment<3>(pi(k, i)) - pnom[k][i];
+      const double cy = std::cos(yaw[k][i]), sy = std::sin(yaw[k][i]);
+      double* out = g + rowBox(k, i);
+      out[0] = cy * d.x() + sy * d.y(), out[1] = -sy * d.x() + cy * d.y(), out[2] = d.z();
+    }
+  for (int k = 0; k < cbfRows(); ++k) g[rowCbf(k)] = cbfG(X[sx(k + 1) + 2]) + (p.cbf_gamma - 1) * cbfG(X[sx(k) + 2]);
+}
+
+void CentroidalMpc::Impl::buildResidualSkeleton() {
+  auto one = [&](int idx) {
+    Residual r;
+    r.n = 1, r.idx[0] = idx, r.coef[0] = 1;
+    residuals.push_back(r);
+  };
+  for (int k = 0; k <= N; ++k) {
+    for (int a = 0; a < 3; ++a) one(sx(k) + a);       // CoM
+    for (int a = 0; a < 3; ++a) one(sx(k) + 6 + a);   // angular momentum
+    for (int i = 0; i < 2; ++i)
+      for (int a = 0; a < 3; ++a) one(pi(k, i) + a);  // contact position
+  }
+  for (int k = 0; k < N; ++k)
+    for (int i = 0; i < 2; ++i) {
+      for (int a = 0; a < 3; ++a) one(vi(k, i) + a);  // velocity regularisation
+      for (int j = 0; j < 4; ++j) one(fi(k, i, j) + 2);  // nominal normal force
+      for (int j = 0; j < 4; ++j)
+        for (int a = 0; a < 3; ++a) {  // symmetry: f_j - mean_j f
+          Residual r;
+          r.n = 4;
+          for (int q = 0; q < 4; ++q) r.idx[q] = fi(k, i, q) + a, r.coef[q] = (q == j ? 1.0 : 0.0) - 0.25;
+          residuals.push_back(r);
+        }
+      for (int j = 0; j < 4; ++j)
+        for (int a = 0; a < 3; ++a) {  // rate of change (k = 0 against the previous solution's first force)
+          Residual r;
+          r.n = k == 0 ? 1 : 2;
+          r.idx[0] = fi(k, i, j) + a, r.coef[0] = 1;
+          if (k > 0) r.idx[1] = fi(k - 1, i, j) + a, r.coef[1] = -1;
+          residuals.push_back(r);
+        }
+    }
+}
+
+void CentroidalMpc::Impl::buildHessianPattern() {
+  std::map<std::pair<int, int>, int> slots;
+  auto slot = [&](int r, int c) {
+    if (r < c) std::swap(r, c);
+    auto [it, fresh] = slots.emplace(std::make_pair(r, c), static_cast<int>(hess_rows.size()));
+    if (fresh) hess_rows.push_back(r), hess_cols.push_back(c);
+    return it->second;
+  };
+  for (auto& r : residuals) {
+    int s = 0;
+    for (int a = 0; a < r.n; ++a)
+      for (int b = 0; b <= a; ++b) r.slot[s++] = slot(r.idx[a], r.idx[b]);
+  }
+  for (int k = 0; k < N; ++k)
+    for (int i = 0; i < 2; ++i)
+      for (int j = 0; j < 4; ++j) {
+        std::array<int, 18> s;
+        for (int r = 0; r < 3; ++r)
+          for (int q = 0; q < 3; ++q) {
+            s[3 * r + q] = slot(fi(k, i, j) + r, pi(k, i) + q);
+            s[9 + 3 * r + q] = slot(fi(k, i, j) + r, sx(k) + q);
+          }
+        hess_dyn_slots.push_back(s);
+      }
+  for (int k = 0; k <= cbfRows(); ++k) hess_cbf_slots.push_back(slot(sx(k) + 2, sx(k) + 2));
+}
+
+void CentroidalMpc::Impl::hessianValues(const double* X, double sigma, const double* lam, double* values) const {
+  (void)X;
+  std::fill(values, values + hess_rows.size(), 0.0);
+  for (const auto& r : residuals) {
+    int s = 0;
+    for (int a = 0; a < r.n; ++a)
+      for (int b = 0; b <= a; ++b) {
+        // d2/dx_a dx_b of w (..)^2 = 2 w c_a c_b; off-diagonal pairs of the same variable count twice
+        const double v = 2 * r.w * r.coef[a] * r.coef[b] * sigma;
+        values[r.slot[s++]] += (a != b && r.idx[a] == r.idx[b]) ? 2 * v : v;
+      }
+  }
+  // h-dynamics: -T en lambda_h . (arm x f), arm = R v + p - c: d2/df dp = -T en [lambda]x, d2/df dc = +T en [lambda]x
+  const double T = p.sampling_time;
+  for (int k = 0, n = 0; k < N; ++k) {
+    const Eigen::Map<const Eigen::Vector3d> lh(lam + rowDyn(k) + 6);
+    const Eigen::Matrix3d S = skew(lh);
+    for (int i = 0; i < 2; ++i)
+      for (int j = 0; j < 4; ++j, ++n) {
+        if (!en[k][i]) continue;
+        for (int r = 0; r < 3; ++r)
+          for (int q = 0; q < 3; ++q) {
+            values[hess_dyn_slots[n][3 * r + q]] += -T * S(r, q);
+            values[hess_dyn_slots[n][9 + 3 * r + q]] += T * S(r, q);
+          }
+      }
+  }
+  // CBF: g'' = -2
+  for (int k = 0; k < cbfRows(); ++k) {
+    values[hess_cbf_slots[k + 1]] += lam[rowCbf(k)] * -2.0;
+    values[hess_cbf_slots[k]] += lam[rowCbf(k)] * (p.cbf_gamma - 1) * -2.0;
+  }
+}
+
+double CentroidalMpc::Impl::objective(const Eigen::VectorXd& X) const {
+  double f = 0;
+  for (const auto& r : residuals) {
+    double e = -r.target;
+    for (int a = 0; a < r.n; ++a) e += r.coef[a] * X[r.idx[a]];
+    f += r.w * e * e;
+  }
+  return f;
+}
+
+Eigen::VectorXd CentroidalMpc::Impl::gradient(const Eigen::VectorXd& X) const {
+  Eigen::VectorXd g = Eigen::VectorXd::Zero(n_vars);
+  for (const auto& r : residuals) {
+    double e = -r.target;
+    for (int a = 0; a < r.n; ++a) e += r.coef[a] * X[r.idx[a]];
+    for (int a = 0; a < r.n; ++a) g[r.idx[a]] += 2 * r.w * e * r.coef[a];
+  }
+  return g;
+}
+
+void CentroidalMpc::Impl::bounds(Eigen::VectorXd& xl, Eigen::VectorXd& xu, Eigen::VectorXd& gl,
+                                 Eigen::VectorXd& gu) const {
+  xl = Eigen::VectorXd::Constant(n_vars, -kInf);
+  xu = Eigen::VectorXd::Constant(n_vars, kInf);
+  for (int k = 0; k < N; ++k)
+    for (int i = 0; i < 2; ++i)
+      for (int j = 0; j < 4; ++j) {
+        // Every force component has two finite bounds, so Ipopt's bound structure (and MUMPS's symbolic
+        // analysis) is the same in every solve; a foot off the ground has its forces fixed at zero.
+        const int f = fi(k, i, j);
+        if (en[k][i]) {
+          xl.segment<3>(f) << -kForceBound, -kForceBound, 0.0;  // unilateral contact (flat ground: local z = world z)
+          xu.segment<3>(f).setConstant(kForceBound);
+        } else {
+          xl.segment<3>(f).setZero(), xu.segment<3>(f).setZero();
+        }
+      }
+  gl = Eigen::VectorXd::Zero(m_cons);
+  gu = Eigen::VectorXd::Zero(m_cons);
+  for (int k = 0; k < N; ++k)
+    for (int i = 0; i < 2; ++i)
+      for (int j = 0; j < 4; ++j) {
+        // the pyramid of a foot off the ground (zero forces) is relaxed, so it is not a degenerate active set
+        gl.segment<4>(rowFric(k, i, j)).setConstant(-kInf);
+        gu.segment<4>(rowFric(k, i, j)).setConstant(en[k][i] ? 0.0 : kForceBound);
+      }
+  for (int k = 0; k <= N; ++k)
+    for (int i = 0; i < 2; ++i) {
+      // the right box is the mirror of the left one
+      const double ylo = i == 0 ? p.box_y_outward.x() : -p.box_y_outward.y();
+      const double yhi = i == 0 ? p.box_y_outward.y() : -p.box_y_outward.x();
+      gl[rowBox(k, i)] = p.box_x.x(), gu[rowBox(k, i)] = p.box_x.y();
+      gl[rowBox(k, i) + 1] = ylo, gu[rowBox(k, i) + 1] = yhi;
+    }
+  for (int k = 0; k < cbfRows(); ++k) gl[rowCbf(k)] = 0, gu[rowCbf(k)] = kInf;
+}
+
+// ---------------------------------------------------------------------------------------------------------------
+// Ipopt adapter.
+namespace {
+
+using Ipopt::Index;
+using Ipopt::Number;
+
+class MpcNlp : public Ipopt::TNLP {
+ public:
+  explicit MpcNlp(CentroidalMpc::Impl& p) : p_(p) {}
+  bool warm = false;
+  bool converged = false;
+
+  bool get_nlp_info(Index& n, Index& m, Index& nnz_jac, Index& nnz_h, IndexStyleEnum& style) override {
+    n = p_.n_vars, m = p_.m_cons;
+    nnz_jac = static_cast<Index>(p_.jac_rows.size());
+    nnz_h = static_cast<Index>(p_.hess_rows.size());
+    style = C_STYLE;
+    return true;
+  }
+  bool get_bounds_info(Index n, Number* xl, Number* xu, Index m, Number* gl, Number* gu) override {
+    Eigen::VectorXd a, b, c, d;
+    p_.bounds(a, b, c, d);
+    std::copy_n(a.data(), n, xl), std::copy_n(b.data(), n, xu), std::copy_n(c.data(), m, gl), std::copy_n(d.data(), m, gu);
+    return true;
+  }
+  bool get_starting_point(Index n, bool, Number* x, bool init_z, Number* zl, Number* zu, Index m, bool init_l,
+                          Number* l) override {
+    std::copy_n(p_.x.data(), n, x);
+    if (init_z) std::copy_n(p_.zl.data(), n, zl), std::copy_n(p_.zu.data(), n, zu);
+    if (init_l) std::copy_n(p_.lambda.data(), m, l);
+    return true;
+  }
+  bool eval_f(Index n, const Number* x, bool, Number& f) override {
+    f = p_.objective(Eigen::Map<const Eigen::VectorXd>(x, n));
+    return true;
+  }
+  bool eval_grad_f(Index n, const Number* x, bool, Number* g) override {
+    Eigen::Map<Eigen::VectorXd>(g, n) = p_.gradient(Eigen::Map<const Eigen::VectorXd>(x, n));
+    return true;
+  }
+  bool eval_g(Index, const Number* x, bool, Index, Number* g) override {
+    p_.evalConstraints(x, g);
+    return true;
+  }
+  bool eval_jac_g(Index, const Number* x, bool, Index, Index, Index* iRow, Index* jCol, Number* values) override {
+    if (!values) {
+      std::copy(p_.jac_rows.begin(), p_.jac_rows.end(), iRow);
+      std::copy(p_.jac_cols.begin(), p_.jac_cols.end(), jCol);
+      return true;
+    }
+    size_t s = 0;
+    p_.emitJacobian(x, [&](int, int, double v) { values[s++] = v; });
+    return true;
+  }
+  bool eval_h(Index, const Number* x, bool, Number sigma, Index, const Number* lambda, bool, Index, Index* iRow,
+              Index* jCol, Number* values) override {
+    if (!values) {
+      std::copy(p_.hess_rows.begin(), p_.hess_rows.end(), iRow);
+      std::copy(p_.hess_cols.begin(), p_.hess_cols.end(), jCol);
+      return true;
+    }
+    p_.hessianValues(x, sigma, lambda, values);
+    return true;
+  }
+  void finalize_solution(Ipopt::SolverReturn status, Index n, const Number* x, const Number* zl, const Number* zu,
+                         Index m, const Number*, const Number* lambda, Number, const Ipopt::IpoptData*,
+                         Ipopt::IpoptCalculatedQuantities*) override {
+    converged = status == Ipopt::SUCCESS || status == Ipopt::STOP_AT_ACCEPTABLE_POINT;
+    if (!converged) return;
+    p_.x = Eigen::Map<const Eigen::VectorXd>(x, n);
+    p_.zl = Eigen::Map<const Eigen::VectorXd>(zl, n);
+    p_.zu = Eigen::Map<const Eigen::VectorXd>(zu, n);
+    p_.lambda = Eigen::Map<const Eigen::VectorXd>(lambda, m);
+  }
+
+ private:
+  CentroidalMpc::Impl& p_;
+};
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------------------------------------
+
+CentroidalMpc::CentroidalMpc(CentroidalMpcParams p) : p_(p), impl_(std::make_unique<Impl>(p)) {
+  p_.validate();
+  pinBlasThreads();
+  impl_->app = IpoptApplicationFactory();
+  auto opt = impl_->app->Options();
+  opt->SetIntegerValue("print_level", 0);
+  opt->SetStringValue("sb", "yes");
+  opt->SetStringValue("linear_solver", "mumps");
+  opt->SetNumericValue("tol", p_.tolerance);
+  opt->SetNumericValue("acceptable_tol", 10 * p_.tolerance);
+  opt->SetStringValue("mu_strategy", "monotone");  // with the warm start: 3.6 iterations on average vs 4.8 (adaptive)
+  opt->SetStringValue("fixed_variable_treatment", "relax_bounds");
+  opt->SetIntegerValue("mumps_pivot_order", 6);
+  if (impl_->app->Initialize() != Ipopt::Solve_Succeeded) throw std::runtime_error("Ipopt initialisation failed");
+  impl_->nlp = new MpcNlp(*impl_);
+}
+
+CentroidalMpc::~CentroidalMpc() = default;
+
+int CentroidalMpc::variables() const { return impl_->n_vars; }
+int CentroidalMpc::constraints() const { return impl_->m_cons; }
+int CentroidalMpc::jacobianNonzeros() const { return static_cast<int>(impl_->jac_rows.size()); }
+int CentroidalMpc::hessianNonzeros() const { return static_cast<int>(impl_->hess_rows.size()); }
+const CentroidalMpc::Evaluator& CentroidalMpc::evaluator() const { return *impl_; }
+
+namespace {
+// The step of `seq` in contact at t, or the one that lands next (-1 if none).
+int stepAtOrNext(const control::ContactSequence& seq, double t) {
+  const int a = seq.activeAt(t);
+  return a >= 0 ? a : seq.nextAfter(t);
+}
+}  // namespace
+
+const MpcSolution& CentroidalMpc::solve(double t, const MpcState& s, const control::Plan& nominal,
+                                        const control::ContactSequence adjusted[2]) {
+  Impl& P = *impl_;
+  const int N = P.N;
+  const double T = p_.sampling_time;
+  // --- contact schedule, nominal positions and normal-force shares along the horizon
+  for (int k = 0; k <= N; ++k) {
+    const double tk = t + k * T;
+    for (int i = 0; i < 2; ++i) {
+      const auto& seq = nominal.feet[i];
+      const int a = seq.activeAt(tk);
+      P.en[k][i] = a >= 0;
+      const int idx = stepAtOrNext(seq, tk);
+      const int idx_now = stepAtOrNext(seq, t);
+      // a contact that is already on the ground keeps where it really landed; future ones are nominal
+      const bool landed = idx == idx_now && seq.activeAt(t) >= 0;
+      const auto& step = landed ? adjusted[i].steps[idx] : seq.steps[std::max(idx, 0)];
+      P.pnom[k][i] = step.position;
+      P.yaw[k][i] = step.yaw;
+    }
+  }
+  for (int k = 0; k < N; ++k) {
+    const double t1 = t + (k + 1) * T;
+    for (int i = 0; i < 2; ++i) {
+      const auto& seq = nominal.feet[i];
+      const bool air = seq.activeAt(t1) < 0;
+      const int next = seq.nextAfter(t1);
+      P.frozen[k][i] = !(air && next >= 0 && seq.steps[next].t_on - t1 > p_.adjustment_prevention_time);
+    }
+    const double tk = t + k * T;
+    const bool l = P.en[k][0], r = P.en[k][1];
+    if (l && r) {  // double support: the share moves linearly to the foot that landed last
+      const auto& a = nominal.feet[0].steps[nominal.feet[0].activeAt(tk)];
+      const auto& b = nominal.feet[1].steps[nominal.feet[1].activeAt(tk)];
+      const double t_on = std::max(a.t_on, b.t_on), t_off = std::min(a.t_off, b.t_off);
+      double w_new = 0.5;
+      if (std::isfinite(t_on) && std::isfinite(t_off) && t_off > t_on) w_new = std::clamp((tk - t_on) / (t_off - t_on), 0.0, 1.0);
+      const bool left_new = a.t_on > b.t_on;
+      P.share[k] = left_new ? std::array<double, 2>{w_new, 1 - w_new} : std::array<double, 2>{1 - w_new, w_new};
+      if (!std::isfinite(t_on) || !std::isfinite(t_off)) P.share[k] = {0.5, 0.5};
+    } else {
+      P.share[k] = {l ? 1.0 : 0.0, r ? 1.0 : 0.0};
+    }
+  }
+  for (int k = 0; k <= N; ++k) P.cref[k] = nominal.centroidal.at(t + k * T).com;
+  // --- initial state: measured or integrated centroidal state, current contact positions
+  P.x0.segment<3>(0) = s.com, P.x0.segment<3>(3) = s.com_vel, P.x0.segment<3>(6) = s.ang_mom;
+  for (int i = 0; i < 2; ++i) {
+    const int idx = stepAtOrNext(adjusted[i], t);
+    P.x0.segment<3>(9 + 3 * i) = adjusted[i].steps[std::max(idx, 0)].position;
+  }
+  P.fext = s.external_force, P.text = s.external_torque;
+  // --- cost targets and weights
+  size_t r = 0;
+  auto set = [&](double target, double w) { P.residuals[r].target = target, P.residuals[r].w = w, ++r; };
+  for (int k = 0; k <= N; ++k) {
+    const double wz = 0.5 * p_.com_weight.z() * std::exp(-k) + 0.5 * p_.com_weight.z();
+    const double wc[3] = {p_.com_weight.x(), p_.com_weight.y(), wz};
+    for (int a = 0; a < 3; ++a) set(P.cref[k][a], wc[a]);
+    for (int a = 0; a < 3; ++a) set(0.0, p_.angular_momentum_weight);
+    for (int i = 0; i < 2; ++i)
+      for (int a = 0; a < 3; ++a) set(P.pnom[k][i][a], p_.contact_position_weight);
+  }
+  for (int k = 0; k < N; ++k)
+    for (int i = 0; i < 2; ++i) {
+      const double e = P.en[k][i] ? 1.0 : 0.0;
+      for (int a = 0; a < 3; ++a) set(0.0, p_.velocity_regularisation);
+      for (int j = 0; j < 4; ++j) set(kG * P.share[k][i] / 4.0, e * p_.force_weight);
+      for (int j = 0; j < 4; ++j)
+        for (int a = 0; a < 3; ++a) set(0.0, e * p_.force_symmetry_weight);
+      for (int j = 0; j < 4; ++j)
+        for (int a = 0; a < 3; ++a) {
+          // k = 0: against the first force of the previous solution (shifted), if any
+          const double prev = k == 0 && P.have_solution ? P.x[P.fi(1, i, j) + a] : 0.0;
+          set(prev, (k == 0 && !P.have_solution) ? 0.0 : e * p_.force_rate_weight[a]);
+        }
+    }
+  // --- warm start: the previous solution shifted by one knot; else the references
+  if (P.have_solution) {
+    // primal and bound multipliers per knot, constraint multipliers per knot block
+    for (Eigen::VectorXd* v : {&P.x, &P.zl, &P.zu}) {
+      for (int k = 0; k < N; ++k) v->segment<kNx>(P.sx(k)) = v->segment<kNx>(P.sx(k + 1));
+      for (int k = 0; k + 1 < N; ++k) v->segment<kNu>(P.su(k)) = v->segment<kNu>(P.su(k + 1));
+    }
+    Eigen::VectorXd& l = P.lambda;
+    for (int k = 0; k + 1 < N; ++k) {
+      l.segment<kNx>(P.rowDyn(k)) = l.segment<kNx>(P.rowDyn(k + 1));
+      l.segment<32>(P.rowFric(k, 0, 0)) = l.segment<32>(P.rowFric(k + 1, 0, 0));
+    }
+    for (int k = 0; k < N; ++k) l.segment<6>(P.rowBox(k, 0)) = l.segment<6>(P.rowBox(k + 1, 0));
+    for (int k = 0; k + 1 < P.cbfRows(); ++k) l[P.rowCbf(k)] = l[P.rowCbf(k + 1)];
+    P.x.segment<kNx>(0) = P.x0;
+  } else {
+    for (int k = 0; k <= N; ++k) {
+      P.x.segment<3>(P.sx(k)) = P.cref[k];
+      P.x.segment<3>(P.sx(k) + 3).setZero();
+      P.x.segment<3>(P.sx(k) + 6).setZero();
+      for (int i = 0; i < 2; ++i) P.x.segment<3>(P.pi(k, i)) = P.pnom[k][i];
+    }
+    P.x.segment<kNx>(0) = P.x0;
+  }
+  for (int k = 0; k < N; ++k)  // forces consistent with the contact schedule
+    for (int i = 0; i < 2; ++i)
+      for (int j = 0; j < 4; ++j) {
+        auto f = P.x.segment<3>(P.fi(k, i, j));
+        if (!P.en[k][i]) {
+          f.setZero();
+        } else if (!P.have_solution || f.z() <= 0) {
+          f = Eigen::Vector3d(0, 0, kG * std::max(P.share[k][i], 0.1) / 4.0);
+        }
+      }
+
+  auto opt = P.app->Options();
+  opt->SetIntegerValue("max_iter", p_.max_iterations);
+  const bool warm = P.have_solution && !cold_;
+  opt->SetStringValue("warm_start_init_point", warm ? "yes" : "no");
+  if (warm) {
+    for (const char* o : {"warm_start_bound_push", "warm_start_bound_frac", "warm_start_slack_bound_push",
+                          "warm_start_slack_bound_frac", "warm_start_mult_bound_push"})
+      opt->SetNumericValue(o, 1e-6);
+  }
+  opt->SetNumericValue("mu_init", warm ? 1e-6 : 0.1);
+  const auto t0 = std::chrono::steady_clock::now();
+  auto* nlp = static_cast<MpcNlp*>(Ipopt::GetRawPtr(P.nlp));
+  const Eigen::VectorXd x_before = P.x;
+  // The forces of a foot off the ground are fixed at zero; with relaxed bounds they stay variables, so the
+  // structure never changes and MUMPS's symbolic analysis is reused (ReOptimizeTNLP).
+  const Ipopt::ApplicationReturnStatus st = P.first_solve ? P.app->OptimizeTNLP(P.nlp) : P.app->ReOptimizeTNLP(P.nlp);
+  P.first_solve = false;
+  sol_.solve_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  sol_.iterations = Ipopt::IsValid(P.app->Statistics()) ? P.app->Statistics()->IterationCount() : 0;
+  sol_.ok = nlp->converged && (st == Ipopt::Solve_Succeeded || st == Ipopt::Solved_To_Acceptable_Level);
+  if (!sol_.ok) {
+    ++failures_;
+    P.x = x_before;  // keep the shifted previous plan (or the reference guess on the first solve)
+  }
+  P.have_solution = P.have_solution || sol_.ok;
+
+  // --- outputs
+  sol_.com.resize(N + 1), sol_.com_vel.resize(N + 1), sol_.ang_mom.resize(N + 1);
+  for (int k = 0; k <= N; ++k) {
+    sol_.com[k] = P.x.segment<3>(P.sx(k));
+    sol_.com_vel[k] = P.x.segment<3>(P.sx(k) + 3);
+    sol_.ang_mom[k] = P.x.segment<3>(P.sx(k) + 6);
+  }
+  for (int i = 0; i < 2; ++i) {
+    sol_.landing_step[i] = -1;
+    sol_.landing[i] = P.x0.segment<3>(9 + 3 * i);
+    for (int k = 1; k <= N; ++k) {
+      if (P.en[k][i] && !P.en[k - 1][i]) {
+        sol_.landing[i] = P.x.segment<3>(P.pi(k, i));
+        sol_.landing_step[i] = nominal.feet[i].activeAt(t + k * T);
+        break;
+      }
+    }
+  }
+  double fz = 0;
+  Eigen::Vector2d cop = Eigen::Vector2d::Zero();
+  for (int i = 0; i < 2; ++i)
+    for (int j = 0; j < 4; ++j) {
+      const Eigen::Vector3d f = P.x.segment<3>(P.fi(0, i, j));
+      sol_.forces0[i][j] = f;
+      if (!P.en[0][i]) continue;
+      cop += f.z() * (P.corner(0, i, j) + P.x.segment<3>(P.pi(0, i))).head<2>();
+      fz += f.z();
+    }
+  sol_.zmp = fz > 1e-9 ? Eigen::Vector2d(cop / fz) : s.com.head<2>();
+  return sol_;
+}
+
+}  // namespace stylewalk::adjustment

@@ -1,0 +1,119 @@
+#pragma once
+// The trajectory adjustment layer (paper III-B): a centroidal nonlinear MPC with online step adjustment.
+// Direct multiple shooting over N knots of T seconds, forward Euler, every quantity per unit mass:
+//   state  x_k = [c, cdot, h (angular momentum / m), p_L, p_R]            (15)
+//   input  u_k = [f_{i,j} (4 corners x 2 feet, 3 each), v_L, v_R]        (30)
+// Dynamics (paper eq. centroidal_dynamics, Euler):
+//   c+ = c + T cdot;  cdot+ = cdot + T (g + f_ext + sum en_i f_ij);
+//   h+ = h + T (tau_ext + sum en_i (R_i v_j + p_i - c) x f_ij);  p_i+ = p_i + (1 - frozen_i) T v_i
+// Constraints: initial state; dynamics; linearised friction pyramid per corner; contact box R_nom'(p - p_nom) in
+// [lo, hi]; discrete CBF on the CoM height g(z) = -(z - z_min)(z - z_max), g_{k+1} + (gamma - 1) g_k >= 0
+// (paper eq. cbf_constraint) on the first knots; forces of inactive feet are zero.
+// Cost: CoM (z weight decaying along the horizon), angular momentum, contact position regularisation, corner
+// force symmetry, nominal normal force (the paper's heuristic share), force rate of change.
+// Exact first and second derivatives are written by hand (CentroidalMpc.cpp). Solved by Ipopt (MUMPS) with a
+// warm start from the previous solution.
+#include <array>
+#include <memory>
+#include <vector>
+
+#include <Eigen/Dense>
+
+#include "stylewalk/control/Plan.hpp"
+#include "stylewalk/io/Config.hpp"
+
+namespace stylewalk::adjustment {
+
+struct CentroidalMpcParams {
+  int knots = 24;                  // N
+  double sampling_time = 0.05;     // T_MPC, s
+  double adjustment_prevention_time = 0.2;  // s before touchdown in which a landing can no longer move
+  double friction = 0.33;          // static friction coefficient (4-face pyramid per corner)
+  Eigen::Vector2d corner_half = {0.08, 0.03};  // contact vertices (+-x, +-y) in the sole frame, m
+  Eigen::Vector2d box_x = {-0.02, 0.02};       // step-adjustment box, contact frame x, m
+  Eigen::Vector2d box_y_outward = {0.0, 0.05}; // left foot y in [lo, hi]; mirrored for the right foot
+  Eigen::Vector3d com_weight = {10, 10, 100};
+  double angular_momentum_weight = 500;
+  double contact_position_weight = 60;
+  Eigen::Vector3d force_rate_weight = {0.1, 0.1, 10};
+  double force_symmetry_weight = 10;
+  double force_weight = 10;
+  double velocity_regularisation = 1e-3;
+  bool cbf = true;
+  double com_z_min = 0.68, com_z_max = 0.71;  // m
+  int cbf_horizon = 1;
+  double cbf_gamma = 0.1;
+  double tolerance = 1e-3;         // Ipopt tol
+  int max_iterations = 30;         // per solve (Ipopt 3.11's max_cpu_time counts across warm-started solves)
+  static CentroidalMpcParams fromConfig(io::Config& c);
+  void validate() const;
+};
+
+// Initial state of a solve, per unit mass where it applies.
+struct MpcState {
+  Eigen::Vector3d com = Eigen::Vector3d::Zero(), com_vel = Eigen::Vector3d::Zero();
+  Eigen::Vector3d ang_mom = Eigen::Vector3d::Zero();  // about the CoM, per unit mass
+  Eigen::Vector3d external_force = Eigen::Vector3d::Zero();   // per unit mass, acts on the first knot only
+  Eigen::Vector3d external_torque = Eigen::Vector3d::Zero();  // about the CoM, per unit mass
+};
+
+struct MpcSolution {
+  bool ok = false;          // Ipopt converged (else the fields hold the shifted previous plan)
+  int iterations = 0;
+  double solve_ms = 0;
+  std::vector<Eigen::Vector3d> com, com_vel, ang_mom;  // N + 1 knots
+  // adjusted landing of each foot's next touchdown inside the horizon (nominal where none); index into
+  // the nominal contact sequence of that foot, -1 when no touchdown in the horizon
+  Eigen::Vector3d landing[2];
+  int landing_step[2] = {-1, -1};
+  Eigen::Vector2d zmp = Eigen::Vector2d::Zero();   // from the first knot's corner forces
+  std::array<std::array<Eigen::Vector3d, 4>, 2> forces0;  // per foot, corner: first knot, per unit mass
+};
+
+class CentroidalMpc {
+ public:
+  explicit CentroidalMpc(CentroidalMpcParams p = {});
+  ~CentroidalMpc();
+
+  // One solve at time t from `state`, with the nominal plan (contacts with timings and positions, CoM reference).
+  // `adjusted` holds the current landing targets per foot step (updated by the caller from previous solutions).
+  const MpcSolution& solve(double t, const MpcState& state, const control::Plan& nominal,
+                           const control::ContactSequence adjusted[2]);
+
+  const CentroidalMpcParams& params() const { return p_; }
+  int variables() const;
+  int constraints() const;
+  int jacobianNonzeros() const;
+  int hessianNonzeros() const;
+  long failures() const { return failures_; }
+  void setMaxIterations(int n) { p_.max_iterations = n; }  // e.g. to inject failures in tests
+  void setColdStart(bool cold) { cold_ = cold; }            // benchmarks: no warm start
+
+  // For the derivative tests: the problem of the last solve, evaluated at any x.
+  struct Evaluator;
+  const Evaluator& evaluator() const;
+  struct Impl;  // the NLP (CentroidalMpc.cpp)
+
+ private:
+  CentroidalMpcParams p_;
+  std::unique_ptr<Impl> impl_;
+  MpcSolution sol_;
+  long failures_ = 0;
+  bool cold_ = false;
+};
+
+// Numerical access to the NLP (tests): objective, gradient, constraints, Jacobian (triplets), Lagrangian Hessian.
+struct CentroidalMpc::Evaluator {
+  virtual ~Evaluator() = default;
+  virtual int n() const = 0;
+  virtual int m() const = 0;
+  virtual double objective(const Eigen::VectorXd& x) const = 0;
+  virtual Eigen::VectorXd gradient(const Eigen::VectorXd& x) const = 0;
+  virtual Eigen::VectorXd constraints(const Eigen::VectorXd& x) const = 0;
+  virtual Eigen::MatrixXd jacobian(const Eigen::VectorXd& x) const = 0;  // dense, m x n
+  virtual Eigen::MatrixXd hessian(const Eigen::VectorXd& x, double sigma, const Eigen::VectorXd& lambda) const = 0;
+  virtual Eigen::VectorXd solution() const = 0;
+  virtual void bounds(Eigen::VectorXd& xl, Eigen::VectorXd& xu, Eigen::VectorXd& gl, Eigen::VectorXd& gu) const = 0;
+};
+
+}  // namespace stylewalk::adjustment

@@ -1,0 +1,131 @@
+// The centroidal NMPC: hand-written derivatives against finite differences, feasibility of its solutions,
+// and step adjustment under a lateral disturbance.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "stylewalk/adjustment/CentroidalMpc.hpp"
+#include "stylewalk/generation/SimplePlanner.hpp"
+#include "stylewalk/robot/Posture.hpp"
+
+namespace adj = stylewalk::adjustment;
+namespace gen = stylewalk::generation;
+namespace robot = stylewalk::robot;
+
+namespace {
+
+gen::SimplePlan nominalPlan() {
+  robot::RobotModel kin(robot::loadModel(robot::defaultModelPath()));
+  const auto s0 = robot::initialPosture();
+  const auto base = robot::standingBasePose(kin, s0);
+  kin.setState(base.translation(), Eigen::Quaterniond(base.linear()), s0);
+  const Eigen::Isometry3d soles[2] = {kin.framePose(kin.frame("l_sole")), kin.framePose(kin.frame("r_sole"))};
+  return gen::planSimpleWalk({}, soles, kin.comPosition(), base.translation(), s0);
+}
+
+adj::MpcState referenceState(const stylewalk::control::Plan& plan, double t) {
+  adj::MpcState s;
+  const auto r = plan.centroidal.at(t);
+  s.com = r.com, s.com_vel = r.com_vel;
+  return s;
+}
+
+struct MpcTest : ::testing::Test {
+  gen::SimplePlan plan = nominalPlan();
+  stylewalk::control::ContactSequence adjusted[2] = {plan.plan.feet[0], plan.plan.feet[1]};
+};
+
+}  // namespace
+
+TEST_F(MpcTest, DerivativesMatchFiniteDifferences) {
+  adj::CentroidalMpcParams p;
+  p.knots = 6, p.sampling_time = 0.1, p.cbf_horizon = 3;  // small enough for dense finite differences
+  adj::CentroidalMpc mpc(p);
+  mpc.solve(1.9, referenceState(plan.plan, 1.9), plan.plan, adjusted);  // right foot in the air, lands at 2.1
+  const auto& ev = mpc.evaluator();
+  std::mt19937 rng(3);
+  std::normal_distribution<double> N(0, 1);
+  Eigen::VectorXd x = ev.solution() + 0.05 * Eigen::VectorXd::NullaryExpr(ev.n(), [&] { return N(rng); });
+  const Eigen::VectorXd lambda = Eigen::VectorXd::NullaryExpr(ev.m(), [&] { return N(rng); });
+  const double h = 1e-6, sigma = 0.7;
+  const Eigen::MatrixXd J = ev.jacobian(x);
+  const Eigen::VectorXd grad = ev.gradient(x);
+  const Eigen::MatrixXd H = ev.hessian(x, sigma, lambda);
+  double jac_err = 0, grad_err = 0, hess_err = 0;
+  for (int k = 0; k < ev.n(); ++k) {
+    Eigen::VectorXd xp = x, xm = x;
+    xp[k] += h, xm[k] -= h;
+    jac_err = std::max(jac_err, ((ev.constraints(xp) - ev.constraints(xm)) / (2 * h) - J.col(k)).lpNorm<Eigen::Infinity>());
+    grad_err = std::max(grad_err, std::abs((ev.objective(xp) - ev.objective(xm)) / (2 * h) - grad[k]) / (1 + std::abs(grad[k])));
+    const Eigen::VectorXd lp = sigma * ev.gradient(xp) + ev.jacobian(xp).transpose() * lambda;
+    const Eigen::VectorXd lm = sigma * ev.gradient(xm) + ev.jacobian(xm).transpose() * lambda;
+    hess_err = std::max(hess_err, ((lp - lm) / (2 * h) - H.col(k)).lpNorm<Eigen::Infinity>());
+  }
+  EXPECT_LT(jac_err, 1e-6);
+  EXPECT_LT(grad_err, 1e-6);
+  EXPECT_LT(hess_err, 1e-5);
+  EXPECT_LT((H - H.transpose()).lpNorm<Eigen::Infinity>(), 1e-12);
+}
+
+namespace {
+void expectFeasible(const adj::CentroidalMpc& mpc) {
+  const auto& ev = mpc.evaluator();
+  const Eigen::VectorXd x = ev.solution();
+  const Eigen::VectorXd g = ev.constraints(x);
+  Eigen::VectorXd xl, xu, gl, gu;
+  ev.bounds(xl, xu, gl, gu);
+  // equalities (initial state, dynamics): residual <= 1e-6; inequalities (friction, box, CBF) within 1e-6
+  double eq = 0, ineq = 0;
+  for (int r = 0; r < ev.m(); ++r) {
+    if (gl[r] == gu[r]) {
+      eq = std::max(eq, std::abs(g[r] - gl[r]));
+    } else {
+      ineq = std::max(ineq, std::max(gl[r] - g[r], g[r] - gu[r]));
+    }
+  }
+  EXPECT_LT(eq, 1e-6);
+  EXPECT_LT(ineq, 1e-6);
+  EXPECT_LT(std::max((xl - x).maxCoeff(), (x - xu).maxCoeff()), 1e-6);
+}
+}  // namespace
+
+TEST_F(MpcTest, UndisturbedSolutionIsFeasibleAndKeepsTheNominalSteps) {
+  adj::CentroidalMpc mpc;
+  for (double t = 1.6; t < 2.4; t += 0.05) {
+    const auto& sol = mpc.solve(t, referenceState(plan.plan, t), plan.plan, adjusted);
+    ASSERT_TRUE(sol.ok) << t;
+    expectFeasible(mpc);
+    for (int i = 0; i < 2; ++i) {
+      if (sol.landing_step[i] < 0) continue;
+      EXPECT_LT((sol.landing[i] - plan.plan.feet[i].steps[sol.landing_step[i]].position).head<2>().norm(), 0.01) << t;
+    }
+  }
+}
+
+TEST_F(MpcTest, LateralDisturbanceMovesTheNextStepTowardsItInsideTheBox) {
+  adj::CentroidalMpc mpc;
+  const double t = 1.6;  // right foot swinging, lands at 2.1
+  auto s = referenceState(plan.plan, t);
+  s.com_vel.y() -= 0.25;  // the robot is being pushed to its right
+  s.external_force = Eigen::Vector3d(0, -68.0 / 56.65, 0);
+  const auto& sol = mpc.solve(t, s, plan.plan, adjusted);
+  ASSERT_TRUE(sol.ok);
+  expectFeasible(mpc);
+  ASSERT_GE(sol.landing_step[1], 0);
+  const auto& nominal = plan.plan.feet[1].steps[sol.landing_step[1]].position;
+  const double dy = sol.landing[1].y() - nominal.y();
+  EXPECT_LT(dy, -0.01);                              // outward (to the right)
+  EXPECT_GE(dy, -mpc.params().box_y_outward.y() - 1e-6);  // never outside its box
+}
+
+TEST_F(MpcTest, SolverFailureKeepsTheShiftedPreviousPlan) {
+  adj::CentroidalMpc mpc;
+  const auto first = mpc.solve(1.6, referenceState(plan.plan, 1.6), plan.plan, adjusted);
+  ASSERT_TRUE(first.ok);
+  mpc.setMaxIterations(1);
+  const auto& sol = mpc.solve(1.65, referenceState(plan.plan, 1.65), plan.plan, adjusted);
+  EXPECT_FALSE(sol.ok);
+  EXPECT_EQ(mpc.failures(), 1);
+  ASSERT_EQ(sol.com.size(), first.com.size());
+  for (size_t k = 1; k + 1 < sol.com.size(); ++k) EXPECT_LT((sol.com[k] - first.com[k + 1]).norm(), 1e-12);
+}
