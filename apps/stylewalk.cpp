@@ -69,10 +69,12 @@ int stand(const RunArgs& a) {
 struct WalkArgs {
   RunArgs run;
   std::string planner = "simple";
+  std::string adjust;  // empty: adjustment.mode of the config (default none)
 };
 
 int walk(const WalkArgs& a) {
   Setup s = loadSetup(a.run);
+  if (!a.adjust.empty()) s.walking.adjust = sw::walking::parseAdjustMode(a.adjust);
   sw::sim::Plant plant(s.model, s.plant);
   sw::walking::SimpleWalking controller(s.model, s.walking, s.plant.control_dt);
   sw::walking::RunOptions o;
@@ -126,6 +128,9 @@ int main(int argc, char** argv) {
   addRunOptions(walk_cmd, walk_args.run, 0.0);
   walk_cmd->add_option("--planner", walk_args.planner, "plan source: simple (model-based footsteps + DCM)")
       ->check(CLI::IsMember({"simple"}));
+  walk_cmd->add_option("--adjust", walk_args.adjust,
+                       "trajectory adjustment: none, mpc (measured feedback) or rhp (receding-horizon planner)")
+      ->check(CLI::IsMember({"none", "mpc", "rhp"}));
 
   RenderArgs render_args;
   auto* render_cmd = app.add_subcommand("render", "render a run's log into DIR/render: PNG frames, contact sheet, MP4");

@@ -33,4 +33,4 @@ target_link_libraries(stylewalk_generation PUBLIC stylewalk_control)
 
 add_library(stylewalk_walking walking/Runner.cpp walking/Walking.cpp)
 target_link_libraries(stylewalk_walking PUBLIC stylewalk_sim stylewalk_io stylewalk_control stylewalk_estimation
-  stylewalk_generation)
+  stylewalk_generation stylewalk_adjustment)

@@ -103,7 +103,9 @@ TEST_F(MpcTest, UndisturbedSolutionIsFeasibleAndKeepsTheNominalSteps) {
 }
 
 TEST_F(MpcTest, LateralDisturbanceMovesTheNextStepTowardsItInsideTheBox) {
-  adj::CentroidalMpc mpc;
+  adj::CentroidalMpcParams p;
+  p.max_iterations = 200;  // a cold start far from the reference
+  adj::CentroidalMpc mpc(p);
   const double t = 1.6;  // right foot swinging, lands at 2.1
   auto s = referenceState(plan.plan, t);
   s.com_vel.y() -= 0.25;  // the robot is being pushed to its right
@@ -123,9 +125,19 @@ TEST_F(MpcTest, SolverFailureKeepsTheShiftedPreviousPlan) {
   const auto first = mpc.solve(1.6, referenceState(plan.plan, 1.6), plan.plan, adjusted);
   ASSERT_TRUE(first.ok);
   mpc.setMaxIterations(1);
-  const auto& sol = mpc.solve(1.65, referenceState(plan.plan, 1.65), plan.plan, adjusted);
+  const auto state = referenceState(plan.plan, 1.65);
+  const auto& sol = mpc.solve(1.65, state, plan.plan, adjusted);
   EXPECT_FALSE(sol.ok);
   EXPECT_EQ(mpc.failures(), 1);
+  // the plan kept is the previous one shifted by a knot, its inputs re-integrated from the new state:
+  // it starts at the state, obeys the dynamics and stays close to the previous prediction
   ASSERT_EQ(sol.com.size(), first.com.size());
-  for (size_t k = 1; k + 1 < sol.com.size(); ++k) EXPECT_LT((sol.com[k] - first.com[k + 1]).norm(), 1e-12);
+  EXPECT_LT((sol.com[0] - state.com).norm(), 1e-12);
+  const auto& ev = mpc.evaluator();
+  Eigen::VectorXd xl, xu, gl, gu;
+  ev.bounds(xl, xu, gl, gu);
+  const Eigen::VectorXd g = ev.constraints(ev.solution());
+  const int dyn_rows = 15 * mpc.params().knots + 15;
+  EXPECT_LT((g.head(dyn_rows) - gl.head(dyn_rows)).lpNorm<Eigen::Infinity>(), 1e-9);
+  for (size_t k = 1; k + 1 < sol.com.size(); ++k) EXPECT_LT((sol.com[k] - first.com[k + 1]).norm(), 0.02);
 }

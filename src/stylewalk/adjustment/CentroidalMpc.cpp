@@ -72,7 +72,7 @@ CentroidalMpcParams CentroidalMpcParams::fromConfig(io::Config& c) {
 
 void CentroidalMpcParams::validate() const {
   if (com_z_min >= com_z_max) throw io::InputError("adjustment.com_z_min must be below adjustment.com_z_max");
-  if (cbf_horizon > knots) throw io::InputError("adjustment.cbf_horizon exceeds adjustment.knots");
+  if (cbf_horizon > knots - 1) throw io::InputError("adjustment.cbf_horizon must be below adjustment.knots");
 }
 
 // ---------------------------------------------------------------------------------------------------------------
@@ -127,6 +127,31 @@ struct CentroidalMpc::Impl : CentroidalMpc::Evaluator {
     const double c = std::cos(yaw[k][i]), s = std::sin(yaw[k][i]);
     const double vx = kCornerSign[j][0] * p.corner_half.x(), vy = kCornerSign[j][1] * p.corner_half.y();
     return {c * vx - s * vy, s * vx + c * vy, 0.0};
+  }
+  // Integrates the dynamics from x0 with the inputs in X (the warm start becomes dynamically consistent).
+  void rollout(double* X) const {
+    const double T = p.sampling_time;
+    Eigen::Map<Eigen::VectorXd> xv(X, n_vars);
+    xv.segment<kNx>(0) = x0;
+    for (int k = 0; k < N; ++k) {
+      const int a = sx(k), b = sx(k + 1);
+      const Eigen::Vector3d c = xv.segment<3>(a);
+      Eigen::Vector3d acc(0, 0, -kG), torque = Eigen::Vector3d::Zero();
+      if (k == 0) acc += fext, torque += text;
+      for (int i = 0; i < 2; ++i) {
+        if (!en[k][i]) continue;
+        for (int j = 0; j < 4; ++j) {
+          const Eigen::Vector3d f = xv.segment<3>(fi(k, i, j));
+          acc += f;
+          torque += (corner(k, i, j) + xv.segment<3>(pi(k, i)) - c).cross(f);
+        }
+      }
+      xv.segment<3>(b) = c + T * xv.segment<3>(a + 3);
+      xv.segment<3>(b + 3) = xv.segment<3>(a + 3) + T * acc;
+      xv.segment<3>(b + 6) = xv.segment<3>(a + 6) + T * torque;
+      for (int i = 0; i < 2; ++i)
+        xv.segment<3>(pi(k + 1, i)) = xv.segment<3>(pi(k, i)) + (frozen[k][i] ? 0.0 : T) * xv.segment<3>(vi(k, i));
+    }
   }
   double cbfG(double z) const { return -(z - p.com_z_min) * (z - p.com_z_max); }
   double cbfDg(double z) const { return -(2 * z - p.com_z_min - p.com_z_max); }
@@ -240,9 +265,9 @@ void CentroidalMpc::Impl::emitJacobian(const double* X, Emit&& emit) const {
       emit(row + 1, col, -sy), emit(row + 1, col + 1, cy);
       emit(row + 2, col + 2, 1.0);
     }
-  for (int k = 0; k < cbfRows(); ++k) {  // g(z_{k+1}) + (gamma - 1) g(z_k)
-    emit(rowCbf(k), sx(k + 1) + 2, cbfDg(X[sx(k + 1) + 2]));
-    emit(rowCbf(k), sx(k) + 2, (p.cbf_gamma - 1) * cbfDg(X[sx(k) + 2]));
+  for (int k = 0; k < cbfRows(); ++k) {  // g(z_{k+2}) + (gamma - 1) g(z_{k+1})
+    emit(rowCbf(k), sx(k + 2) + 2, cbfDg(X[sx(k + 2) + 2]));
+    emit(rowCbf(k), sx(k + 1) + 2, (p.cbf_gamma - 1) * cbfDg(X[sx(k + 1) + 2]));
   }
 }
 
@@ -289,7 +314,8 @@ void CentroidalMpc::Impl::evalConstraints(const double* X, double* g) const {
       double* out = g + rowBox(k, i);
       out[0] = cy * d.x() + sy * d.y(), out[1] = -sy * d.x() + cy * d.y(), out[2] = d.z();
     }
-  for (int k = 0; k < cbfRows(); ++k) g[rowCbf(k)] = cbfG(X[sx(k + 1) + 2]) + (p.cbf_gamma - 1) * cbfG(X[sx(k) + 2]);
+  for (int k = 0; k < cbfRows(); ++k)
+    g[rowCbf(k)] = cbfG(X[sx(k + 2) + 2]) + (p.cbf_gamma - 1) * cbfG(X[sx(k + 1) + 2]);
 }
 
 void CentroidalMpc::Impl::buildResidualSkeleton() {
@@ -350,7 +376,7 @@ void CentroidalMpc::Impl::buildHessianPattern() {
           }
         hess_dyn_slots.push_back(s);
       }
-  for (int k = 0; k <= cbfRows(); ++k) hess_cbf_slots.push_back(slot(sx(k) + 2, sx(k) + 2));
+  for (int k = 0; k <= cbfRows() + 1; ++k) hess_cbf_slots.push_back(slot(sx(k) + 2, sx(k) + 2));
 }
 
 void CentroidalMpc::Impl::hessianValues(const double* X, double sigma, const double* lam, double* values) const {
@@ -382,8 +408,8 @@ void CentroidalMpc::Impl::hessianValues(const double* X, double sigma, const dou
   }
   // CBF: g'' = -2
   for (int k = 0; k < cbfRows(); ++k) {
-    values[hess_cbf_slots[k + 1]] += lam[rowCbf(k)] * -2.0;
-    values[hess_cbf_slots[k]] += lam[rowCbf(k)] * (p.cbf_gamma - 1) * -2.0;
+    values[hess_cbf_slots[k + 2]] += lam[rowCbf(k)] * -2.0;
+    values[hess_cbf_slots[k + 1]] += lam[rowCbf(k)] * (p.cbf_gamma - 1) * -2.0;
   }
 }
 
@@ -673,6 +699,7 @@ const MpcSolution& CentroidalMpc::solve(double t, const MpcState& s, const contr
         }
       }
 
+  if (P.have_solution) P.rollout(P.x.data());
   auto opt = P.app->Options();
   opt->SetIntegerValue("max_iter", p_.max_iterations);
   const bool warm = P.have_solution && !cold_;
@@ -682,7 +709,7 @@ const MpcSolution& CentroidalMpc::solve(double t, const MpcState& s, const contr
                           "warm_start_slack_bound_frac", "warm_start_mult_bound_push"})
       opt->SetNumericValue(o, 1e-6);
   }
-  opt->SetNumericValue("mu_init", warm ? 1e-6 : 0.1);
+  opt->SetNumericValue("mu_init", warm ? 1e-2 : 0.1);
   const auto t0 = std::chrono::steady_clock::now();
   auto* nlp = static_cast<MpcNlp*>(Ipopt::GetRawPtr(P.nlp));
   const Eigen::VectorXd x_before = P.x;
@@ -717,17 +744,21 @@ const MpcSolution& CentroidalMpc::solve(double t, const MpcState& s, const contr
       }
     }
   }
-  double fz = 0;
-  Eigen::Vector2d cop = Eigen::Vector2d::Zero();
-  for (int i = 0; i < 2; ++i)
-    for (int j = 0; j < 4; ++j) {
-      const Eigen::Vector3d f = P.x.segment<3>(P.fi(0, i, j));
-      sol_.forces0[i][j] = f;
-      if (!P.en[0][i]) continue;
-      cop += f.z() * (P.corner(0, i, j) + P.x.segment<3>(P.pi(0, i))).head<2>();
-      fz += f.z();
-    }
-  sol_.zmp = fz > 1e-9 ? Eigen::Vector2d(cop / fz) : s.com.head<2>();
+  sol_.zmps.resize(N);
+  for (int k = 0; k < N; ++k) {  // centre of pressure of the corner forces (flat ground)
+    double fz = 0;
+    Eigen::Vector2d cop = Eigen::Vector2d::Zero();
+    for (int i = 0; i < 2; ++i)
+      for (int j = 0; j < 4; ++j) {
+        const Eigen::Vector3d f = P.x.segment<3>(P.fi(k, i, j));
+        if (k == 0) sol_.forces0[i][j] = f;
+        if (!P.en[k][i]) continue;
+        cop += f.z() * (P.corner(k, i, j) + P.x.segment<3>(P.pi(k, i))).head<2>();
+        fz += f.z();
+      }
+    sol_.zmps[k] = fz > 1e-9 ? Eigen::Vector2d(cop / fz) : sol_.com[k].head<2>();
+  }
+  sol_.zmp = sol_.zmps[0];
   return sol_;
 }
 

@@ -8,7 +8,9 @@
 //   h+ = h + T (tau_ext + sum en_i (R_i v_j + p_i - c) x f_ij);  p_i+ = p_i + (1 - frozen_i) T v_i
 // Constraints: initial state; dynamics; linearised friction pyramid per corner; contact box R_nom'(p - p_nom) in
 // [lo, hi]; discrete CBF on the CoM height g(z) = -(z - z_min)(z - z_max), g_{k+1} + (gamma - 1) g_k >= 0
-// (paper eq. cbf_constraint) on the first knots; forces of inactive feet are zero.
+// (paper eq. cbf_constraint) for k = 1 .. cbf_horizon (with forward Euler the height of knot 1 follows from the
+// initial state alone, so the authors' k = 0 row can be infeasible for a measured state); forces of inactive
+// feet are zero.
 // Cost: CoM (z weight decaying along the horizon), angular momentum, contact position regularisation, corner
 // force symmetry, nominal normal force (the paper's heuristic share), force rate of change.
 // Exact first and second derivatives are written by hand (CentroidalMpc.cpp). Solved by Ipopt (MUMPS) with a
@@ -67,6 +69,7 @@ struct MpcSolution {
   Eigen::Vector3d landing[2];
   int landing_step[2] = {-1, -1};
   Eigen::Vector2d zmp = Eigen::Vector2d::Zero();   // from the first knot's corner forces
+  std::vector<Eigen::Vector2d> zmps;               // per knot 0 .. N-1, from its corner forces
   std::array<std::array<Eigen::Vector3d, 4>, 2> forces0;  // per foot, corner: first knot, per unit mass
 };
 

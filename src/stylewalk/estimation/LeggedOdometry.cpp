@@ -17,6 +17,22 @@ void LeggedOdometry::update(const robot::JointVector& s, int anchor, const Eigen
   base_.linear() = math::rotZ(math::yawOf(R_kin)) * math::rotZ(-math::yawOf(imu)) * imu;
   base_.translation() = anchor_pose.translation() - base_.linear() * sole_in_base.translation();
   model_.setState(base_.translation(), Eigen::Quaterniond(base_.linear()), s);
+  s_ = s;
+}
+
+void LeggedOdometry::updateVelocity(double dt, double tau) {
+  if (has_prev_) {
+    const double a = dt / (tau + dt);
+    robot::Vector6d twist;
+    twist << (base_.translation() - prev_base_.translation()) / dt,
+        math::logSO3(base_.linear() * prev_base_.linear().transpose()) / dt;
+    twist_ += a * (twist - twist_);
+    ds_ += a * ((s_ - prev_s_) / dt - ds_);
+  }
+  prev_base_ = base_, prev_s_ = s_, has_prev_ = true;
+  model_.setState(base_.translation(), Eigen::Quaterniond(base_.linear()), twist_, s_, ds_);
+  const robot::Vector6d h = model_.centroidalMomentum() / model_.totalMass();
+  com_vel_ = h.head<3>(), ang_mom_ = h.tail<3>();
 }
 
 }  // namespace stylewalk::estimation

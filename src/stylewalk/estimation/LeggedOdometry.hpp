@@ -14,14 +14,27 @@ class LeggedOdometry {
   void update(const robot::JointVector& s, int anchor, const Eigen::Isometry3d& anchor_pose,
               const Eigen::Matrix3d& imu);
 
+  // Centroidal velocity from finite differences of the base pose and the encoders, low-passed (first order,
+  // time constant tau): CoM velocity and angular momentum per unit mass. Until the Kalman filter exists.
+  void updateVelocity(double dt, double tau);
+  const Eigen::Vector3d& comVelocity() const { return com_vel_; }
+  const Eigen::Vector3d& angularMomentum() const { return ang_mom_; }  // about the CoM, per unit mass
+
   const Eigen::Isometry3d& base() const { return base_; }
+  Eigen::Isometry3d frame(const robot::Frame& f) const { return model_.framePose(f); }
+  robot::Frame frameId(std::string_view name) const { return model_.frame(name); }
   Eigen::Vector3d com() const { return model_.comPosition(); }
   Eigen::Isometry3d sole(int k) const { return model_.framePose(soles_[k]); }
 
  private:
   robot::RobotModel model_;
   robot::Frame soles_[2];
-  Eigen::Isometry3d base_ = Eigen::Isometry3d::Identity();
+  Eigen::Isometry3d base_ = Eigen::Isometry3d::Identity(), prev_base_ = Eigen::Isometry3d::Identity();
+  robot::JointVector s_ = robot::JointVector::Zero(), prev_s_ = robot::JointVector::Zero();
+  robot::Vector6d twist_ = robot::Vector6d::Zero();
+  robot::JointVector ds_ = robot::JointVector::Zero();
+  Eigen::Vector3d com_vel_ = Eigen::Vector3d::Zero(), ang_mom_ = Eigen::Vector3d::Zero();
+  bool has_prev_ = false;
 };
 
 }  // namespace stylewalk::estimation

@@ -1,19 +1,41 @@
 #include "stylewalk/walking/Walking.hpp"
 
+#include <chrono>
+
 #include "stylewalk/robot/Posture.hpp"
 
 namespace stylewalk::walking {
+
+namespace {
+constexpr double kG = 9.81;
+}
+
+AdjustMode parseAdjustMode(const std::string& s) {
+  if (s == "none") return AdjustMode::None;
+  if (s == "mpc") return AdjustMode::Mpc;
+  if (s == "rhp") return AdjustMode::Rhp;
+  throw io::InputError("adjustment mode must be none, mpc or rhp, got '" + s + "'");
+}
 
 WalkingParams WalkingParams::fromConfig(io::Config& c) {
   WalkingParams p;
   p.planner = generation::SimplePlannerParams::fromConfig(c);
   p.control = control::TrajectoryControlParams::fromConfig(c);
+  p.mpc = adjustment::CentroidalMpcParams::fromConfig(c);
+  p.adjust = parseAdjustMode(c.string("adjustment.mode", "none"));
   p.min_foot_force = c.number("control.min_foot_force", p.min_foot_force, 0, 500);
+  p.velocity_filter_time = c.number("estimation.velocity_filter_time", p.velocity_filter_time, 0, 1);
+  p.external_force_threshold = c.number("estimation.external_force_threshold", p.external_force_threshold, 0, 100);
   return p;
 }
 
 SimpleWalking::SimpleWalking(robot::MjModelPtr model, const WalkingParams& p, double control_dt)
-    : p_(p), dt_(control_dt), odometry_(model), control_(model, p.control) {
+    : p_(p),
+      dt_(control_dt),
+      odometry_(model),
+      control_(model, p.control),
+      control_timing_(control_dt * 1e3),
+      adjustment_timing_(p.mpc.sampling_time * 1e3) {
   // The robot starts in the initial posture, soles flat at z = 0 (as sim::Plant::reset puts it).
   robot::RobotModel kin(model);
   const robot::JointVector s0 = robot::initialPosture();
@@ -21,23 +43,101 @@ SimpleWalking::SimpleWalking(robot::MjModelPtr model, const WalkingParams& p, do
   kin.setState(base0.translation(), Eigen::Quaterniond(base0.linear()), s0);
   const Eigen::Isometry3d soles[2] = {kin.framePose(kin.frame("l_sole")), kin.framePose(kin.frame("r_sole"))};
   plan_ = generation::planSimpleWalk(p.planner, soles, kin.comPosition(), base0.translation(), s0);
+  control_plan_ = plan_.plan;
   control_.reset(base0, s0);
+  arm_ft_[0] = odometry_.frameId("l_arm_ft");
+  arm_ft_[1] = odometry_.frameId("r_arm_ft");
+  if (p.adjust != AdjustMode::None) {
+    mpc_ = std::make_unique<adjustment::CentroidalMpc>(p.mpc);
+    ticks_per_mpc_ = static_cast<int>(std::lround(p.mpc.sampling_time / control_dt));
+    if (ticks_per_mpc_ < 1 || std::abs(ticks_per_mpc_ * control_dt - p.mpc.sampling_time) > 1e-9) {
+      throw io::InputError("adjustment.sampling_time must be a multiple of plant.control_dt");
+    }
+  }
 }
 
 int SimpleWalking::anchorFoot(double t) const {
   // the foot on the ground; in double support the one that has been there longer
-  const auto& feet = plan_.plan.feet;
+  const auto& feet = control_plan_.feet;
   const int a[2] = {feet[0].activeAt(t), feet[1].activeAt(t)};
   if (a[0] >= 0 && a[1] >= 0) return feet[0].steps[a[0]].t_on <= feet[1].steps[a[1]].t_on ? 0 : 1;
   return a[0] >= 0 ? 0 : 1;
 }
 
+Eigen::Vector3d SimpleWalking::externalForce(const sim::Sensors& s) {
+  // arm F/T: the wrench the arm applies on the shoulder; minus its standing value (the arm's weight), the
+  // rest is what the environment applies on the arm. World frame, per unit mass, zeroed below the threshold.
+  const sim::Wrench* w[2] = {&s.l_arm, &s.r_arm};
+  Eigen::Vector3d total = Eigen::Vector3d::Zero();
+  for (int k = 0; k < 2; ++k) {
+    const Eigen::Vector3d f = odometry_.frame(arm_ft_[k]).linear() * w[k]->force;
+    if (s.t < plan_.plan.feet[0].steps.front().t_off - 0.5) {  // standing still: learn the bias
+      arm_bias_[k] = (arm_bias_[k] * arm_bias_samples_ + f) / (arm_bias_samples_ + 1);
+      if (k == 1) ++arm_bias_samples_;
+      continue;
+    }
+    total += f - arm_bias_[k];
+  }
+  total /= control_.ik().totalMass();
+  return total.norm() < p_.external_force_threshold ? Eigen::Vector3d::Zero() : total;
+}
+
+void SimpleWalking::adjust(double t) {
+  const auto t0 = std::chrono::steady_clock::now();
+  adjustment::MpcState state;
+  if (p_.adjust == AdjustMode::Mpc || control_plan_.centroidal.samples.size() < 2 || tick_ == 0) {
+    state.com = odometry_.com();
+    state.com_vel = odometry_.comVelocity();
+    state.ang_mom = odometry_.angularMomentum();
+    if (p_.adjust == AdjustMode::Rhp) state.com_vel = plan_.plan.centroidal.at(t).com_vel, state.ang_mom.setZero();
+  } else {  // rhp: the state the previous solution predicted for now
+    const control::CentroidalSample s = control_plan_.centroidal.at(t);
+    state.com = s.com, state.com_vel = s.com_vel, state.ang_mom = s.ang_mom;
+  }
+  state.external_force = external_force_;
+  state.external_torque = (odometry_.frame(arm_ft_[1]).translation() - state.com).cross(external_force_);
+  const auto& sol = mpc_->solve(t, state, plan_.plan, control_plan_.feet);
+  // adjusted landings of the steps that have not landed yet
+  for (int i = 0; i < 2; ++i) {
+    const int idx = sol.landing_step[i];
+    if (idx < 0 || control_plan_.feet[i].steps[idx].t_on <= t) continue;
+    control_plan_.feet[i].steps[idx].position = sol.landing[i];
+    const double d = (sol.landing[i] - plan_.plan.feet[i].steps[idx].position).head<2>().norm();
+    if (d > max_adjustment_) {
+      max_adjustment_ = d;
+      max_adjustment_at_ = {{"t_s", t}, {"foot", i == 0 ? "left" : "right"}, {"step", idx}};
+    }
+  }
+  // centroidal references for the control layer: the NMPC's predicted (mpc) or integrated (rhp) trajectory
+  auto& ref = control_plan_.centroidal;
+  const int N = static_cast<int>(sol.com.size()) - 1;
+  ref.t0 = t, ref.dt = p_.mpc.sampling_time;
+  ref.samples.resize(N + 1);
+  for (int k = 0; k <= N; ++k) {
+    ref.samples[k].com = sol.com[k];
+    ref.samples[k].com_vel = sol.com_vel[k];
+    ref.samples[k].ang_mom = sol.ang_mom[k];
+    ref.samples[k].zmp = sol.zmps[std::min(k, N - 1)];
+  }
+  adjustment_timing_.add(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+}
+
 void SimpleWalking::step(const sim::Sensors& sensors, robot::JointVector& s_ref, robot::JointVector& ds_ref) {
+  const auto t_start = std::chrono::steady_clock::now();
   const double t = sensors.t;
   const int anchor = anchorFoot(t);
-  const auto& seq = plan_.plan.feet[anchor];
+  const auto& seq = control_plan_.feet[anchor];
   const int idx = std::max(seq.activeAt(t), 0);
   odometry_.update(sensors.s, anchor, seq.steps[idx].pose(), sensors.imu_orientation.toRotationMatrix());
+  odometry_.updateVelocity(dt_, p_.velocity_filter_time);
+  external_force_ = externalForce(sensors);
+  double adjustment_ms = 0;
+  if (mpc_ && tick_ % ticks_per_mpc_ == 0) {
+    const auto a0 = std::chrono::steady_clock::now();
+    adjust(t);
+    adjustment_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - a0).count();
+  }
+  ++tick_;
   const Eigen::Vector3d force[2] = {sensors.l_foot.force, sensors.r_foot.force};
   const Eigen::Vector3d torque[2] = {sensors.l_foot.torque, sensors.r_foot.torque};
   const Eigen::Isometry3d soles[2] = {odometry_.sole(0), odometry_.sole(1)};
@@ -48,15 +148,23 @@ void SimpleWalking::step(const sim::Sensors& sensors, robot::JointVector& s_ref,
   feedback_.feet_valid = true;
   feedback_.base_orientation = odometry_.base().linear();
   feedback_.base_orientation_valid = true;
-  out_ = &control_.step(plan_.plan, t, feedback_, dt_);
+  out_ = &control_.step(control_plan_, t, feedback_, dt_);
   s_ref = out_->s_ref;
   ds_ref = control_.ik().velocity().tail<robot::kJoints>();
+  // the control layer's own time: the tick without the NMPC solve it triggered
+  control_timing_.add(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t_start).count() -
+                      adjustment_ms);
+}
+
+void SimpleWalking::addTimings(io::TimingTable& t) const {
+  t.insert_or_assign("control", control_timing_);
+  if (mpc_) t.insert_or_assign("adjustment", adjustment_timing_);
 }
 
 std::vector<std::string> SimpleWalking::logColumns() const {
   return {"com_ref_x", "com_ref_y", "com_ref_z", "com_des_x", "com_des_y", "com_meas_x", "com_meas_y",
           "zmp_ref_x", "zmp_ref_y", "zmp_meas_x", "zmp_meas_y", "l_foot_des_x", "l_foot_des_y", "l_foot_des_z",
-          "r_foot_des_x", "r_foot_des_y", "r_foot_des_z", "ik_status"};
+          "r_foot_des_x", "r_foot_des_y", "r_foot_des_z", "ik_status", "ext_fx", "ext_fy", "ext_fz"};
 }
 
 void SimpleWalking::logValues(double* v) const {
@@ -69,12 +177,14 @@ void SimpleWalking::logValues(double* v) const {
                            out_->feet[0].pose.translation().x(), out_->feet[0].pose.translation().y(),
                            out_->feet[0].pose.translation().z(), out_->feet[1].pose.translation().x(),
                            out_->feet[1].pose.translation().y(), out_->feet[1].pose.translation().z(),
-                           static_cast<double>(out_->ik_status)};
+                           static_cast<double>(out_->ik_status), external_force_.x(), external_force_.y(),
+                           external_force_.z()};
   std::copy(std::begin(values), std::end(values), v);
 }
 
 void SimpleWalking::addSummary(nlohmann::json& s, const sim::TrueState& end) const {
   s["planner"] = "simple";
+  s["adjust"] = p_.adjust == AdjustMode::None ? "none" : p_.adjust == AdjustMode::Mpc ? "mpc" : "rhp";
   s["steps"] = plan_.swings;
   s["plan_end_time_s"] = plan_.end_time;
   s["plan_final_base_xy"] = {plan_.final_base_xy.x(), plan_.final_base_xy.y()};
@@ -82,6 +192,13 @@ void SimpleWalking::addSummary(nlohmann::json& s, const sim::TrueState& end) con
   s["ik_failures"] = control_.ik().failures();
   s["ik_fallbacks"] = control_.ik().fallbacks();
   s["swing_replans"] = control_.swingReplans();
+  s["solver_failures"] = mpc_ ? mpc_->failures() : 0;
+  s["max_step_adjustment_m"] = max_adjustment_;
+  s["max_step_adjustment_at"] = max_adjustment_at_;
+  if (mpc_) {
+    s["mpc_problem"] = {{"variables", mpc_->variables()}, {"constraints", mpc_->constraints()},
+                        {"jacobian_nonzeros", mpc_->jacobianNonzeros()}, {"hessian_nonzeros", mpc_->hessianNonzeros()}};
+  }
 }
 
 }  // namespace stylewalk::walking

@@ -1,6 +1,9 @@
 #pragma once
-// The walking stack for `stylewalk walk`: a plan source (for now the model-based SimplePlanner) feeding the
-// trajectory control layer, with legged odometry and the foot F/T ZMP as feedback.
+// The walking stack for `stylewalk walk`: a nominal plan (for now the model-based SimplePlanner), optionally
+// adjusted every T_MPC by the centroidal NMPC (`mpc`: fed back the measured centroidal state; `rhp`: fed back
+// its own integrated state, with the measured external wrench), tracked by the trajectory control layer, with
+// legged odometry and the foot F/T ZMP as feedback.
+#include "stylewalk/adjustment/CentroidalMpc.hpp"
 #include "stylewalk/control/TrajectoryController.hpp"
 #include "stylewalk/estimation/LeggedOdometry.hpp"
 #include "stylewalk/generation/SimplePlanner.hpp"
@@ -8,12 +11,19 @@
 
 namespace stylewalk::walking {
 
+enum class AdjustMode { None, Mpc, Rhp };
+
 struct WalkingParams {
   generation::SimplePlannerParams planner;
   control::TrajectoryControlParams control;
-  double min_foot_force = 20.0;  // N: a foot below this is not used for the ZMP
+  adjustment::CentroidalMpcParams mpc;
+  AdjustMode adjust = AdjustMode::None;
+  double min_foot_force = 20.0;          // N: a foot below this is not used for the ZMP
+  double velocity_filter_time = 0.05;    // s, low-pass of the finite-difference centroidal velocity (mpc mode)
+  double external_force_threshold = 0.7; // N/kg: smaller arm F/T wrenches count as zero (reference implementation)
   static WalkingParams fromConfig(io::Config& c);
 };
+AdjustMode parseAdjustMode(const std::string& s);  // "none" | "mpc" | "rhp"; throws io::InputError
 
 class SimpleWalking : public Controller {
  public:
@@ -21,6 +31,7 @@ class SimpleWalking : public Controller {
   SimpleWalking(robot::MjModelPtr model, const WalkingParams& p, double control_dt);
 
   void step(const sim::Sensors& sensors, robot::JointVector& s_ref, robot::JointVector& ds_ref) override;
+  void addTimings(io::TimingTable& t) const override;
   std::vector<std::string> logColumns() const override;
   void logValues(double* out) const override;
   void addSummary(nlohmann::json& summary, const sim::TrueState& end) const override;
@@ -28,17 +39,32 @@ class SimpleWalking : public Controller {
   const generation::SimplePlan& plan() const { return plan_; }
   double duration() const { return plan_.end_time; }
   const math::QpProblem& lastIkProblem() const { return control_.ik().lastProblem(); }
+  adjustment::CentroidalMpc* mpc() { return mpc_.get(); }
+  const control::Plan& controlPlan() const { return control_plan_; }
 
  private:
   int anchorFoot(double t) const;
+  void adjust(double t);
+  Eigen::Vector3d externalForce(const sim::Sensors& sensors);
 
   WalkingParams p_;
   double dt_;
   generation::SimplePlan plan_;
+  control::Plan control_plan_;  // what the control layer follows: nominal, or adjusted by the NMPC
   estimation::LeggedOdometry odometry_;
   control::TrajectoryController control_;
+  std::unique_ptr<adjustment::CentroidalMpc> mpc_;
   control::ControlFeedback feedback_;
   const control::ControlOutput* out_ = nullptr;
+  robot::Frame arm_ft_[2];
+  Eigen::Vector3d arm_bias_[2] = {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};  // world, from standing
+  int arm_bias_samples_ = 0;
+  Eigen::Vector3d external_force_ = Eigen::Vector3d::Zero();
+  long tick_ = 0;
+  int ticks_per_mpc_ = 25;
+  io::TimingStats control_timing_, adjustment_timing_;
+  double max_adjustment_ = 0;
+  nlohmann::json max_adjustment_at_ = nullptr;
 };
 
 }  // namespace stylewalk::walking
