@@ -5,3 +5,6 @@ target_link_libraries(bench_robot PRIVATE stylewalk_sim benchmark::benchmark)
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
 add_executable(bench_control bench_control.cpp ../tests/math/IpoptQp.cpp)
 target_link_libraries(bench_control PRIVATE stylewalk_walking PkgConfig::IPOPT benchmark::benchmark)
+
+add_executable(bench_adjustment bench_adjustment.cpp)
+target_link_libraries(bench_adjustment PRIVATE stylewalk_adjustment stylewalk_generation)

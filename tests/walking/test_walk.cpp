@@ -48,3 +48,25 @@ TEST(Walk, ScriptedPlanForwardTurnLateralStop) {
   EXPECT_LT(row(t_lateral)[x] - log.rows.back()[x] - p.lateral_steps * p.lateral_step, 0.03);
   EXPECT_GT(row(t_lateral)[x] - log.rows.back()[x], 0.8 * p.lateral_steps * p.lateral_step);
 }
+
+// The NMPC as a receding-horizon planner on the model-based plan, undisturbed: it walks the whole plan and
+// leaves the steps where they were planned.
+TEST(Walk, RecedingHorizonPlannerKeepsTheNominalStepsUndisturbed) {
+  const auto model = sw::robot::loadModel(sw::robot::defaultModelPath());
+  sw::sim::Plant plant(model, sw::sim::PlantParams{});
+  sw::walking::WalkingParams params;
+  params.adjust = sw::walking::AdjustMode::Rhp;
+  sw::walking::SimpleWalking walker(model, params, plant.params().control_dt);
+  sw::walking::RunOptions o;
+  o.command = "walk";
+  o.duration_s = walker.duration();
+  o.out = std::filesystem::temp_directory_path() / "stylewalk_walk_rhp";
+  std::filesystem::remove_all(o.out);
+  const auto s = sw::walking::run(plant, walker, o);
+  EXPECT_FALSE(s["fell"].get<bool>());
+  EXPECT_EQ(s["solver_failures"], 0);
+  EXPECT_LT(s["max_step_adjustment_m"].get<double>(), 0.01);
+  EXPECT_LT(s["final_base_error_m"].get<double>(), 0.10);
+  EXPECT_EQ(s["adjust"], "rhp");
+  EXPECT_GT(s["timing"]["adjustment"]["calls"].get<int>(), 600);
+}

@@ -709,7 +709,7 @@ const MpcSolution& CentroidalMpc::solve(double t, const MpcState& s, const contr
                           "warm_start_slack_bound_frac", "warm_start_mult_bound_push"})
       opt->SetNumericValue(o, 1e-6);
   }
-  opt->SetNumericValue("mu_init", warm ? 1e-2 : 0.1);
+  opt->SetNumericValue("mu_init", warm ? 1e-3 : 0.1);
   const auto t0 = std::chrono::steady_clock::now();
   auto* nlp = static_cast<MpcNlp*>(Ipopt::GetRawPtr(P.nlp));
   const Eigen::VectorXd x_before = P.x;

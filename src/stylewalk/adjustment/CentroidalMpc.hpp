@@ -31,19 +31,20 @@ struct CentroidalMpcParams {
   double sampling_time = 0.05;     // T_MPC, s
   double adjustment_prevention_time = 0.2;  // s before touchdown in which a landing can no longer move
   double friction = 0.33;          // static friction coefficient (4-face pyramid per corner)
-  Eigen::Vector2d corner_half = {0.08, 0.03};  // contact vertices (+-x, +-y) in the sole frame, m
-  Eigen::Vector2d box_x = {-0.02, 0.02};       // step-adjustment box, contact frame x, m
-  Eigen::Vector2d box_y_outward = {0.0, 0.05}; // left foot y in [lo, hi]; mirrored for the right foot
-  Eigen::Vector3d com_weight = {10, 10, 100};
-  double angular_momentum_weight = 500;
-  double contact_position_weight = 60;
-  Eigen::Vector3d force_rate_weight = {0.1, 0.1, 10};
+  // Defaults: the authors' simulation configuration (ergoCubGazeboV1_1), except friction (our ground has 1.0).
+  Eigen::Vector2d corner_half = {0.11666, 0.04854};  // contact vertices (+-x, +-y) in the sole frame, m
+  Eigen::Vector2d box_x = {-0.01, 0.01};       // step-adjustment box, contact frame x, m
+  Eigen::Vector2d box_y_outward = {-0.01, 0.05};  // left foot y in [lo, hi]; mirrored for the right foot
+  Eigen::Vector3d com_weight = {2, 2, 110};
+  double angular_momentum_weight = 1;   // the robot configuration's 500 moves undisturbed steps by 5 cm
+  double contact_position_weight = 20;
+  Eigen::Vector3d force_rate_weight = {10, 10, 10};
   double force_symmetry_weight = 10;
-  double force_weight = 10;
+  double force_weight = 100;
   double velocity_regularisation = 1e-3;
   bool cbf = true;
-  double com_z_min = 0.68, com_z_max = 0.71;  // m
-  int cbf_horizon = 1;
+  double com_z_min = 0.68, com_z_max = 0.71;  // m (the robot configuration; the simulation one has 0.72)
+  int cbf_horizon = 2;
   double cbf_gamma = 0.1;
   double tolerance = 1e-3;         // Ipopt tol
   int max_iterations = 30;         // per solve (Ipopt 3.11's max_cpu_time counts across warm-started solves)

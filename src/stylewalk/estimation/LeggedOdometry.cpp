@@ -1,5 +1,7 @@
 #include "stylewalk/estimation/LeggedOdometry.hpp"
 
+#include <algorithm>
+
 #include "stylewalk/math/SO3.hpp"
 
 namespace stylewalk::estimation {
@@ -20,16 +22,20 @@ void LeggedOdometry::update(const robot::JointVector& s, int anchor, const Eigen
   s_ = s;
 }
 
-void LeggedOdometry::updateVelocity(double dt, double tau) {
-  if (has_prev_) {
-    const double a = dt / (tau + dt);
+void LeggedOdometry::updateVelocity(double dt, int window, double tau) {
+  window = std::clamp(window, 1, kHistory - 1);
+  base_history_[samples_ % kHistory] = base_;
+  s_history_[samples_ % kHistory] = s_;
+  if (samples_ >= window) {
+    const auto& b0 = base_history_[(samples_ - window) % kHistory];
+    const auto& s0 = s_history_[(samples_ - window) % kHistory];
+    const double span = window * dt, a = dt / (tau + dt);
     robot::Vector6d twist;
-    twist << (base_.translation() - prev_base_.translation()) / dt,
-        math::logSO3(base_.linear() * prev_base_.linear().transpose()) / dt;
+    twist << (base_.translation() - b0.translation()) / span, math::logSO3(base_.linear() * b0.linear().transpose()) / span;
     twist_ += a * (twist - twist_);
-    ds_ += a * ((s_ - prev_s_) / dt - ds_);
+    ds_ += a * ((s_ - s0) / span - ds_);
   }
-  prev_base_ = base_, prev_s_ = s_, has_prev_ = true;
+  ++samples_;
   model_.setState(base_.translation(), Eigen::Quaterniond(base_.linear()), twist_, s_, ds_);
   const robot::Vector6d h = model_.centroidalMomentum() / model_.totalMass();
   com_vel_ = h.head<3>(), ang_mom_ = h.tail<3>();

@@ -3,6 +3,8 @@
 // the base tilt (roll, pitch) comes from the IMU, its yaw and position from the kinematics of the stance
 // foot, whose sole origin is held at its known position. A stance foot rolling over its edge thus shows up
 // as a tilted base, which the kinematics alone could not see. The CoM and soles follow from that base.
+#include <array>
+
 #include "stylewalk/robot/RobotModel.hpp"
 
 namespace stylewalk::estimation {
@@ -14,9 +16,11 @@ class LeggedOdometry {
   void update(const robot::JointVector& s, int anchor, const Eigen::Isometry3d& anchor_pose,
               const Eigen::Matrix3d& imu);
 
-  // Centroidal velocity from finite differences of the base pose and the encoders, low-passed (first order,
-  // time constant tau): CoM velocity and angular momentum per unit mass. Until the Kalman filter exists.
-  void updateVelocity(double dt, double tau);
+  // Centroidal velocity from finite differences of the base pose and the encoders over the last `window`
+  // ticks (the encoders' quantisation makes one-tick differences useless: 3.8e-4 rad / 2 ms = 0.19 rad/s),
+  // low-passed (first order, time constant tau): CoM velocity and angular momentum per unit mass.
+  // Until the Kalman filter exists.
+  void updateVelocity(double dt, int window, double tau);
   const Eigen::Vector3d& comVelocity() const { return com_vel_; }
   const Eigen::Vector3d& angularMomentum() const { return ang_mom_; }  // about the CoM, per unit mass
 
@@ -29,12 +33,15 @@ class LeggedOdometry {
  private:
   robot::RobotModel model_;
   robot::Frame soles_[2];
-  Eigen::Isometry3d base_ = Eigen::Isometry3d::Identity(), prev_base_ = Eigen::Isometry3d::Identity();
-  robot::JointVector s_ = robot::JointVector::Zero(), prev_s_ = robot::JointVector::Zero();
+  static constexpr int kHistory = 64;
+  Eigen::Isometry3d base_ = Eigen::Isometry3d::Identity();
+  robot::JointVector s_ = robot::JointVector::Zero();
+  std::array<Eigen::Isometry3d, kHistory> base_history_;
+  std::array<robot::JointVector, kHistory> s_history_;
+  long samples_ = 0;
   robot::Vector6d twist_ = robot::Vector6d::Zero();
   robot::JointVector ds_ = robot::JointVector::Zero();
   Eigen::Vector3d com_vel_ = Eigen::Vector3d::Zero(), ang_mom_ = Eigen::Vector3d::Zero();
-  bool has_prev_ = false;
 };
 
 }  // namespace stylewalk::estimation

@@ -24,6 +24,7 @@ WalkingParams WalkingParams::fromConfig(io::Config& c) {
   p.mpc = adjustment::CentroidalMpcParams::fromConfig(c);
   p.adjust = parseAdjustMode(c.string("adjustment.mode", "none"));
   p.min_foot_force = c.number("control.min_foot_force", p.min_foot_force, 0, 500);
+  p.velocity_window = c.number("estimation.velocity_window", p.velocity_window, 0.002, 0.12);
   p.velocity_filter_time = c.number("estimation.velocity_filter_time", p.velocity_filter_time, 0, 1);
   p.external_force_threshold = c.number("estimation.external_force_threshold", p.external_force_threshold, 0, 100);
   return p;
@@ -71,7 +72,10 @@ Eigen::Vector3d SimpleWalking::externalForce(const sim::Sensors& s) {
   Eigen::Vector3d total = Eigen::Vector3d::Zero();
   for (int k = 0; k < 2; ++k) {
     const Eigen::Vector3d f = odometry_.frame(arm_ft_[k]).linear() * w[k]->force;
-    if (s.t < plan_.plan.feet[0].steps.front().t_off - 0.5) {  // standing still: learn the bias
+    arm_world_[k] = f;
+    const double first_lift = std::min(plan_.plan.feet[0].steps.front().t_off, plan_.plan.feet[1].steps.front().t_off);
+    if (s.t < first_lift - 0.3) {  // standing still: learn the bias (after the first 0.3 s of settling)
+      if (s.t < 0.3) continue;
       arm_bias_[k] = (arm_bias_[k] * arm_bias_samples_ + f) / (arm_bias_samples_ + 1);
       if (k == 1) ++arm_bias_samples_;
       continue;
@@ -97,8 +101,8 @@ void SimpleWalking::adjust(double t) {
   state.external_force = external_force_;
   state.external_torque = (odometry_.frame(arm_ft_[1]).translation() - state.com).cross(external_force_);
   const auto& sol = mpc_->solve(t, state, plan_.plan, control_plan_.feet);
-  // adjusted landings of the steps that have not landed yet
-  for (int i = 0; i < 2; ++i) {
+  // adjusted landings of the steps that have not landed yet (a failed solve changes none)
+  for (int i = 0; i < 2 && sol.ok; ++i) {
     const int idx = sol.landing_step[i];
     if (idx < 0 || control_plan_.feet[i].steps[idx].t_on <= t) continue;
     control_plan_.feet[i].steps[idx].position = sol.landing[i];
@@ -114,8 +118,11 @@ void SimpleWalking::adjust(double t) {
   ref.t0 = t, ref.dt = p_.mpc.sampling_time;
   ref.samples.resize(N + 1);
   for (int k = 0; k <= N; ++k) {
-    ref.samples[k].com = sol.com[k];
-    ref.samples[k].com_vel = sol.com_vel[k];
+    // the height stays the nominal one: the IK's root-height task is hard, and a few millimetres of NMPC height
+    // drift straighten the knees into an infeasible IK
+    const control::CentroidalSample nominal = plan_.plan.centroidal.at(t + k * ref.dt);
+    ref.samples[k].com << sol.com[k].head<2>(), nominal.com.z();
+    ref.samples[k].com_vel << sol.com_vel[k].head<2>(), nominal.com_vel.z();
     ref.samples[k].ang_mom = sol.ang_mom[k];
     ref.samples[k].zmp = sol.zmps[std::min(k, N - 1)];
   }
@@ -129,7 +136,7 @@ void SimpleWalking::step(const sim::Sensors& sensors, robot::JointVector& s_ref,
   const auto& seq = control_plan_.feet[anchor];
   const int idx = std::max(seq.activeAt(t), 0);
   odometry_.update(sensors.s, anchor, seq.steps[idx].pose(), sensors.imu_orientation.toRotationMatrix());
-  odometry_.updateVelocity(dt_, p_.velocity_filter_time);
+  odometry_.updateVelocity(dt_, static_cast<int>(std::lround(p_.velocity_window / dt_)), p_.velocity_filter_time);
   external_force_ = externalForce(sensors);
   double adjustment_ms = 0;
   if (mpc_ && tick_ % ticks_per_mpc_ == 0) {
@@ -164,7 +171,7 @@ void SimpleWalking::addTimings(io::TimingTable& t) const {
 std::vector<std::string> SimpleWalking::logColumns() const {
   return {"com_ref_x", "com_ref_y", "com_ref_z", "com_des_x", "com_des_y", "com_meas_x", "com_meas_y",
           "zmp_ref_x", "zmp_ref_y", "zmp_meas_x", "zmp_meas_y", "l_foot_des_x", "l_foot_des_y", "l_foot_des_z",
-          "r_foot_des_x", "r_foot_des_y", "r_foot_des_z", "ik_status", "ext_fx", "ext_fy", "ext_fz"};
+          "r_foot_des_x", "r_foot_des_y", "r_foot_des_z", "ik_status", "ext_fx", "ext_fy", "ext_fz", "l_arm_fx", "l_arm_fy", "l_arm_fz", "r_arm_fx", "r_arm_fy", "r_arm_fz"};
 }
 
 void SimpleWalking::logValues(double* v) const {
@@ -178,7 +185,8 @@ void SimpleWalking::logValues(double* v) const {
                            out_->feet[0].pose.translation().z(), out_->feet[1].pose.translation().x(),
                            out_->feet[1].pose.translation().y(), out_->feet[1].pose.translation().z(),
                            static_cast<double>(out_->ik_status), external_force_.x(), external_force_.y(),
-                           external_force_.z()};
+                           external_force_.z(), arm_world_[0].x(), arm_world_[0].y(), arm_world_[0].z(),
+                           arm_world_[1].x(), arm_world_[1].y(), arm_world_[1].z()};
   std::copy(std::begin(values), std::end(values), v);
 }
 

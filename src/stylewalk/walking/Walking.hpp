@@ -19,7 +19,8 @@ struct WalkingParams {
   adjustment::CentroidalMpcParams mpc;
   AdjustMode adjust = AdjustMode::None;
   double min_foot_force = 20.0;          // N: a foot below this is not used for the ZMP
-  double velocity_filter_time = 0.05;    // s, low-pass of the finite-difference centroidal velocity (mpc mode)
+  double velocity_window = 0.02;         // s, span of the finite differences of the centroidal velocity (mpc mode)
+  double velocity_filter_time = 0.02;    // s, low-pass after them
   double external_force_threshold = 0.7; // N/kg: smaller arm F/T wrenches count as zero (reference implementation)
   static WalkingParams fromConfig(io::Config& c);
 };
@@ -60,6 +61,7 @@ class SimpleWalking : public Controller {
   Eigen::Vector3d arm_bias_[2] = {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};  // world, from standing
   int arm_bias_samples_ = 0;
   Eigen::Vector3d external_force_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d arm_world_[2] = {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};  // arm F/T force, world
   long tick_ = 0;
   int ticks_per_mpc_ = 25;
   io::TimingStats control_timing_, adjustment_timing_;
