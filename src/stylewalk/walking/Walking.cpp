@@ -26,6 +26,8 @@ WalkingParams WalkingParams::fromConfig(io::Config& c) {
   p.min_foot_force = c.number("control.min_foot_force", p.min_foot_force, 0, 500);
   p.velocity_window = c.number("estimation.velocity_window", p.velocity_window, 0.002, 0.12);
   p.velocity_filter_time = c.number("estimation.velocity_filter_time", p.velocity_filter_time, 0, 1);
+  p.feedback_gain = c.number("adjustment.feedback_gain", p.feedback_gain, 0, 1);
+  p.external_force_filter_time = c.number("estimation.external_force_filter_time", p.external_force_filter_time, 0, 1);
   p.external_force_threshold = c.number("estimation.external_force_threshold", p.external_force_threshold, 0, 100);
   return p;
 }
@@ -83,20 +85,29 @@ Eigen::Vector3d SimpleWalking::externalForce(const sim::Sensors& s) {
     total += f - arm_bias_[k];
   }
   total /= control_.ik().totalMass();
-  return total.norm() < p_.external_force_threshold ? Eigen::Vector3d::Zero() : total;
+  // low-passed: the arm's own inertial forces ring at the servo frequency after a push
+  const double a = dt_ / (p_.external_force_filter_time + dt_);
+  external_force_filtered_ += a * (total - external_force_filtered_);
+  return external_force_filtered_.norm() < p_.external_force_threshold ? Eigen::Vector3d::Zero()
+                                                                       : external_force_filtered_;
 }
 
 void SimpleWalking::adjust(double t) {
   const auto t0 = std::chrono::steady_clock::now();
   adjustment::MpcState state;
-  if (p_.adjust == AdjustMode::Mpc || control_plan_.centroidal.samples.size() < 2 || tick_ == 0) {
-    state.com = odometry_.com();
-    state.com_vel = odometry_.comVelocity();
-    state.ang_mom = odometry_.angularMomentum();
-    if (p_.adjust == AdjustMode::Rhp) state.com_vel = plan_.plan.centroidal.at(t).com_vel, state.ang_mom.setZero();
-  } else {  // rhp: the state the previous solution predicted for now
-    const control::CentroidalSample s = control_plan_.centroidal.at(t);
+  if (control_plan_.centroidal.samples.size() < 2 || tick_ == 0 || p_.adjust == AdjustMode::Rhp) {
+    // rhp: the state the previous solution predicted for now (the nominal one on the first solve)
+    const control::CentroidalSample s = tick_ == 0 ? plan_.plan.centroidal.at(t) : control_plan_.centroidal.at(t);
     state.com = s.com, state.com_vel = s.com_vel, state.ang_mom = s.ang_mom;
+  }
+  if (p_.adjust == AdjustMode::Mpc) {
+    // mpc: the measured state, blended with the prediction by feedback_gain (1 = the measured state alone)
+    const control::CentroidalSample s = tick_ == 0 ? plan_.plan.centroidal.at(t) : control_plan_.centroidal.at(t);
+    const double k = tick_ == 0 ? 1.0 : p_.feedback_gain;
+    const Eigen::Vector3d h = odometry_.angularMomentum();
+    state.com = s.com + k * (odometry_.com() - s.com);
+    state.com_vel = s.com_vel + k * (odometry_.comVelocity() - s.com_vel);
+    state.ang_mom = s.ang_mom + k * (h - s.ang_mom);
   }
   state.external_force = external_force_;
   state.external_torque = (odometry_.frame(arm_ft_[1]).translation() - state.com).cross(external_force_);

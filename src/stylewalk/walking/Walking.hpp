@@ -18,10 +18,12 @@ struct WalkingParams {
   control::TrajectoryControlParams control;
   adjustment::CentroidalMpcParams mpc;
   AdjustMode adjust = AdjustMode::None;
+  double feedback_gain = 1.0;            // mpc: initial state = predicted + gain (measured - predicted)
   double min_foot_force = 20.0;          // N: a foot below this is not used for the ZMP
   double velocity_window = 0.02;         // s, span of the finite differences of the centroidal velocity (mpc mode)
   double velocity_filter_time = 0.02;    // s, low-pass after them
   double external_force_threshold = 0.7; // N/kg: smaller arm F/T wrenches count as zero (reference implementation)
+  double external_force_filter_time = 0.05;  // s, low-pass of the arm F/T external force
   static WalkingParams fromConfig(io::Config& c);
 };
 AdjustMode parseAdjustMode(const std::string& s);  // "none" | "mpc" | "rhp"; throws io::InputError
@@ -60,7 +62,7 @@ class SimpleWalking : public Controller {
   robot::Frame arm_ft_[2];
   Eigen::Vector3d arm_bias_[2] = {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};  // world, from standing
   int arm_bias_samples_ = 0;
-  Eigen::Vector3d external_force_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d external_force_ = Eigen::Vector3d::Zero(), external_force_filtered_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d arm_world_[2] = {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};  // arm F/T force, world
   long tick_ = 0;
   int ticks_per_mpc_ = 25;
