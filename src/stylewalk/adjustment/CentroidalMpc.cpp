@@ -618,15 +618,13 @@ const MpcSolution& CentroidalMpc::solve(double t, const MpcState& s, const contr
     }
     const double tk = t + k * T;
     const bool l = P.en[k][0], r = P.en[k][1];
-    if (l && r) {  // double support: the share moves linearly to the foot that landed last
-      const auto& a = nominal.feet[0].steps[nominal.feet[0].activeAt(tk)];
-      const auto& b = nominal.feet[1].steps[nominal.feet[1].activeAt(tk)];
-      const double t_on = std::max(a.t_on, b.t_on), t_off = std::min(a.t_off, b.t_off);
-      double w_new = 0.5;
-      if (std::isfinite(t_on) && std::isfinite(t_off) && t_off > t_on) w_new = std::clamp((tk - t_on) / (t_off - t_on), 0.0, 1.0);
-      const bool left_new = a.t_on > b.t_on;
-      P.share[k] = left_new ? std::array<double, 2>{w_new, 1 - w_new} : std::array<double, 2>{1 - w_new, w_new};
-      if (!std::isfinite(t_on) || !std::isfinite(t_off)) P.share[k] = {0.5, 0.5};
+    if (l && r) {
+      // double support: the share of each foot follows the nominal ZMP along the segment between the feet, i.e.
+      // the paper's linear interpolation across the transition for a plan whose ZMP moves linearly between them
+      const Eigen::Vector2d pl = P.pnom[k][0].head<2>(), pr = P.pnom[k][1].head<2>(), d = pl - pr;
+      const Eigen::Vector2d z = nominal.centroidal.at(tk).zmp;
+      const double w = std::clamp((z - pr).dot(d) / std::max(d.squaredNorm(), 1e-9), 0.0, 1.0);
+      P.share[k] = {w, 1 - w};
     } else {
       P.share[k] = {l ? 1.0 : 0.0, r ? 1.0 : 0.0};
     }
