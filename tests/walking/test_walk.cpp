@@ -8,17 +8,24 @@
 
 namespace sw = stylewalk;
 
-TEST(Walk, ScriptedPlanForwardTurnLateralStop) {
+namespace {
+// Walks the whole plan in MuJoCo; the log lands in a temporary folder `name`.
+nlohmann::json walkPlan(const sw::walking::WalkingParams& params, const std::string& name) {
   const auto model = sw::robot::loadModel(sw::robot::defaultModelPath());
   sw::sim::Plant plant(model, sw::sim::PlantParams{});
-  const sw::walking::WalkingParams params;
   sw::walking::SimpleWalking walker(model, params, plant.params().control_dt);
   sw::walking::RunOptions o;
   o.command = "walk";
   o.duration_s = walker.duration();
-  o.out = std::filesystem::temp_directory_path() / "stylewalk_walk";
+  o.out = std::filesystem::temp_directory_path() / name;
   std::filesystem::remove_all(o.out);
-  const auto s = sw::walking::run(plant, walker, o);
+  return sw::walking::run(plant, walker, o);
+}
+}  // namespace
+
+TEST(Walk, ScriptedPlanForwardTurnLateralStop) {
+  const sw::walking::WalkingParams params;
+  const auto s = walkPlan(params, "stylewalk_walk");
 
   EXPECT_FALSE(s["fell"].get<bool>());
   EXPECT_LT(s["final_base_error_m"].get<double>(), 0.10);
@@ -26,7 +33,7 @@ TEST(Walk, ScriptedPlanForwardTurnLateralStop) {
   EXPECT_EQ(s["joint_limit_violations"], 0);
   EXPECT_EQ(s["ik_failures"], 0);
 
-  const auto log = sw::io::readLog(o.out / "log.csv");
+  const auto log = sw::io::readLog(std::filesystem::temp_directory_path() / "stylewalk_walk" / "log.csv");
   const int t = log.column("t"), x = log.column("base_x"), y = log.column("base_y");
   const int qw = log.column("base_qw");
   auto row = [&](double time) { return log.rows.at(static_cast<size_t>(std::lround(time / 0.002)) - 1); };
@@ -52,17 +59,9 @@ TEST(Walk, ScriptedPlanForwardTurnLateralStop) {
 // The NMPC as a receding-horizon planner on the model-based plan, undisturbed: it walks the whole plan and
 // leaves the steps where they were planned.
 TEST(Walk, RecedingHorizonPlannerKeepsTheNominalStepsUndisturbed) {
-  const auto model = sw::robot::loadModel(sw::robot::defaultModelPath());
-  sw::sim::Plant plant(model, sw::sim::PlantParams{});
   sw::walking::WalkingParams params;
   params.adjust = sw::walking::AdjustMode::Rhp;
-  sw::walking::SimpleWalking walker(model, params, plant.params().control_dt);
-  sw::walking::RunOptions o;
-  o.command = "walk";
-  o.duration_s = walker.duration();
-  o.out = std::filesystem::temp_directory_path() / "stylewalk_walk_rhp";
-  std::filesystem::remove_all(o.out);
-  const auto s = sw::walking::run(plant, walker, o);
+  const auto s = walkPlan(params, "stylewalk_walk_rhp");
   EXPECT_FALSE(s["fell"].get<bool>());
   EXPECT_EQ(s["solver_failures"], 0);
   EXPECT_LT(s["max_step_adjustment_m"].get<double>(), 0.01);

@@ -379,8 +379,9 @@ void CentroidalMpc::Impl::buildHessianPattern() {
   for (int k = 0; k <= cbfRows() + 1; ++k) hess_cbf_slots.push_back(slot(sx(k) + 2, sx(k) + 2));
 }
 
-void CentroidalMpc::Impl::hessianValues(const double* X, double sigma, const double* lam, double* values) const {
-  (void)X;
+// The Lagrangian Hessian does not depend on x: the costs are quadratic and the constraints at most bilinear
+// (dynamics) or quadratic (CBF) in the variables.
+void CentroidalMpc::Impl::hessianValues(const double*, double sigma, const double* lam, double* values) const {
   std::fill(values, values + hess_rows.size(), 0.0);
   for (const auto& r : residuals) {
     int s = 0;

@@ -42,8 +42,6 @@ class SimpleWalking : public Controller {
   const generation::SimplePlan& plan() const { return plan_; }
   double duration() const { return plan_.end_time; }
   const math::QpProblem& lastIkProblem() const { return control_.ik().lastProblem(); }
-  adjustment::CentroidalMpc* mpc() { return mpc_.get(); }
-  const control::Plan& controlPlan() const { return control_plan_; }
 
  private:
   int anchorFoot(double t) const;
