@@ -69,3 +69,15 @@ TEST(Walk, RecedingHorizonPlannerKeepsTheNominalStepsUndisturbed) {
   EXPECT_EQ(s["adjust"], "rhp");
   EXPECT_GT(s["timing"]["adjustment"]["calls"].get<int>(), 600);
 }
+
+// The NMPC in mpc mode (measured CoM position fed back), undisturbed: it walks the whole plan.
+TEST(Walk, MpcWithMeasuredComWalksThePlanUndisturbed) {
+  sw::walking::WalkingParams params;
+  params.adjust = sw::walking::AdjustMode::Mpc;
+  const auto s = walkPlan(params, "stylewalk_walk_mpc");
+  EXPECT_FALSE(s["fell"].get<bool>());
+  EXPECT_EQ(s["solver_failures"], 0);
+  EXPECT_LT(s["max_step_adjustment_m"].get<double>(), 0.01);
+  EXPECT_LT(s["final_base_error_m"].get<double>(), 0.10);
+  EXPECT_EQ(s["adjust"], "mpc");
+}

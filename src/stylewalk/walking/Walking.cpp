@@ -26,7 +26,9 @@ WalkingParams WalkingParams::fromConfig(io::Config& c) {
   p.min_foot_force = c.number("control.min_foot_force", p.min_foot_force, 0, 500);
   p.velocity_window = c.number("estimation.velocity_window", p.velocity_window, 0.002, 0.12);
   p.velocity_filter_time = c.number("estimation.velocity_filter_time", p.velocity_filter_time, 0, 1);
-  p.feedback_gain = c.number("adjustment.feedback_gain", p.feedback_gain, 0, 1);
+  p.feedback_gain[0] = c.number("adjustment.feedback_gain_position", p.feedback_gain[0], 0, 1);
+  p.feedback_gain[1] = c.number("adjustment.feedback_gain_velocity", p.feedback_gain[1], 0, 1);
+  p.feedback_gain[2] = c.number("adjustment.feedback_gain_angular_momentum", p.feedback_gain[2], 0, 1);
   p.external_force_filter_time = c.number("estimation.external_force_filter_time", p.external_force_filter_time, 0, 1);
   p.external_force_threshold = c.number("estimation.external_force_threshold", p.external_force_threshold, 0, 100);
   return p;
@@ -101,13 +103,12 @@ void SimpleWalking::adjust(double t) {
     state.com = s.com, state.com_vel = s.com_vel, state.ang_mom = s.ang_mom;
   }
   if (p_.adjust == AdjustMode::Mpc) {
-    // mpc: the measured state, blended with the prediction by feedback_gain (1 = the measured state alone)
+    // mpc: the measured state, blended with the prediction per quantity (1 = measured alone, 0 = predicted)
     const control::CentroidalSample s = tick_ == 0 ? plan_.plan.centroidal.at(t) : control_plan_.centroidal.at(t);
-    const double k = tick_ == 0 ? 1.0 : p_.feedback_gain;
-    const Eigen::Vector3d h = odometry_.angularMomentum();
-    state.com = s.com + k * (odometry_.com() - s.com);
-    state.com_vel = s.com_vel + k * (odometry_.comVelocity() - s.com_vel);
-    state.ang_mom = s.ang_mom + k * (h - s.ang_mom);
+    const Eigen::Vector3d k = tick_ == 0 ? Eigen::Vector3d::Ones() : p_.feedback_gain;
+    state.com = s.com + k[0] * (odometry_.com() - s.com);
+    state.com_vel = s.com_vel + k[1] * (odometry_.comVelocity() - s.com_vel);
+    state.ang_mom = s.ang_mom + k[2] * (odometry_.angularMomentum() - s.ang_mom);
   }
   state.external_force = external_force_;
   state.external_torque = (odometry_.frame(arm_ft_[1]).translation() - state.com).cross(external_force_);

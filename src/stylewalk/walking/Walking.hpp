@@ -18,7 +18,11 @@ struct WalkingParams {
   control::TrajectoryControlParams control;
   adjustment::CentroidalMpcParams mpc;
   AdjustMode adjust = AdjustMode::None;
-  double feedback_gain = 1.0;            // mpc: initial state = predicted + gain (measured - predicted)
+  // mpc: initial state = predicted + gain (measured - predicted), for CoM position, CoM velocity and angular
+  // momentum. The paper feeds back all three (1, 1, 1); here that falls within 6 s even with exact velocities
+  // (the position-controlled robot follows each replanned trajectory, and its measured velocity oscillates
+  // within a step far more than the centroidal model's), so the default feeds back the CoM position only.
+  Eigen::Vector3d feedback_gain = {1.0, 0.0, 0.0};
   double min_foot_force = 20.0;          // N: a foot below this is not used for the ZMP
   double velocity_window = 0.02;         // s, span of the finite differences of the centroidal velocity (mpc mode)
   double velocity_filter_time = 0.02;    // s, low-pass after them
