@@ -117,3 +117,11 @@ TEST(Cli, WalkWritesTheSummaryOfThePlan) {
   EXPECT_GT(s["timing"]["control"]["calls"].get<int>(), 1000);
   EXPECT_NE(runCli("walk --planner mann --out " + (d / "out2").string()).status, 0);  // not available yet
 }
+
+TEST(Cli, BadAdjustmentModeIsNamed) {
+  const auto d = fresh("stylewalk_cli_adjust");
+  std::ofstream(d / "c.toml") << "[adjustment]\nmode = \"fast\"\n";
+  expectRejected("walk --config " + (d / "c.toml").string() + " --out " + (d / "out").string(), "adjustment.mode",
+                 d / "out");
+  expectRejected("walk --adjust fast --out " + (d / "out").string(), "--adjust", d / "out");
+}

@@ -22,7 +22,11 @@ WalkingParams WalkingParams::fromConfig(io::Config& c) {
   p.planner = generation::SimplePlannerParams::fromConfig(c);
   p.control = control::TrajectoryControlParams::fromConfig(c);
   p.mpc = adjustment::CentroidalMpcParams::fromConfig(c);
-  p.adjust = parseAdjustMode(c.string("adjustment.mode", "none"));
+  try {
+    p.adjust = parseAdjustMode(c.string("adjustment.mode", "none"));
+  } catch (const io::InputError& e) {
+    throw io::InputError("config " + c.origin() + ": key 'adjustment.mode': " + e.what());
+  }
   p.min_foot_force = c.number("control.min_foot_force", p.min_foot_force, 0, 500);
   p.velocity_window = c.number("estimation.velocity_window", p.velocity_window, 0.002, 0.12);
   p.velocity_filter_time = c.number("estimation.velocity_filter_time", p.velocity_filter_time, 0, 1);
