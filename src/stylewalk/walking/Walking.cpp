@@ -73,49 +73,46 @@ int SimpleWalking::anchorFoot(double t) const {
   return a[0] >= 0 ? 0 : 1;
 }
 
-Eigen::Vector3d SimpleWalking::externalForce(const sim::Sensors& s) {
+void SimpleWalking::estimateExternalWrench(const sim::Sensors& s) {
   // arm F/T: the wrench the arm applies on the shoulder; minus its standing value (the arm's weight), the
-  // rest is what the environment applies on the arm. World frame, per unit mass, zeroed below the threshold.
+  // rest is what the environment applies on the arm. World frame, per unit mass, low-passed (the arm's own
+  // inertial forces ring at the servo frequency after a push), zeroed below the threshold.
   const sim::Wrench* w[2] = {&s.l_arm, &s.r_arm};
-  Eigen::Vector3d total = Eigen::Vector3d::Zero();
+  const double first_lift = std::min(plan_.plan.feet[0].steps.front().t_off, plan_.plan.feet[1].steps.front().t_off);
+  const bool learning = s.t < first_lift - 0.3;  // standing still: learn the bias (after 0.3 s of settling)
+  const double a = dt_ / (p_.external_force_filter_time + dt_);
   for (int k = 0; k < 2; ++k) {
-    const Eigen::Vector3d f = odometry_.frame(arm_ft_[k]).linear() * w[k]->force;
-    arm_world_[k] = f;
-    const double first_lift = std::min(plan_.plan.feet[0].steps.front().t_off, plan_.plan.feet[1].steps.front().t_off);
-    if (s.t < first_lift - 0.3) {  // standing still: learn the bias (after the first 0.3 s of settling)
-      if (s.t < 0.3) continue;
-      arm_bias_[k] = (arm_bias_[k] * arm_bias_samples_ + f) / (arm_bias_samples_ + 1);
-      if (k == 1) ++arm_bias_samples_;
+    arm_world_[k] = odometry_.frame(arm_ft_[k]).linear() * w[k]->force;
+    if (learning) {
+      if (s.t >= 0.3) arm_bias_[k] = (arm_bias_[k] * arm_bias_samples_ + arm_world_[k]) / (arm_bias_samples_ + 1);
       continue;
     }
-    total += f - arm_bias_[k];
+    const Eigen::Vector3d f = (arm_world_[k] - arm_bias_[k]) / control_.ik().totalMass();
+    arm_force_[k] += a * (f - arm_force_[k]);
   }
-  total /= control_.ik().totalMass();
-  // low-passed: the arm's own inertial forces ring at the servo frequency after a push
-  const double a = dt_ / (p_.external_force_filter_time + dt_);
-  external_force_filtered_ += a * (total - external_force_filtered_);
-  return external_force_filtered_.norm() < p_.external_force_threshold ? Eigen::Vector3d::Zero()
-                                                                       : external_force_filtered_;
+  if (learning && s.t >= 0.3) ++arm_bias_samples_;
+  const Eigen::Vector3d total = arm_force_[0] + arm_force_[1];
+  const bool on = total.norm() >= p_.external_force_threshold;
+  external_force_ = on ? total : Eigen::Vector3d::Zero();
+  external_torque_.setZero();  // about the CoM, per unit mass
+  for (int k = 0; k < 2 && on; ++k)
+    external_torque_ += (odometry_.frame(arm_ft_[k]).translation() - odometry_.com()).cross(arm_force_[k]);
 }
 
 void SimpleWalking::adjust(double t) {
   const auto t0 = std::chrono::steady_clock::now();
+  // rhp: the state the previous solution predicted for now (the nominal plan's before the first solve);
+  // mpc: the measured state, blended with that prediction per quantity (1 = measured alone, 0 = predicted)
+  const control::CentroidalSample s = control_plan_.centroidal.at(t);
+  const Eigen::Vector3d k = p_.adjust == AdjustMode::Rhp ? Eigen::Vector3d::Zero()
+                            : tick_ == 0                  ? Eigen::Vector3d::Ones()
+                                                          : p_.feedback_gain;
   adjustment::MpcState state;
-  if (control_plan_.centroidal.samples.size() < 2 || tick_ == 0 || p_.adjust == AdjustMode::Rhp) {
-    // rhp: the state the previous solution predicted for now (the nominal one on the first solve)
-    const control::CentroidalSample s = tick_ == 0 ? plan_.plan.centroidal.at(t) : control_plan_.centroidal.at(t);
-    state.com = s.com, state.com_vel = s.com_vel, state.ang_mom = s.ang_mom;
-  }
-  if (p_.adjust == AdjustMode::Mpc) {
-    // mpc: the measured state, blended with the prediction per quantity (1 = measured alone, 0 = predicted)
-    const control::CentroidalSample s = tick_ == 0 ? plan_.plan.centroidal.at(t) : control_plan_.centroidal.at(t);
-    const Eigen::Vector3d k = tick_ == 0 ? Eigen::Vector3d::Ones() : p_.feedback_gain;
-    state.com = s.com + k[0] * (odometry_.com() - s.com);
-    state.com_vel = s.com_vel + k[1] * (odometry_.comVelocity() - s.com_vel);
-    state.ang_mom = s.ang_mom + k[2] * (odometry_.angularMomentum() - s.ang_mom);
-  }
+  state.com = s.com + k[0] * (odometry_.com() - s.com);
+  state.com_vel = s.com_vel + k[1] * (odometry_.comVelocity() - s.com_vel);
+  state.ang_mom = s.ang_mom + k[2] * (odometry_.angularMomentum() - s.ang_mom);
   state.external_force = external_force_;
-  state.external_torque = (odometry_.frame(arm_ft_[1]).translation() - state.com).cross(external_force_);
+  state.external_torque = external_torque_;
   const auto& sol = mpc_->solve(t, state, plan_.plan, control_plan_.feet);
   // adjusted landings of the steps that have not landed yet (a failed solve changes none)
   for (int i = 0; i < 2 && sol.ok; ++i) {
@@ -153,7 +150,7 @@ void SimpleWalking::step(const sim::Sensors& sensors, robot::JointVector& s_ref,
   const int idx = std::max(seq.activeAt(t), 0);
   odometry_.update(sensors.s, anchor, seq.steps[idx].pose(), sensors.imu_orientation.toRotationMatrix());
   odometry_.updateVelocity(dt_, static_cast<int>(std::lround(p_.velocity_window / dt_)), p_.velocity_filter_time);
-  external_force_ = externalForce(sensors);
+  estimateExternalWrench(sensors);
   double adjustment_ms = 0;
   if (mpc_ && tick_ % ticks_per_mpc_ == 0) {
     const auto a0 = std::chrono::steady_clock::now();

@@ -50,7 +50,7 @@ class SimpleWalking : public Controller {
  private:
   int anchorFoot(double t) const;
   void adjust(double t);
-  Eigen::Vector3d externalForce(const sim::Sensors& sensors);
+  void estimateExternalWrench(const sim::Sensors& sensors);
 
   WalkingParams p_;
   double dt_;
@@ -64,7 +64,8 @@ class SimpleWalking : public Controller {
   robot::Frame arm_ft_[2];
   Eigen::Vector3d arm_bias_[2] = {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};  // world, from standing
   int arm_bias_samples_ = 0;
-  Eigen::Vector3d external_force_ = Eigen::Vector3d::Zero(), external_force_filtered_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d external_force_ = Eigen::Vector3d::Zero(), external_torque_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d arm_force_[2] = {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};  // per unit mass, filtered
   Eigen::Vector3d arm_world_[2] = {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};  // arm F/T force, world
   long tick_ = 0;
   int ticks_per_mpc_ = 25;
