@@ -10,7 +10,6 @@
 
 #include "stylewalk/adjustment/CentroidalMpc.hpp"
 #include "stylewalk/generation/SimplePlanner.hpp"
-#include "stylewalk/robot/Posture.hpp"
 
 namespace sw = stylewalk;
 
@@ -33,12 +32,7 @@ struct Stats {
 
 int main(int argc, char** argv) {
   const double seconds = argc > 1 ? std::atof(argv[1]) : 30.0;
-  sw::robot::RobotModel kin(sw::robot::loadModel(sw::robot::defaultModelPath()));
-  const auto s0 = sw::robot::initialPosture();
-  const auto base = sw::robot::standingBasePose(kin, s0);
-  kin.setState(base.translation(), Eigen::Quaterniond(base.linear()), s0);
-  const Eigen::Isometry3d soles[2] = {kin.framePose(kin.frame("l_sole")), kin.framePose(kin.frame("r_sole"))};
-  const auto plan = sw::generation::planSimpleWalk({}, soles, kin.comPosition(), base.translation(), s0);
+  const auto plan = sw::generation::planFromStandingPosture({}, sw::robot::loadModel(sw::robot::defaultModelPath()));
   for (bool cold : {false, true}) {
     sw::adjustment::CentroidalMpc mpc;
     mpc.setColdStart(cold);

@@ -14,14 +14,7 @@ namespace robot = stylewalk::robot;
 
 namespace {
 
-gen::SimplePlan nominalPlan() {
-  robot::RobotModel kin(robot::loadModel(robot::defaultModelPath()));
-  const auto s0 = robot::initialPosture();
-  const auto base = robot::standingBasePose(kin, s0);
-  kin.setState(base.translation(), Eigen::Quaterniond(base.linear()), s0);
-  const Eigen::Isometry3d soles[2] = {kin.framePose(kin.frame("l_sole")), kin.framePose(kin.frame("r_sole"))};
-  return gen::planSimpleWalk({}, soles, kin.comPosition(), base.translation(), s0);
-}
+gen::SimplePlan nominalPlan() { return gen::planFromStandingPosture({}, robot::loadModel(robot::defaultModelPath())); }
 
 adj::MpcState referenceState(const stylewalk::control::Plan& plan, double t) {
   adj::MpcState s;

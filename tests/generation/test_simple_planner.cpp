@@ -8,12 +8,7 @@ namespace robot = stylewalk::robot;
 
 namespace {
 gen::SimplePlan makePlan(const gen::SimplePlannerParams& p = {}) {
-  robot::RobotModel kin(robot::loadModel(robot::defaultModelPath()));
-  const auto s0 = robot::initialPosture();
-  const auto base = robot::standingBasePose(kin, s0);
-  kin.setState(base.translation(), Eigen::Quaterniond(base.linear()), s0);
-  const Eigen::Isometry3d soles[2] = {kin.framePose(kin.frame("l_sole")), kin.framePose(kin.frame("r_sole"))};
-  return gen::planSimpleWalk(p, soles, kin.comPosition(), base.translation(), s0);
+  return gen::planFromStandingPosture(p, robot::loadModel(robot::defaultModelPath()));
 }
 }  // namespace
 

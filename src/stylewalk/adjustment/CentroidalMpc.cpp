@@ -594,16 +594,15 @@ const MpcSolution& CentroidalMpc::solve(double t, const MpcState& s, const contr
   const int N = P.N;
   const double T = p_.sampling_time;
   // --- contact schedule, nominal positions and normal-force shares along the horizon
+  const int on_ground[2] = {nominal.feet[0].activeAt(t), nominal.feet[1].activeAt(t)};  // step index or -1
   for (int k = 0; k <= N; ++k) {
     const double tk = t + k * T;
     for (int i = 0; i < 2; ++i) {
       const auto& seq = nominal.feet[i];
-      const int a = seq.activeAt(tk);
-      P.en[k][i] = a >= 0;
+      P.en[k][i] = seq.activeAt(tk) >= 0;
       const int idx = stepAtOrNext(seq, tk);
-      const int idx_now = stepAtOrNext(seq, t);
       // a contact that is already on the ground keeps where it really landed; future ones are nominal
-      const bool landed = idx == idx_now && seq.activeAt(t) >= 0;
+      const bool landed = on_ground[i] >= 0 && idx == on_ground[i];
       const auto& step = landed ? adjusted[i].steps[idx] : seq.steps[std::max(idx, 0)];
       P.pnom[k][i] = step.position;
       P.yaw[k][i] = step.yaw;

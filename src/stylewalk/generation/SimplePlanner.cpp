@@ -3,6 +3,8 @@
 #include <cmath>
 #include <limits>
 
+#include "stylewalk/robot/Posture.hpp"
+
 namespace stylewalk::generation {
 
 using control::Footstep;
@@ -156,6 +158,17 @@ SimplePlan planSimpleWalk(const SimplePlannerParams& p, const Eigen::Isometry3d 
     c = xi[i] + (c - xi[i]) * decay;
   }
   return out;
+}
+
+SimplePlan planFromStandingPosture(const SimplePlannerParams& p, const robot::MjModelPtr& model) {
+  robot::RobotModel kin(model);
+  const robot::JointVector s0 = robot::initialPosture();
+  const Eigen::Isometry3d base0 = robot::standingBasePose(kin, s0);
+  kin.setState(base0.translation(), Eigen::Quaterniond(base0.linear()), s0);
+  const Eigen::Isometry3d soles[2] = {kin.framePose(kin.frame("l_sole")), kin.framePose(kin.frame("r_sole"))};
+  SimplePlan plan = planSimpleWalk(p, soles, kin.comPosition(), base0.translation(), s0);
+  plan.start_base = base0;
+  return plan;
 }
 
 }  // namespace stylewalk::generation

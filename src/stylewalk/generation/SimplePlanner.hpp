@@ -6,6 +6,7 @@
 // cdot = omega (xi - c) from the robot's initial CoM.
 #include "stylewalk/control/Plan.hpp"
 #include "stylewalk/io/Config.hpp"
+#include "stylewalk/robot/RobotModel.hpp"
 
 namespace stylewalk::generation {
 
@@ -29,10 +30,15 @@ struct SimplePlan {
   double end_time = 0;                 // s, when the robot stands still at the end
   Eigen::Vector2d final_base_xy;       // where the base should be then (same offset from the feet as at t = 0)
   int swings = 0;
+  Eigen::Isometry3d start_base = Eigen::Isometry3d::Identity();  // base pose at t = 0 (planFromStandingPosture)
 };
 
 // soles: the initial sole poses (flat on the ground); com0, base0: initial CoM and base position.
 SimplePlan planSimpleWalk(const SimplePlannerParams& p, const Eigen::Isometry3d soles[2], const Eigen::Vector3d& com0,
                           const Eigen::Vector3d& base0, const robot::JointVector& posture);
+
+// The plan from the robot standing in the initial walking posture with both soles flat at z = 0, as
+// sim::Plant::reset puts it.
+SimplePlan planFromStandingPosture(const SimplePlannerParams& p, const robot::MjModelPtr& model);
 
 }  // namespace stylewalk::generation

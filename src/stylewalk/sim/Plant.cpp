@@ -76,7 +76,7 @@ Plant::Plant(robot::MjModelPtr model, PlantParams params)
     const int ff = mj_name2id(m, mjOBJ_ACTUATOR, (name + "_ff").c_str());
     if (ff < 0) throw io::InputError("model has no actuator '" + name + "_ff'");
     ff_of_joint_.push_back(ff);
-    damping_[i] = m->dof_damping[m->jnt_dofadr[mj_name2id(m, mjOBJ_JOINT, name.c_str())]];
+    damping_[i] = m->dof_damping[kin_.dofAddress(i)];
     kp_[i] = m->actuator_gainprm[a * mjNGAIN];
     tau_max_[i] = m->actuator_forcerange[2 * a + 1];
     enc_adr_.push_back(sensorAdr(m, "enc_" + name));

@@ -1,5 +1,6 @@
 #include "stylewalk/walking/Runner.hpp"
 
+#include <algorithm>
 #include <chrono>
 
 #include "stylewalk/io/Files.hpp"
@@ -55,7 +56,7 @@ void fillRow(const sim::Plant& plant, const robot::JointVector& ref, std::vector
 // where it was when the stance began.
 class SlipMeter {
  public:
-  explicit SlipMeter(const robot::MjModelPtr& m) : kin_(m), soles_{kin_.frame("l_sole"), kin_.frame("r_sole")} {}
+  explicit SlipMeter(robot::RobotModel& kin) : kin_(kin), soles_{kin_.frame("l_sole"), kin_.frame("r_sole")} {}
   // Writes x, y, z, yaw, tilt (angle of the sole normal from vertical) of both true soles.
   void update(const sim::TrueState& t, double* out, bool measure) {
     kin_.setState(t.base_pos, t.base_quat, t.s);
@@ -79,7 +80,7 @@ class SlipMeter {
 
  private:
   static constexpr double kMinStanceForce = 50.0;  // N
-  robot::RobotModel kin_;
+  robot::RobotModel& kin_;  // kinematics of the true state
   robot::Frame soles_[2];
   bool in_stance_[2] = {false, false};
   Eigen::Vector2d start_[2];
@@ -96,8 +97,9 @@ nlohmann::json run(sim::Plant& plant, Controller& controller, const RunOptions& 
   for (auto& c : controller.logColumns()) columns.push_back(c);
   io::TickLog log(o.out / "log.csv", columns);
   std::vector<double> row(columns.size());
-  SlipMeter slip(plant.model());
-  robot::RobotModel limits(plant.model());
+  const size_t sole_columns = std::find(columns.begin(), columns.end(), "l_sole_x") - columns.begin();
+  robot::RobotModel truth_kinematics(plant.model());
+  SlipMeter slip(truth_kinematics);
   long limit_violations = 0;
   const double dt = plant.params().control_dt;
   io::TimingTable timing;
@@ -118,10 +120,11 @@ nlohmann::json run(sim::Plant& plant, Controller& controller, const RunOptions& 
     plant.step(ref, ref_vel);
     fillRow(plant, ref, row);
     const sim::TrueState& t = plant.truth();
-    slip.update(t, row.data() + own_columns - 10, !plant.fallen());
+    slip.update(t, row.data() + sole_columns, !plant.fallen());
     controller.logValues(row.data() + own_columns);
     log.row(row);
-    limit_violations += ((ref - limits.jointLower()).minCoeff() < -1e-9 || (limits.jointUpper() - ref).minCoeff() < -1e-9);
+    limit_violations += ((ref - truth_kinematics.jointLower()).minCoeff() < -1e-9 ||
+                         (truth_kinematics.jointUpper() - ref).minCoeff() < -1e-9);
     max_com_drift = std::max(max_com_drift, (t.com - com0).head<2>().norm());
     if (t.t - t0 >= o.settle_s && !plant.fallen()) {
       min_contacts[0] = std::min(min_contacts[0], t.l_contacts);

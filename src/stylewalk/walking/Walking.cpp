@@ -2,13 +2,8 @@
 
 #include <chrono>
 
-#include "stylewalk/robot/Posture.hpp"
 
 namespace stylewalk::walking {
-
-namespace {
-constexpr double kG = 9.81;
-}
 
 AdjustMode parseAdjustMode(const std::string& s) {
   if (s == "none") return AdjustMode::None;
@@ -45,15 +40,9 @@ SimpleWalking::SimpleWalking(robot::MjModelPtr model, const WalkingParams& p, do
       control_(model, p.control),
       control_timing_(control_dt * 1e3),
       adjustment_timing_(p.mpc.sampling_time * 1e3) {
-  // The robot starts in the initial posture, soles flat at z = 0 (as sim::Plant::reset puts it).
-  robot::RobotModel kin(model);
-  const robot::JointVector s0 = robot::initialPosture();
-  const Eigen::Isometry3d base0 = robot::standingBasePose(kin, s0);
-  kin.setState(base0.translation(), Eigen::Quaterniond(base0.linear()), s0);
-  const Eigen::Isometry3d soles[2] = {kin.framePose(kin.frame("l_sole")), kin.framePose(kin.frame("r_sole"))};
-  plan_ = generation::planSimpleWalk(p.planner, soles, kin.comPosition(), base0.translation(), s0);
+  plan_ = generation::planFromStandingPosture(p.planner, model);
   control_plan_ = plan_.plan;
-  control_.reset(base0, s0);
+  control_.reset(plan_.start_base, plan_.plan.posture);
   arm_ft_[0] = odometry_.frameId("l_arm_ft");
   arm_ft_[1] = odometry_.frameId("r_arm_ft");
   if (p.adjust != AdjustMode::None) {
