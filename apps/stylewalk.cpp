@@ -4,7 +4,9 @@
 #include <iostream>
 #include <optional>
 
+#include "learn_commands.hpp"
 #include "stylewalk/io/Config.hpp"
+#include "stylewalk/learn/Training.hpp"
 #include "stylewalk/robot/Posture.hpp"
 #include "stylewalk/sim/Renderer.hpp"
 #include "stylewalk/walking/Stand.hpp"
@@ -46,6 +48,7 @@ Setup loadSetup(const RunArgs& a) {
   const auto model_path = s.config.path("model.path", sw::robot::defaultModelPath());
   s.plant = sw::sim::PlantParams::fromConfig(s.config);
   s.walking = sw::walking::WalkingParams::fromConfig(s.config);  // one config file serves every subcommand
+  sw::learn::TrainParams::fromConfig(s.config);                   // [learn] (train's) is valid here too
   s.config.rejectUnknown();
   s.model = sw::robot::loadModel(model_path);
   return s;
@@ -142,8 +145,11 @@ int main(int argc, char** argv) {
   render_cmd->add_flag("--no-frames", render_args.no_frames, "do not write the individual PNG frames");
   render_cmd->add_flag("--no-video", render_args.no_video, "do not write video.mp4");
 
+  const sw::apps::LearnCommands learn_commands(app);
+
   CLI11_PARSE(app, argc, argv);
   try {
+    if (const auto rc = learn_commands.run()) return *rc;
     if (stand_cmd->parsed()) return stand(stand_args);
     if (walk_cmd->parsed()) return walk(walk_args);
     if (render_cmd->parsed()) return render(render_args);

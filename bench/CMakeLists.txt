@@ -8,3 +8,6 @@ target_link_libraries(bench_control PRIVATE stylewalk_walking PkgConfig::IPOPT b
 
 add_executable(bench_adjustment bench_adjustment.cpp)
 target_link_libraries(bench_adjustment PRIVATE stylewalk_adjustment stylewalk_generation)
+
+add_executable(bench_learn bench_learn.cpp)
+target_link_libraries(bench_learn PRIVATE stylewalk_learn)

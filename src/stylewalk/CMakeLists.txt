@@ -4,7 +4,7 @@ target_link_libraries(stylewalk_math PUBLIC Eigen3::Eigen)
 
 # One library per layer; arrows point down the stack only (see README "Layout").
 add_library(stylewalk_io
-  io/Config.cpp io/Dataset.cpp io/Files.cpp io/Image.cpp io/TickLog.cpp io/Timing.cpp)
+  io/Config.cpp io/Dataset.cpp io/Files.cpp io/Image.cpp io/Plot.cpp io/TickLog.cpp io/Timing.cpp)
 target_include_directories(stylewalk_io PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(stylewalk_io PUBLIC Eigen3::Eigen tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)
 
@@ -28,8 +28,12 @@ pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
 add_library(stylewalk_adjustment adjustment/CentroidalMpc.cpp)
 target_link_libraries(stylewalk_adjustment PUBLIC stylewalk_control PRIVATE PkgConfig::IPOPT ${CMAKE_DL_LIBS})
 
-add_library(stylewalk_generation generation/SimplePlanner.cpp)
+add_library(stylewalk_generation generation/SimplePlanner.cpp generation/Mann.cpp)
 target_link_libraries(stylewalk_generation PUBLIC stylewalk_control)
+
+# MANN training: the only library that links libtorch (keep it out of every other target: it compiles slowly).
+add_library(stylewalk_learn learn/Training.cpp)
+target_link_libraries(stylewalk_learn PUBLIC stylewalk_generation stylewalk_io PRIVATE ${TORCH_LIBRARIES})
 
 add_library(stylewalk_walking walking/Runner.cpp walking/Walking.cpp)
 target_link_libraries(stylewalk_walking PUBLIC stylewalk_sim stylewalk_io stylewalk_control stylewalk_estimation

@@ -1,0 +1,198 @@
+#include "stylewalk/generation/Mann.hpp"
+
+#include <fstream>
+
+#include "stylewalk/io/Config.hpp"
+#include "stylewalk/io/Files.hpp"
+
+namespace stylewalk::generation {
+
+namespace {
+
+using Json = nlohmann::json;
+using RowMajor = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+constexpr const char* kFormat = "stylewalk-mann";
+
+// The tensors of the file in order, each with its shape (row-major) and its storage.
+struct TensorRef {
+  std::string name;
+  std::vector<int> shape;
+  Eigen::MatrixXf* matrix = nullptr;  // weights: rows = product of all but the last dimension
+  Eigen::VectorXf* vector = nullptr;
+};
+
+std::vector<TensorRef> tensors(MannWeights& w) {
+  std::vector<TensorRef> t;
+  const int k = w.experts;
+  for (int l = 0; l < 3; ++l) {
+    auto& g = w.gating[l];
+    t.push_back({"gating." + std::to_string(l) + ".weight", {int(g.w.rows()), int(g.w.cols())}, &g.w, nullptr});
+    t.push_back({"gating." + std::to_string(l) + ".bias", {int(g.b.size())}, nullptr, &g.b});
+  }
+  for (int l = 0; l < 3; ++l) {
+    auto& e = w.expert[l];
+    const int out = static_cast<int>(e.w.rows()) / k;
+    t.push_back({"expert." + std::to_string(l) + ".weight", {k, out, int(e.w.cols())}, &e.w, nullptr});
+    t.push_back({"expert." + std::to_string(l) + ".bias", {k, out}, nullptr, &e.b});
+  }
+  t.push_back({"x_mean", {int(w.x_mean.size())}, nullptr, &w.x_mean});
+  t.push_back({"x_std", {int(w.x_std.size())}, nullptr, &w.x_std});
+  t.push_back({"y_mean", {int(w.y_mean.size())}, nullptr, &w.y_mean});
+  t.push_back({"y_std", {int(w.y_std.size())}, nullptr, &w.y_std});
+  return t;
+}
+
+long elements(const std::vector<int>& shape) {
+  long n = 1;
+  for (int s : shape) n *= s;
+  return n;
+}
+
+void elu(Eigen::VectorXf& v) {
+  v = v.unaryExpr([](float a) { return a > 0.0f ? a : std::expm1(a); });
+}
+
+}  // namespace
+
+void MannWeights::validate(const std::string& origin) const {
+  auto fail = [&](const std::string& what) { throw io::InputError(origin + ": " + what); };
+  if (experts < 1) fail("experts must be >= 1");
+  const int n = inputSize(), m = outputSize();
+  if (n < 1 || m < 1) fail("empty input or output");
+  if (x_std.size() != n || y_std.size() != m) fail("normalisation sizes differ from input/output sizes");
+  auto chain = [&](const std::array<MannLayer, 3>& layers, int out, int per, const char* net) {
+    int in = n;
+    for (int l = 0; l < 3; ++l) {
+      const auto& L = layers[l];
+      const bool last = l == 2;
+      if (L.w.cols() != in || L.w.rows() % per != 0 || L.b.size() != L.w.rows() ||
+          (last && L.w.rows() != out * per)) {
+        fail(std::string(net) + " layer " + std::to_string(l) + " has inconsistent shapes");
+      }
+      in = static_cast<int>(L.w.rows()) / per;
+    }
+  };
+  chain(gating, experts, 1, "gating");
+  chain(expert, m, experts, "expert");
+  if (!input_names.empty() && static_cast<int>(input_names.size()) != n) fail("input_names does not match input_size");
+  if (!output_names.empty() && static_cast<int>(output_names.size()) != m) fail("output_names does not match output_size");
+}
+
+void writeMann(const std::filesystem::path& file, const MannWeights& w) {
+  w.validate(file.string());
+  MannWeights copy = w;
+  const auto refs = tensors(copy);
+  Json manifest = {{"format", kFormat},           {"version", MannWeights::kFormatVersion},
+                   {"experts", w.experts},        {"input_size", w.inputSize()},
+                   {"output_size", w.outputSize()}, {"input_names", w.input_names},
+                   {"output_names", w.output_names}, {"meta", w.meta}};
+  manifest["tensors"] = Json::array();
+  for (const auto& t : refs) manifest["tensors"].push_back({{"name", t.name}, {"shape", t.shape}});
+  io::AtomicFile f(file);
+  f.stream() << manifest.dump() << '\n';
+  for (const auto& t : refs) {
+    if (t.matrix) {
+      const RowMajor r = *t.matrix;
+      f.stream().write(reinterpret_cast<const char*>(r.data()), static_cast<std::streamsize>(r.size() * sizeof(float)));
+    } else {
+      f.stream().write(reinterpret_cast<const char*>(t.vector->data()),
+                       static_cast<std::streamsize>(t.vector->size() * sizeof(float)));
+    }
+  }
+  f.commit();
+}
+
+MannWeights readMann(const std::filesystem::path& file) {
+  const std::string origin = file.string();
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw io::InputError("cannot read model file " + origin);
+  std::string line;
+  std::getline(in, line);
+  const Json j = Json::parse(line, nullptr, false);
+  if (j.is_discarded() || !j.is_object() || j.value("format", "") != kFormat) {
+    throw io::InputError(origin + ": not a stylewalk MANN model (first line must be its JSON manifest)");
+  }
+  if (j.value("version", 0) != MannWeights::kFormatVersion) {
+    throw io::InputError(origin + ": unsupported model version " + j.value("version", Json()).dump());
+  }
+  MannWeights w;
+  try {
+    w.experts = j.at("experts").get<int>();
+    w.input_names = j.at("input_names").get<std::vector<std::string>>();
+    w.output_names = j.at("output_names").get<std::vector<std::string>>();
+    w.meta = j.value("meta", Json::object());
+    const auto& list = j.at("tensors");
+    const auto expected = tensors(w);  // only the names and the order are used from an empty model
+    if (list.size() != expected.size()) throw io::InputError(origin + ": expected " + std::to_string(expected.size()) + " tensors");
+    for (size_t i = 0; i < list.size(); ++i) {
+      const auto name = list[i].at("name").get<std::string>();
+      const auto shape = list[i].at("shape").get<std::vector<int>>();
+      if (name != expected[i].name) throw io::InputError(origin + ": tensor " + std::to_string(i) + " is '" + name + "', expected '" + expected[i].name + "'");
+      for (int s : shape)
+        if (s < 1) throw io::InputError(origin + ": tensor '" + name + "' has an empty dimension");
+      std::vector<float> data(static_cast<size_t>(elements(shape)));
+      in.read(reinterpret_cast<char*>(data.data()), static_cast<std::streamsize>(data.size() * sizeof(float)));
+      if (!in) throw io::InputError(origin + ": truncated at tensor '" + name + "'");
+      auto refs = tensors(w);
+      if (refs[i].matrix) {
+        const int cols = shape.back();
+        *refs[i].matrix = Eigen::Map<const RowMajor>(data.data(), static_cast<long>(data.size()) / cols, cols);
+      } else {
+        *refs[i].vector = Eigen::Map<const Eigen::VectorXf>(data.data(), static_cast<long>(data.size()));
+      }
+    }
+  } catch (const Json::exception& e) {
+    throw io::InputError(origin + ": bad manifest: " + e.what());
+  }
+  if (in.peek() != std::char_traits<char>::eof()) throw io::InputError(origin + ": trailing bytes after the last tensor");
+  w.validate(origin);
+  return w;
+}
+
+Mann::Mann(MannWeights w) : w_(std::move(w)) {
+  w_.validate("Mann");
+  const int k = w_.experts;
+  x_.resize(w_.inputSize());
+  g0_.resize(w_.gating[0].b.size());
+  g1_.resize(w_.gating[1].b.size());
+  alpha_.resize(k);
+  s0_.resize(w_.expert[0].b.size());
+  s1_.resize(w_.expert[1].b.size());
+  s2_.resize(w_.expert[2].b.size());
+  h0_.resize(s0_.size() / k);
+  h1_.resize(s1_.size() / k);
+  y_.resize(w_.outputSize());
+}
+
+void Mann::blend(const MannLayer& l, const Eigen::VectorXf& x, Eigen::VectorXf& stacked, Eigen::VectorXf& y) const {
+  stacked.noalias() = l.w * x;
+  stacked += l.b;
+  const long out = y.size();
+  y.setZero();
+  for (int k = 0; k < w_.experts; ++k) y += alpha_[k] * stacked.segment(k * out, out);
+}
+
+const Eigen::VectorXf& Mann::predict(const Eigen::Ref<const Eigen::VectorXf>& x) {
+  x_ = (x - w_.x_mean).cwiseQuotient(w_.x_std);
+  // gating network -> alpha = softmax(.)
+  g0_.noalias() = w_.gating[0].w * x_;
+  g0_ += w_.gating[0].b;
+  elu(g0_);
+  g1_.noalias() = w_.gating[1].w * g0_;
+  g1_ += w_.gating[1].b;
+  elu(g1_);
+  alpha_.noalias() = w_.gating[2].w * g1_;
+  alpha_ += w_.gating[2].b;
+  alpha_ = (alpha_.array() - alpha_.maxCoeff()).exp();
+  alpha_ /= alpha_.sum();
+  // motion prediction network with the experts blended by alpha
+  blend(w_.expert[0], x_, s0_, h0_);
+  elu(h0_);
+  blend(w_.expert[1], h0_, s1_, h1_);
+  elu(h1_);
+  blend(w_.expert[2], h1_, s2_, y_);
+  y_ = y_.cwiseProduct(w_.y_std) + w_.y_mean;
+  return y_;
+}
+
+}  // namespace stylewalk::generation
