@@ -48,6 +48,24 @@ long elements(const std::vector<int>& shape) {
   return n;
 }
 
+// y = W x + b for a column-major W (rows x cols), as axpys over the columns: that loop vectorises without
+// reassociating sums. Compiled for AVX-512, AVX2+FMA and plain x86-64, chosen at load time (ifunc): the
+// project builds for generic x86-64, and these products are the whole cost of an inference.
+__attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default"))) void affine(
+    const float* __restrict W, const float* __restrict b, const float* __restrict x, float* __restrict y, long rows,
+    long cols) {
+  for (long r = 0; r < rows; ++r) y[r] = b[r];
+  for (long c = 0; c < cols; ++c) {
+    const float xc = x[c];
+    const float* __restrict w = W + c * rows;
+    for (long r = 0; r < rows; ++r) y[r] += w[r] * xc;
+  }
+}
+
+void affine(const MannLayer& l, const Eigen::VectorXf& x, Eigen::VectorXf& y) {
+  affine(l.w.data(), l.b.data(), x.data(), y.data(), l.w.rows(), l.w.cols());
+}
+
 void elu(Eigen::VectorXf& v) {
   v = v.unaryExpr([](float a) { return a > 0.0f ? a : std::expm1(a); });
 }
@@ -165,8 +183,7 @@ Mann::Mann(MannWeights w) : w_(std::move(w)) {
 }
 
 void Mann::blend(const MannLayer& l, const Eigen::VectorXf& x, Eigen::VectorXf& stacked, Eigen::VectorXf& y) const {
-  stacked.noalias() = l.w * x;
-  stacked += l.b;
+  affine(l, x, stacked);
   const long out = y.size();
   y.setZero();
   for (int k = 0; k < w_.experts; ++k) y += alpha_[k] * stacked.segment(k * out, out);
@@ -175,14 +192,11 @@ void Mann::blend(const MannLayer& l, const Eigen::VectorXf& x, Eigen::VectorXf& 
 const Eigen::VectorXf& Mann::predict(const Eigen::Ref<const Eigen::VectorXf>& x) {
   x_ = (x - w_.x_mean).cwiseQuotient(w_.x_std);
   // gating network -> alpha = softmax(.)
-  g0_.noalias() = w_.gating[0].w * x_;
-  g0_ += w_.gating[0].b;
+  affine(w_.gating[0], x_, g0_);
   elu(g0_);
-  g1_.noalias() = w_.gating[1].w * g0_;
-  g1_ += w_.gating[1].b;
+  affine(w_.gating[1], g0_, g1_);
   elu(g1_);
-  alpha_.noalias() = w_.gating[2].w * g1_;
-  alpha_ += w_.gating[2].b;
+  affine(w_.gating[2], g1_, alpha_);
   alpha_ = (alpha_.array() - alpha_.maxCoeff()).exp();
   alpha_ /= alpha_.sum();
   // motion prediction network with the experts blended by alpha

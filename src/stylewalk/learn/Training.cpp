@@ -267,6 +267,7 @@ TrainResult train(const io::Dataset& d, const TrainParams& p, const TrainOptions
   const auto train_rows = d.rows(false), val_rows = d.rows(true);
   if (train_rows.empty()) throw io::InputError("dataset has no training clips");
   torch::set_num_threads(p.threads);
+  at::globalContext().setFlushDenormal(true);  // denormal gradients and Adam moments are slow on the CPU
   torch::manual_seed(p.seed);
   const auto x = normalisedRows(d.X, train_rows, d.x_mean, d.x_std);
   const auto y = normalisedRows(d.Y, train_rows, d.y_mean, d.y_std);
