@@ -20,7 +20,7 @@ stylewalk_test(test_adjustment SOURCES adjustment/test_centroidal_mpc.cpp LIBS s
   LABEL unit)
 stylewalk_test(test_generation SOURCES generation/test_simple_planner.cpp LIBS stylewalk_generation LABEL unit)
 # MANN: the Eigen inference checked against libtorch, and training (links stylewalk_learn, i.e. libtorch)
-stylewalk_test(test_mann SOURCES generation/test_mann.cpp LIBS stylewalk_learn LABEL unit)
+stylewalk_test(test_mann SOURCES generation/test_mann.cpp generation/test_mann_schedule.cpp LIBS stylewalk_learn LABEL unit)
 stylewalk_test(test_learn SOURCES learn/test_training.cpp LIBS stylewalk_learn LABEL unit)
 stylewalk_test(test_train_cli SOURCES learn/test_train_cli.cpp LIBS stylewalk_generation LABEL cli)
 add_dependencies(test_train_cli stylewalk)

@@ -81,3 +81,19 @@ TEST(Walk, MpcWithMeasuredComWalksThePlanUndisturbed) {
   EXPECT_LT(s["final_base_error_m"].get<double>(), 0.10);
   EXPECT_EQ(s["adjust"], "mpc");
 }
+
+// A solver failure inside the controller (iteration limit 1 for half a second, 10 solves) keeps the shifted
+// previous plan: the robot walks on, and the failures are counted.
+TEST(Walk, InjectedSolverFailuresKeepThePreviousPlan) {
+  sw::walking::WalkingParams params;
+  params.adjust = sw::walking::AdjustMode::Rhp;
+  params.inject_failures_from = 5.0;  // mid-walk: single and double support
+  params.inject_failures_for = 0.5;
+  params.planner.forward_steps = 8, params.planner.lateral_steps = 0, params.planner.turn_angle = 0;
+  const auto s = walkPlan(params, "stylewalk_walk_failures");
+  EXPECT_FALSE(s["fell"].get<bool>());
+  EXPECT_GE(s["solver_failures"].get<int>(), 10);
+  EXPECT_LE(s["solver_failures"].get<int>(), 11);
+  EXPECT_LT(s["max_step_adjustment_m"].get<double>(), 0.01);
+  EXPECT_LT(s["final_base_error_m"].get<double>(), 0.10);
+}

@@ -20,21 +20,18 @@ void LeggedOdometry::update(const robot::JointVector& s, int anchor, const Eigen
   base_.translation() = anchor_pose.translation() - base_.linear() * sole_in_base.translation();
   model_.setState(base_.translation(), Eigen::Quaterniond(base_.linear()), s);
   s_ = s;
+  anchor_ = anchor;
 }
 
-void LeggedOdometry::updateVelocity(double dt, int window, double tau) {
+void LeggedOdometry::updateVelocity(double dt, int window, double tau, const Eigen::Vector3d& gyro) {
   window = std::clamp(window, 1, kHistory - 1);
-  base_history_[samples_ % kHistory] = base_;
   s_history_[samples_ % kHistory] = s_;
-  if (samples_ >= window) {
-    const auto& b0 = base_history_[(samples_ - window) % kHistory];
-    const auto& s0 = s_history_[(samples_ - window) % kHistory];
-    const double span = window * dt, a = dt / (tau + dt);
-    robot::Vector6d twist;
-    twist << (base_.translation() - b0.translation()) / span, math::logSO3(base_.linear() * b0.linear().transpose()) / span;
-    twist_ += a * (twist - twist_);
-    ds_ += a * ((s_ - s0) / span - ds_);
-  }
+  const double a = dt / (tau + dt);
+  if (samples_ >= window) ds_ += a * ((s_ - s_history_[(samples_ - window) % kHistory]) / (window * dt) - ds_);
+  const Eigen::Vector3d omega = base_.linear() * gyro;
+  twist_.tail<3>() += a * (omega - twist_.tail<3>());
+  model_.frameJacobian(soles_[anchor_], J_);  // mixed: the first three columns are the identity
+  twist_.head<3>() = -(J_.block<3, 3>(0, 3) * twist_.tail<3>() + J_.block<3, robot::kJoints>(0, 6) * ds_);
   ++samples_;
   model_.setState(base_.translation(), Eigen::Quaterniond(base_.linear()), twist_, s_, ds_);
   const robot::Vector6d h = model_.centroidalMomentum() / model_.totalMass();

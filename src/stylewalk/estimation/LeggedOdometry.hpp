@@ -16,11 +16,13 @@ class LeggedOdometry {
   void update(const robot::JointVector& s, int anchor, const Eigen::Isometry3d& anchor_pose,
               const Eigen::Matrix3d& imu);
 
-  // Centroidal velocity from finite differences of the base pose and the encoders over the last `window`
-  // ticks (the encoders' quantisation makes one-tick differences useless: 3.8e-4 rad / 2 ms = 0.19 rad/s),
-  // low-passed (first order, time constant tau): CoM velocity and angular momentum per unit mass.
-  // Until the Kalman filter exists.
-  void updateVelocity(double dt, int window, double tau);
+  // Centroidal velocity: joint velocities from finite differences of the encoders over the last `window`
+  // ticks (their quantisation makes one-tick differences useless: 3.8e-4 rad / 2 ms = 0.19 rad/s), the base
+  // angular velocity from the gyro (imu_gyro: root_link frame), both low-passed (first order, time constant
+  // tau), and the base linear velocity from the anchor foot at rest (J_foot nu = 0, linear rows). Differencing
+  // the IMU orientation instead turns its noise (2 mrad) into 0.1 m/s of CoM velocity noise.
+  // CoM velocity and angular momentum per unit mass. Until the Kalman filter exists.
+  void updateVelocity(double dt, int window, double tau, const Eigen::Vector3d& gyro);
   const Eigen::Vector3d& comVelocity() const { return com_vel_; }
   const Eigen::Vector3d& angularMomentum() const { return ang_mom_; }  // about the CoM, per unit mass
 
@@ -36,7 +38,8 @@ class LeggedOdometry {
   static constexpr int kHistory = 64;
   Eigen::Isometry3d base_ = Eigen::Isometry3d::Identity();
   robot::JointVector s_ = robot::JointVector::Zero();
-  std::array<Eigen::Isometry3d, kHistory> base_history_;
+  int anchor_ = 0;
+  robot::Jacobian J_ = robot::Jacobian::Zero();
   std::array<robot::JointVector, kHistory> s_history_;
   long samples_ = 0;
   robot::Vector6d twist_ = robot::Vector6d::Zero();

@@ -30,6 +30,15 @@ WalkingParams WalkingParams::fromConfig(io::Config& c) {
   p.feedback_gain[2] = c.number("adjustment.feedback_gain_angular_momentum", p.feedback_gain[2], 0, 1);
   p.external_force_filter_time = c.number("estimation.external_force_filter_time", p.external_force_filter_time, 0, 1);
   p.external_force_threshold = c.number("estimation.external_force_threshold", p.external_force_threshold, 0, 100);
+  const std::string source = c.string("estimation.external_force_source", "momentum");
+  if (source != "momentum" && source != "arm_ft") {
+    throw io::InputError("config " + c.origin() + ": key 'estimation.external_force_source' must be momentum or arm_ft, got '" +
+                         source + "'");
+  }
+  p.external_force_source = source == "momentum" ? ExternalForceSource::Momentum : ExternalForceSource::ArmFt;
+  p.inject_failures_from = c.number("adjustment.inject_failures_from", p.inject_failures_from, 0, 1e6);
+  p.inject_failures_for = c.number("adjustment.inject_failures_for", p.inject_failures_for, 0, 1e6);
+  p.momentum_observer_time = c.number("estimation.momentum_observer_time", p.momentum_observer_time, 0.004, 1);
   return p;
 }
 
@@ -37,6 +46,8 @@ SimpleWalking::SimpleWalking(robot::MjModelPtr model, const WalkingParams& p, do
     : p_(p),
       dt_(control_dt),
       odometry_(model),
+      momentum_observer_(p.momentum_observer_time, static_cast<int>(std::lround(p.velocity_window / control_dt)),
+                         p.velocity_filter_time),
       control_(model, p.control),
       control_timing_(control_dt * 1e3),
       adjustment_timing_(p.mpc.sampling_time * 1e3) {
@@ -54,12 +65,28 @@ SimpleWalking::SimpleWalking(robot::MjModelPtr model, const WalkingParams& p, do
   }
 }
 
-int SimpleWalking::anchorFoot(double t) const {
-  // the foot on the ground; in double support the one that has been there longer
+int SimpleWalking::anchorFoot(double t, const sim::Sensors& sensors) {
+  // the foot on the ground; in double support the more loaded one (with hysteresis): the foot about to lift
+  // must not stay the anchor while it unloads, or its motion shows up as CoM velocity
+  constexpr double kHysteresis = 50;  // N
   const auto& feet = control_plan_.feet;
-  const int a[2] = {feet[0].activeAt(t), feet[1].activeAt(t)};
-  if (a[0] >= 0 && a[1] >= 0) return feet[0].steps[a[0]].t_on <= feet[1].steps[a[1]].t_on ? 0 : 1;
-  return a[0] >= 0 ? 0 : 1;
+  const bool on[2] = {feet[0].activeAt(t) >= 0, feet[1].activeAt(t) >= 0};
+  if (on[0] != on[1]) return anchor_ = on[0] ? 0 : 1;
+  const double fz[2] = {sensors.l_foot.force.z(), sensors.r_foot.force.z()};
+  if (fz[1 - anchor_] > fz[anchor_] + kHysteresis) anchor_ = 1 - anchor_;
+  return anchor_;
+}
+
+Eigen::Vector3d SimpleWalking::observedExternalForce(const sim::Sensors& s, bool learning) {
+  const Eigen::Vector3d feet = odometry_.sole(0).linear() * s.l_foot.force + odometry_.sole(1).linear() * s.r_foot.force;
+  const Eigen::Vector3d r = momentum_observer_.step(odometry_.comVelocity(), feet, control_.ik().totalMass(), dt_);
+  if (learning) {
+    // standing still: what the observer sees is the F/T sensors' bias (and model mismatch), not a push
+    observer_bias_ = (observer_bias_ * arm_bias_samples_ + r) / (arm_bias_samples_ + 1);
+    return Eigen::Vector3d::Zero();
+  }
+  // horizontal only: the vertical part carries the foot F/T bias drift and is not a push
+  return {r.x() - observer_bias_.x(), r.y() - observer_bias_.y(), 0.0};
 }
 
 void SimpleWalking::estimateExternalWrench(const sim::Sensors& s) {
@@ -68,23 +95,25 @@ void SimpleWalking::estimateExternalWrench(const sim::Sensors& s) {
   // inertial forces ring at the servo frequency after a push), zeroed below the threshold.
   const sim::Wrench* w[2] = {&s.l_arm, &s.r_arm};
   const double first_lift = std::min(plan_.plan.feet[0].steps.front().t_off, plan_.plan.feet[1].steps.front().t_off);
-  const bool learning = s.t < first_lift - 0.3;  // standing still: learn the bias (after 0.3 s of settling)
+  const bool settled = s.t >= 0.3, learning = s.t < first_lift - 0.3;  // standing still: learn the biases
   const double a = dt_ / (p_.external_force_filter_time + dt_);
   for (int k = 0; k < 2; ++k) {
     arm_world_[k] = odometry_.frame(arm_ft_[k]).linear() * w[k]->force;
     if (learning) {
-      if (s.t >= 0.3) arm_bias_[k] = (arm_bias_[k] * arm_bias_samples_ + arm_world_[k]) / (arm_bias_samples_ + 1);
+      if (settled) arm_bias_[k] = (arm_bias_[k] * arm_bias_samples_ + arm_world_[k]) / (arm_bias_samples_ + 1);
       continue;
     }
     const Eigen::Vector3d f = (arm_world_[k] - arm_bias_[k]) / control_.ik().totalMass();
     arm_force_[k] += a * (f - arm_force_[k]);
   }
-  if (learning && s.t >= 0.3) ++arm_bias_samples_;
-  const Eigen::Vector3d total = arm_force_[0] + arm_force_[1];
+  observed_force_ = observedExternalForce(s, learning && settled);
+  if (learning && settled) ++arm_bias_samples_;
+  const bool momentum = p_.external_force_source == ExternalForceSource::Momentum;
+  const Eigen::Vector3d total = momentum ? observed_force_ : Eigen::Vector3d(arm_force_[0] + arm_force_[1]);
   const bool on = total.norm() >= p_.external_force_threshold;
   external_force_ = on ? total : Eigen::Vector3d::Zero();
-  external_torque_.setZero();  // about the CoM, per unit mass
-  for (int k = 0; k < 2 && on; ++k)
+  external_torque_.setZero();  // about the CoM, per unit mass; the observer's force is taken to act at the CoM
+  for (int k = 0; k < 2 && on && !momentum; ++k)
     external_torque_ += (odometry_.frame(arm_ft_[k]).translation() - odometry_.com()).cross(arm_force_[k]);
 }
 
@@ -102,6 +131,8 @@ void SimpleWalking::adjust(double t) {
   state.ang_mom = s.ang_mom + k[2] * (odometry_.angularMomentum() - s.ang_mom);
   state.external_force = external_force_;
   state.external_torque = external_torque_;
+  const bool injected = t >= p_.inject_failures_from && t < p_.inject_failures_from + p_.inject_failures_for;
+  mpc_->setMaxIterations(injected ? 1 : p_.mpc.max_iterations);
   const auto& sol = mpc_->solve(t, state, plan_.plan, control_plan_.feet);
   // adjusted landings of the steps that have not landed yet (a failed solve changes none)
   for (int i = 0; i < 2 && sol.ok; ++i) {
@@ -134,11 +165,12 @@ void SimpleWalking::adjust(double t) {
 void SimpleWalking::step(const sim::Sensors& sensors, robot::JointVector& s_ref, robot::JointVector& ds_ref) {
   const auto t_start = std::chrono::steady_clock::now();
   const double t = sensors.t;
-  const int anchor = anchorFoot(t);
+  const int anchor = anchorFoot(t, sensors);
   const auto& seq = control_plan_.feet[anchor];
   const int idx = std::max(seq.activeAt(t), 0);
   odometry_.update(sensors.s, anchor, seq.steps[idx].pose(), sensors.imu_orientation.toRotationMatrix());
-  odometry_.updateVelocity(dt_, static_cast<int>(std::lround(p_.velocity_window / dt_)), p_.velocity_filter_time);
+  odometry_.updateVelocity(dt_, static_cast<int>(std::lround(p_.velocity_window / dt_)), p_.velocity_filter_time,
+                           sensors.gyro);
   estimateExternalWrench(sensors);
   double adjustment_ms = 0;
   if (mpc_ && tick_ % ticks_per_mpc_ == 0) {
@@ -173,7 +205,7 @@ void SimpleWalking::addTimings(io::TimingTable& t) const {
 std::vector<std::string> SimpleWalking::logColumns() const {
   return {"com_ref_x", "com_ref_y", "com_ref_z", "com_des_x", "com_des_y", "com_meas_x", "com_meas_y",
           "zmp_ref_x", "zmp_ref_y", "zmp_meas_x", "zmp_meas_y", "l_foot_des_x", "l_foot_des_y", "l_foot_des_z",
-          "r_foot_des_x", "r_foot_des_y", "r_foot_des_z", "ik_status", "ext_fx", "ext_fy", "ext_fz", "l_arm_fx", "l_arm_fy", "l_arm_fz", "r_arm_fx", "r_arm_fy", "r_arm_fz"};
+          "r_foot_des_x", "r_foot_des_y", "r_foot_des_z", "ik_status", "ext_fx", "ext_fy", "ext_fz", "obs_fx", "obs_fy", "l_arm_fx", "l_arm_fy", "l_arm_fz", "r_arm_fx", "r_arm_fy", "r_arm_fz"};
 }
 
 void SimpleWalking::logValues(double* v) const {
@@ -187,7 +219,7 @@ void SimpleWalking::logValues(double* v) const {
                            out_->feet[0].pose.translation().z(), out_->feet[1].pose.translation().x(),
                            out_->feet[1].pose.translation().y(), out_->feet[1].pose.translation().z(),
                            static_cast<double>(out_->ik_status), external_force_.x(), external_force_.y(),
-                           external_force_.z(), arm_world_[0].x(), arm_world_[0].y(), arm_world_[0].z(),
+                           external_force_.z(), observed_force_.x(), observed_force_.y(), arm_world_[0].x(), arm_world_[0].y(), arm_world_[0].z(),
                            arm_world_[1].x(), arm_world_[1].y(), arm_world_[1].z()};
   std::copy(std::begin(values), std::end(values), v);
 }

@@ -6,12 +6,14 @@
 #include "stylewalk/adjustment/CentroidalMpc.hpp"
 #include "stylewalk/control/TrajectoryController.hpp"
 #include "stylewalk/estimation/LeggedOdometry.hpp"
+#include "stylewalk/estimation/MomentumObserver.hpp"
 #include "stylewalk/generation/SimplePlanner.hpp"
 #include "stylewalk/walking/Runner.hpp"
 
 namespace stylewalk::walking {
 
 enum class AdjustMode { None, Mpc, Rhp };
+enum class ExternalForceSource { Momentum, ArmFt };
 
 struct WalkingParams {
   generation::SimplePlannerParams planner;
@@ -28,6 +30,12 @@ struct WalkingParams {
   double velocity_filter_time = 0.02;    // s, low-pass after them
   double external_force_threshold = 0.7; // N/kg: smaller arm F/T wrenches count as zero (reference implementation)
   double external_force_filter_time = 0.05;  // s, low-pass of the arm F/T external force
+  // where the external force comes from: the momentum observer on the foot F/T (sees a push anywhere) or the
+  // arm F/T sensors (the reference implementation; blind to a push on the chest)
+  ExternalForceSource external_force_source = ExternalForceSource::Momentum;
+  double momentum_observer_time = 0.05;  // s, time constant of the momentum observer
+  // fault injection (tests): NMPC solves in [from, from + for) get an iteration limit of 1 and so fail
+  double inject_failures_from = 0, inject_failures_for = 0;  // s
   static WalkingParams fromConfig(io::Config& c);
 };
 AdjustMode parseAdjustMode(const std::string& s);  // "none" | "mpc" | "rhp"; throws io::InputError
@@ -48,15 +56,18 @@ class SimpleWalking : public Controller {
   const math::QpProblem& lastIkProblem() const { return control_.ik().lastProblem(); }
 
  private:
-  int anchorFoot(double t) const;
+  int anchorFoot(double t, const sim::Sensors& sensors);
   void adjust(double t);
   void estimateExternalWrench(const sim::Sensors& sensors);
+  Eigen::Vector3d observedExternalForce(const sim::Sensors& sensors, bool learning);
 
   WalkingParams p_;
   double dt_;
   generation::SimplePlan plan_;
   control::Plan control_plan_;  // what the control layer follows: nominal, or adjusted by the NMPC
   estimation::LeggedOdometry odometry_;
+  estimation::MomentumObserver momentum_observer_;
+  Eigen::Vector3d observer_bias_ = Eigen::Vector3d::Zero();  // while standing: F/T biases seen as a force
   control::TrajectoryController control_;
   std::unique_ptr<adjustment::CentroidalMpc> mpc_;
   control::ControlFeedback feedback_;
@@ -64,9 +75,11 @@ class SimpleWalking : public Controller {
   robot::Frame arm_ft_[2];
   Eigen::Vector3d arm_bias_[2] = {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};  // world, from standing
   int arm_bias_samples_ = 0;
+  Eigen::Vector3d observed_force_ = Eigen::Vector3d::Zero();  // momentum observer, per unit mass, world
   Eigen::Vector3d external_force_ = Eigen::Vector3d::Zero(), external_torque_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d arm_force_[2] = {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};  // per unit mass, filtered
   Eigen::Vector3d arm_world_[2] = {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};  // arm F/T force, world
+  int anchor_ = 0;  // the odometry's anchor foot (0 = left)
   long tick_ = 0;
   int ticks_per_mpc_ = 25;
   io::TimingStats control_timing_, adjustment_timing_;
