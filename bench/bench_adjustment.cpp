@@ -2,7 +2,8 @@
 // Run: build/bench/bench_adjustment [seconds=30]
 // Solves the NMPC every T_MPC along the model-based plan (no physics), from the state the previous solution
 // predicted (the rhp feedback), warm-started and cold, and prints solve time (median, p99, max), iterations
-// and the problem size. Undisturbed, the adjusted steps should stay on the nominal ones.
+// and the problem size, and a profile of where the time goes (our callbacks vs Ipopt + MUMPS). Undisturbed,
+// the adjusted steps should stay on the nominal ones.
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
@@ -19,13 +20,27 @@ struct Stats {
   std::vector<int> iters;
   int failures = 0;
   double max_adjustment = 0;
+  double total_ms = 0, functions_ms = 0, jacobian_ms = 0, hessian_ms = 0;
+  long total_iterations = 0;
+  void add(const sw::adjustment::MpcSolution& sol) {
+    ms.push_back(sol.solve_ms);
+    iters.push_back(sol.iterations);
+    failures += !sol.ok;
+    total_ms += sol.solve_ms, functions_ms += sol.functions_ms, jacobian_ms += sol.jacobian_ms;
+    hessian_ms += sol.hessian_ms, total_iterations += sol.iterations;
+  }
   void print(const char* name) {
     std::sort(ms.begin(), ms.end());
     std::vector<int> it = iters;
     std::sort(it.begin(), it.end());
-    std::printf("%-5s solves %zu  median %.1f ms  p99 %.1f ms  max %.1f ms  iterations median %d max %d  failures %d  largest step adjustment %.3f m\n",
-                name, ms.size(), ms[ms.size() / 2], ms[ms.size() * 99 / 100], ms.back(), it[it.size() / 2], it.back(),
+    std::printf("%-5s solves %zu  median %.1f ms  p99 %.1f ms  max %.1f ms  iterations median %d p99 %d max %d  failures %d  largest step adjustment %.3f m\n",
+                name, ms.size(), ms[ms.size() / 2], ms[ms.size() * 99 / 100], ms.back(), it[it.size() / 2], it[it.size() * 99 / 100], it.back(),
                 failures, max_adjustment);
+    const double rest = total_ms - functions_ms - jacobian_ms - hessian_ms;
+    std::printf("      profile: %.2f ms per iteration; objective+gradient+constraints %.1f %%, Jacobian %.1f %%, "
+                "Hessian %.1f %%, Ipopt + MUMPS (KKT factorisation and solves, line search) %.1f %%\n",
+                total_ms / std::max(1L, total_iterations), 100 * functions_ms / total_ms, 100 * jacobian_ms / total_ms,
+                100 * hessian_ms / total_ms, 100 * rest / total_ms);
   }
 };
 }  // namespace
@@ -49,9 +64,7 @@ int main(int argc, char** argv) {
     const double T = mpc.params().sampling_time;
     for (double t = 0; t < std::min(seconds, plan.end_time); t += T) {
       const auto& sol = mpc.solve(t, state, plan.plan, adjusted);
-      st.ms.push_back(sol.solve_ms);
-      st.iters.push_back(sol.iterations);
-      st.failures += !sol.ok;
+      st.add(sol);
       for (int i = 0; i < 2; ++i) {
         if (!sol.ok || sol.landing_step[i] < 0) continue;
         st.max_adjustment = std::max(st.max_adjustment,

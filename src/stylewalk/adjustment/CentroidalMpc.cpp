@@ -66,6 +66,10 @@ CentroidalMpcParams CentroidalMpcParams::fromConfig(io::Config& c) {
   p.cbf_gamma = c.number(k + "cbf_gamma", p.cbf_gamma, 1e-6, 1);
   p.tolerance = c.number(k + "tolerance", p.tolerance, 1e-10, 1);
   p.max_iterations = c.integer(k + "max_iterations", p.max_iterations, 1, 10000);
+  p.acceptable_iterations = c.integer(k + "acceptable_iterations", p.acceptable_iterations, 0, 10000);
+  p.acceptable_tolerance = c.number(k + "acceptable_tolerance", p.acceptable_tolerance, 1e-10, 1);
+  p.acceptable_constraint_violation =
+      c.number(k + "acceptable_constraint_violation", p.acceptable_constraint_violation, 1e-12, 1);
   p.validate();
   return p;
 }
@@ -478,11 +482,20 @@ namespace {
 using Ipopt::Index;
 using Ipopt::Number;
 
+// Adds the time of its scope to `ms` (the solve's profile: our callbacks vs the rest, i.e. Ipopt and MUMPS).
+struct AccumulatingTimer {
+  explicit AccumulatingTimer(double& ms) : ms_(ms), t0_(std::chrono::steady_clock::now()) {}
+  ~AccumulatingTimer() { ms_ += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0_).count(); }
+  double& ms_;
+  std::chrono::steady_clock::time_point t0_;
+};
+
 class MpcNlp : public Ipopt::TNLP {
  public:
   explicit MpcNlp(CentroidalMpc::Impl& p) : p_(p) {}
   bool warm = false;
   bool converged = false;
+  double functions_ms = 0, jacobian_ms = 0, hessian_ms = 0;  // this solve's callbacks
 
   bool get_nlp_info(Index& n, Index& m, Index& nnz_jac, Index& nnz_h, IndexStyleEnum& style) override {
     n = p_.n_vars, m = p_.m_cons;
@@ -505,14 +518,17 @@ class MpcNlp : public Ipopt::TNLP {
     return true;
   }
   bool eval_f(Index n, const Number* x, bool, Number& f) override {
+    AccumulatingTimer timer(functions_ms);
     f = p_.objective(Eigen::Map<const Eigen::VectorXd>(x, n));
     return true;
   }
   bool eval_grad_f(Index n, const Number* x, bool, Number* g) override {
+    AccumulatingTimer timer(functions_ms);
     Eigen::Map<Eigen::VectorXd>(g, n) = p_.gradient(Eigen::Map<const Eigen::VectorXd>(x, n));
     return true;
   }
   bool eval_g(Index, const Number* x, bool, Index, Number* g) override {
+    AccumulatingTimer timer(functions_ms);
     p_.evalConstraints(x, g);
     return true;
   }
@@ -522,6 +538,7 @@ class MpcNlp : public Ipopt::TNLP {
       std::copy(p_.jac_cols.begin(), p_.jac_cols.end(), jCol);
       return true;
     }
+    AccumulatingTimer timer(jacobian_ms);
     size_t s = 0;
     p_.emitJacobian(x, [&](int, int, double v) { values[s++] = v; });
     return true;
@@ -533,6 +550,7 @@ class MpcNlp : public Ipopt::TNLP {
       std::copy(p_.hess_cols.begin(), p_.hess_cols.end(), jCol);
       return true;
     }
+    AccumulatingTimer timer(hessian_ms);
     p_.hessianValues(x, sigma, lambda, values);
     return true;
   }
@@ -564,7 +582,9 @@ CentroidalMpc::CentroidalMpc(CentroidalMpcParams p) : p_(p), impl_(std::make_uni
   opt->SetStringValue("sb", "yes");
   opt->SetStringValue("linear_solver", "mumps");
   opt->SetNumericValue("tol", p_.tolerance);
-  opt->SetNumericValue("acceptable_tol", 10 * p_.tolerance);
+  opt->SetNumericValue("acceptable_tol", p_.acceptable_tolerance);
+  opt->SetIntegerValue("acceptable_iter", p_.acceptable_iterations);
+  opt->SetNumericValue("acceptable_constr_viol_tol", p_.acceptable_constraint_violation);
   opt->SetStringValue("mu_strategy", "monotone");  // with the warm start: 3.6 iterations on average vs 4.8 (adaptive)
   opt->SetStringValue("fixed_variable_treatment", "relax_bounds");
   opt->SetIntegerValue("mumps_pivot_order", 6);
@@ -711,11 +731,13 @@ const MpcSolution& CentroidalMpc::solve(double t, const MpcState& s, const contr
   const auto t0 = std::chrono::steady_clock::now();
   auto* nlp = static_cast<MpcNlp*>(Ipopt::GetRawPtr(P.nlp));
   const Eigen::VectorXd x_before = P.x;
+  nlp->functions_ms = nlp->jacobian_ms = nlp->hessian_ms = 0;
   // The forces of a foot off the ground are fixed at zero; with relaxed bounds they stay variables, so the
   // structure never changes and MUMPS's symbolic analysis is reused (ReOptimizeTNLP).
   const Ipopt::ApplicationReturnStatus st = P.first_solve ? P.app->OptimizeTNLP(P.nlp) : P.app->ReOptimizeTNLP(P.nlp);
   P.first_solve = false;
   sol_.solve_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  sol_.functions_ms = nlp->functions_ms, sol_.jacobian_ms = nlp->jacobian_ms, sol_.hessian_ms = nlp->hessian_ms;
   sol_.iterations = Ipopt::IsValid(P.app->Statistics()) ? P.app->Statistics()->IterationCount() : 0;
   sol_.ok = nlp->converged && (st == Ipopt::Solve_Succeeded || st == Ipopt::Solved_To_Acceptable_Level);
   if (!sol_.ok) {

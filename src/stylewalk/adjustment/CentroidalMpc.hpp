@@ -47,6 +47,12 @@ struct CentroidalMpcParams {
   int cbf_horizon = 2;
   double cbf_gamma = 0.1;
   double tolerance = 1e-3;         // Ipopt tol
+  // Ipopt stops at the first iterate whose error is below acceptable_tolerance (acceptable_iter 1) and whose
+  // constraint violation is below acceptable_constraint_violation: a warm start from the re-integrated
+  // previous plan is usually acceptable after one or two iterations (p99 7 instead of 10; 0 = off)
+  int acceptable_iterations = 1;
+  double acceptable_tolerance = 1e-2;
+  double acceptable_constraint_violation = 1e-6;  // the dynamics residual the plan may have
   int max_iterations = 30;         // per solve (Ipopt 3.11's max_cpu_time counts across warm-started solves)
   static CentroidalMpcParams fromConfig(io::Config& c);
   void validate() const;
@@ -64,6 +70,9 @@ struct MpcSolution {
   bool ok = false;          // Ipopt converged (else the fields hold the shifted previous plan)
   int iterations = 0;
   double solve_ms = 0;
+  // profile of the solve: our callbacks (objective, gradient, constraints; Jacobian; Hessian); the rest of
+  // solve_ms is Ipopt itself, i.e. mostly MUMPS factorising and solving the KKT system
+  double functions_ms = 0, jacobian_ms = 0, hessian_ms = 0;
   std::vector<Eigen::Vector3d> com, com_vel, ang_mom;  // N + 1 knots
   // adjusted landing of each foot's next touchdown inside the horizon (nominal where none); index into
   // the nominal contact sequence of that foot, -1 when no touchdown in the horizon
