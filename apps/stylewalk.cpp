@@ -5,6 +5,7 @@
 #include <optional>
 
 #include "learn_commands.hpp"
+#include "mocap_commands.hpp"
 #include "stylewalk/io/Config.hpp"
 #include "stylewalk/learn/Training.hpp"
 #include "stylewalk/robot/Posture.hpp"
@@ -49,6 +50,7 @@ Setup loadSetup(const RunArgs& a) {
   s.plant = sw::sim::PlantParams::fromConfig(s.config);
   s.walking = sw::walking::WalkingParams::fromConfig(s.config);  // one config file serves every subcommand
   sw::learn::TrainParams::fromConfig(s.config);                   // [learn] (train's) is valid here too
+  markMocapKeys(s.config);                                        // [mocap] (retarget's, dataset's) too
   s.config.rejectUnknown();
   s.model = sw::robot::loadModel(model_path);
   return s;
@@ -147,8 +149,11 @@ int main(int argc, char** argv) {
 
   const sw::apps::LearnCommands learn_commands(app);
 
+  MocapCommands mocap(app, argc, argv);
+
   CLI11_PARSE(app, argc, argv);
   try {
+    if (mocap.parsed()) return mocap.run();
     if (const auto rc = learn_commands.run()) return *rc;
     if (stand_cmd->parsed()) return stand(stand_args);
     if (walk_cmd->parsed()) return walk(walk_args);

@@ -11,3 +11,6 @@ target_link_libraries(bench_adjustment PRIVATE stylewalk_adjustment stylewalk_ge
 
 add_executable(bench_learn bench_learn.cpp)
 target_link_libraries(bench_learn PRIVATE stylewalk_learn)
+
+add_executable(bench_mocap bench_mocap.cpp)
+target_link_libraries(bench_mocap PRIVATE stylewalk_mocap)

@@ -38,3 +38,7 @@ target_link_libraries(stylewalk_learn PUBLIC stylewalk_generation stylewalk_io P
 add_library(stylewalk_walking walking/Runner.cpp walking/Walking.cpp)
 target_link_libraries(stylewalk_walking PUBLIC stylewalk_sim stylewalk_io stylewalk_control stylewalk_estimation
   stylewalk_generation stylewalk_adjustment)
+
+add_library(stylewalk_mocap mocap/Bvh.cpp mocap/SkeletonMap.cpp mocap/Retargeter.cpp mocap/Motion.cpp
+  mocap/Features.cpp mocap/DatasetBuilder.cpp)
+target_link_libraries(stylewalk_mocap PUBLIC stylewalk_robot stylewalk_math stylewalk_io)

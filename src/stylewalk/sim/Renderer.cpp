@@ -2,6 +2,7 @@
 
 #include <GL/osmesa.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <memory>
@@ -40,9 +41,11 @@ class OffscreenContext {
     OSMesaDestroyContext(ctx_);
   }
 
-  io::Image render(const mjModel* m, mjData* d, mjvCamera& cam, const Eigen::Vector3d& push, const std::string& text) {
+  io::Image render(const mjModel* m, mjData* d, mjvCamera& cam, const Eigen::Vector3d& push, const std::string& text,
+                   const std::vector<Eigen::Vector3d>* lines) {
     mjv_updateScene(m, d, &opt_, nullptr, &cam, mjCAT_ALL, &scn_);
     if (push.norm() > 1e-9 && scn_.ngeom < scn_.maxgeom) addPushArrow(m, d, push);
+    if (lines) addLines(*lines);
     mjrRect viewport{0, 0, w_, h_};
     mjr_render(viewport, &scn_, &con_);
     mjr_overlay(mjFONT_NORMAL, mjGRID_TOPLEFT, viewport, text.c_str(), nullptr, &con_);
@@ -63,6 +66,16 @@ class OffscreenContext {
     const float rgba[4] = {0.9f, 0.15f, 0.1f, 1.0f};
     mjv_initGeom(g, mjGEOM_ARROW, nullptr, nullptr, nullptr, rgba);
     mjv_makeConnector(g, mjGEOM_ARROW, 0.02, tail.x(), tail.y(), tail.z(), tip.x(), tip.y(), tip.z());
+  }
+
+  void addLines(const std::vector<Eigen::Vector3d>& pts) {
+    const float rgba[4] = {0.95f, 0.55f, 0.1f, 1.0f};
+    for (size_t i = 0; i + 1 < pts.size() && scn_.ngeom < scn_.maxgeom; i += 2) {
+      mjvGeom* g = scn_.geoms + scn_.ngeom++;
+      mjv_initGeom(g, mjGEOM_CAPSULE, nullptr, nullptr, nullptr, rgba);
+      const auto &a = pts[i], &b = pts[i + 1];
+      mjv_makeConnector(g, mjGEOM_CAPSULE, 0.015, a.x(), a.y(), a.z(), b.x(), b.y(), b.z());
+    }
   }
 
   int w_, h_;
@@ -91,7 +104,10 @@ RenderResult renderLog(const robot::MjModelPtr& model, const io::LogTable& log, 
     if (j < 0) throw io::InputError("model has no joint '" + std::string(name) + "'");
     joint_adr.push_back(m->jnt_qposadr[j]);
   }
-  const int push_col = log.column("push_fx");
+  const bool has_push = std::find(log.columns.begin(), log.columns.end(), "push_fx") != log.columns.end();
+  const int push_col = has_push ? log.column("push_fx") : -1;
+  if (!p.overlay.empty() && p.overlay.size() != log.rows.size())
+    throw io::InputError("render: overlay needs one entry per log row");
 
   io::ensureDirectory(out);
   if (p.frames) io::ensureDirectory(out / "frames");
@@ -125,10 +141,11 @@ RenderResult renderLog(const robot::MjModelPtr& model, const io::LogTable& log, 
     for (size_t j = 0; j < joint_cols.size(); ++j) d->qpos[joint_adr[j]] = r[joint_cols[j]];
     mj_forward(m, d.get());
     cam.lookat[0] = d->qpos[0], cam.lookat[1] = d->qpos[1], cam.lookat[2] = 0.6;
-    const Eigen::Vector3d push(r[push_col], r[push_col + 1], r[push_col + 2]);
+    const Eigen::Vector3d push =
+        has_push ? Eigen::Vector3d(r[push_col], r[push_col + 1], r[push_col + 2]) : Eigen::Vector3d::Zero();
     char text[64];
     std::snprintf(text, sizeof text, "t = %.2f s", r[t_col]);
-    io::Image img = ctx.render(m, d.get(), cam, push, text);
+    io::Image img = ctx.render(m, d.get(), cam, push, text, p.overlay.empty() ? nullptr : &p.overlay[row]);
     if (p.frames) {
       char name[32];
       std::snprintf(name, sizeof name, "frame_%05d.png", f);

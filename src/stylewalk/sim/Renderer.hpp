@@ -2,6 +2,9 @@
 // Offscreen rendering (OSMesa: no X needed) of a run's log into PNG frames, a contact sheet and, where
 // ffmpeg is installed, an MP4.
 #include <filesystem>
+#include <vector>
+
+#include <Eigen/Core>
 
 #include "stylewalk/io/TickLog.hpp"
 #include "stylewalk/robot/MujocoModel.hpp"
@@ -14,6 +17,9 @@ struct RenderParams {
   bool frames = true;      // write frames/frame_NNNNN.png
   bool video = true;       // write video.mp4 when ffmpeg is on PATH
   int sheet_tiles = 12;    // frames in contact_sheet.png
+  // Optional, per log row: end points of line segments (pairs, world) drawn as thin capsules, e.g. the human
+  // skeleton next to the robot (stylewalk retarget).
+  std::vector<std::vector<Eigen::Vector3d>> overlay;
 };
 
 struct RenderResult {
@@ -21,7 +27,7 @@ struct RenderResult {
   std::filesystem::path contact_sheet, video;  // video empty when not written
 };
 
-// Renders the robot state of each sampled log row (columns base_*, s_<joint>, push_f*); throws
+// Renders the robot state of each sampled log row (columns base_*, s_<joint>, optional push_f*); throws
 // io::InputError when the log lacks a column.
 RenderResult renderLog(const robot::MjModelPtr& model, const io::LogTable& log, const std::filesystem::path& out,
                        const RenderParams& p);

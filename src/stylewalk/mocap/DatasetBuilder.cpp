@@ -1,0 +1,240 @@
+#include "stylewalk/mocap/DatasetBuilder.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <set>
+#include <thread>
+
+#include "stylewalk/io/Progress.hpp"
+#include "stylewalk/mocap/Features.hpp"
+
+namespace stylewalk::mocap {
+
+namespace fs = std::filesystem;
+
+DatasetParams DatasetParams::fromConfig(io::Config& c) {
+  DatasetParams p;
+  p.validation_fraction = c.number("mocap.dataset.validation_fraction", p.validation_fraction, 0.0, 0.9);
+  p.contact_height = c.number("mocap.dataset.contact_height", p.contact_height, 0.0, 0.1);
+  p.mirror = c.boolean("mocap.dataset.mirror", p.mirror);
+  p.threads = c.integer("mocap.dataset.threads", p.threads, 1, 64);
+  return p;
+}
+
+std::vector<ClipSource> findClips(const fs::path& dir, const fs::path& mapping_dir, const std::string& style,
+                                  const std::string& clip) {
+  if (!fs::is_directory(dir)) throw io::InputError(dir.string() + ": not a folder");
+  std::vector<fs::path> files;
+  for (const auto& e : fs::recursive_directory_iterator(dir))
+    if (e.is_regular_file() && e.path().extension() == ".bvh") files.push_back(e.path());
+  std::sort(files.begin(), files.end());
+  std::vector<ClipSource> out;
+  for (const auto& f : files) {
+    ClipSource c;
+    c.file = f;
+    c.name = f.lexically_relative(dir).replace_extension().generic_string();
+    c.map = findMapping(mapping_dir, readBvh(f).skeleton, f);
+    const std::string stem = f.stem().string();
+    c.style = c.map.styleOf(stem);
+    if (std::count(c.map.exclude.begin(), c.map.exclude.end(), stem)) continue;
+    if (!style.empty() && c.style != style) continue;
+    if (!clip.empty() && c.name.find(clip) == std::string::npos) continue;
+    out.push_back(std::move(c));
+  }
+  return out;
+}
+
+std::pair<int, int> trimmedRange(const Bvh& bvh, const SkeletonMap& map, const std::string& clip_stem) {
+  const int n = static_cast<int>(bvh.frames.size());
+  const int first = std::min(n, static_cast<int>(std::lround(map.trim_start_s * bvh.rate())));
+  const bool cut_end = std::count(map.trim_end_clips.begin(), map.trim_end_clips.end(), clip_stem) > 0;
+  const int last = cut_end ? n - static_cast<int>(std::lround(map.trim_end_s * bvh.rate())) : n;
+  return {first, std::max(0, last - first)};
+}
+
+RobotMotion retargetClip(Retargeter& r, const Bvh& bvh, const SkeletonMap& map, int first, int count) {
+  std::vector<LinkTargets> targets;
+  targets.reserve(count);
+  Eigen::Vector2d start = Eigen::Vector2d::Zero();
+  const int pelvis = bvh.skeleton.find(map.segments[0].joint);
+  for (int k = first; k < first + count; ++k) {
+    const auto pose = poseAt(bvh, k);
+    if (k == first) start = pose.position[pelvis].head<2>();
+    targets.push_back(r.targets(map, bvh.skeleton, pose));
+  }
+  return r.retarget(resample(targets, bvh.rate(), kFeatureRate), kFeatureRate, start);
+}
+
+MotionQuality assess(Retargeter& r, const RobotMotion& m, double contact_height) {
+  MotionQuality q;
+  const auto& lo = r.model().jointLower();
+  const auto& hi = r.model().jointUpper();
+  std::array<bool, 8> touching{};
+  std::array<Eigen::Vector2d, 8> touchdown;
+  int before = -1;
+  for (int k = 0; k < m.size(); ++k) {
+    const auto& s = m.joints[k];
+    if ((s.array() < lo.array() - 1e-9).any() || (s.array() > hi.array() + 1e-9).any()) ++q.joint_limit_violations;
+    const auto c = r.soleCorners(m.base_orientation[k], s);
+    const int contact = m.contact[k], stance = contact / 4;
+    if (k == 0 || stance != before / 4) {  // a new step: the stance foot's corners start afresh
+      q.step_slip_m.push_back(0.0);
+      for (int i = 4 * stance; i < 4 * stance + 4; ++i) touching[i] = false;
+    }
+    for (int i = 0; i < 8; ++i) {
+      const Eigen::Vector3d p = m.base_position[k] + c[i];
+      const bool now = p.z() <= contact_height;
+      q.max_penetration_m = std::max(q.max_penetration_m, -p.z());
+      if (now && !touching[i]) touchdown[i] = p.head<2>();
+      touching[i] = now;
+      if (!now) continue;
+      const double slide = (p.head<2>() - touchdown[i]).norm();
+      if (i == contact) q.step_slip_m.back() = std::max(q.step_slip_m.back(), slide);
+      else if (i / 4 == stance) q.max_stance_corner_slide_m = std::max(q.max_stance_corner_slide_m, slide);
+      else q.max_other_foot_slide_m = std::max(q.max_other_foot_slide_m, slide);
+    }
+    before = contact;
+  }
+  for (double v : q.step_slip_m) q.max_stance_slip_m = std::max(q.max_stance_slip_m, v);
+  return q;
+}
+
+namespace {
+
+// One clip processed: the 50 Hz motion (and its mirror) with their quality.
+struct ClipResult {
+  RobotMotion motion, mirrored;
+  MotionQuality quality;
+  int source_frames = 0;
+  double rate = 0;
+};
+
+ClipResult processClip(Retargeter& r, const Mirror& mirror, const ClipSource& c, bool with_mirror,
+                       double contact_height) {
+  const Bvh bvh = readBvh(c.file);
+  const auto [first, count] = trimmedRange(bvh, c.map, c.file.stem().string());
+  ClipResult res;
+  res.source_frames = count;
+  res.rate = bvh.rate();
+  res.motion = retargetClip(r, bvh, c.map, first, count);
+  res.quality = assess(r, res.motion, contact_height);
+  if (with_mirror) res.mirrored = mirror(res.motion);
+  return res;
+}
+
+// Validation clips spread evenly over the sorted list: clip i when floor((i+1) f) > floor(i f).
+bool isValidation(int i, double f) { return std::floor((i + 1) * f) > std::floor(i * f); }
+
+void addClip(io::Dataset& d, robot::RobotModel& model, const RobotMotion& m, const ClipSource& c, bool validation,
+             bool mirrored) {
+  io::DatasetClip clip;
+  clip.name = c.name + (mirrored ? "_mirrored" : "");
+  clip.style = c.style;
+  clip.first = d.samples();
+  clip.validation = validation;
+  clip.mirrored = mirrored;
+  appendFeatures(model, m, d.X, d.Y);
+  clip.count = d.samples() - clip.first;
+  if (clip.count > 0) d.clips.push_back(clip);
+}
+
+nlohmann::json provenance(const std::vector<ClipSource>& clips, const DatasetParams& dp, const std::string& command) {
+  std::set<std::string> licences, attributions;
+  nlohmann::json sources = nlohmann::json::array();
+  for (const auto& c : clips) {
+    licences.insert(c.map.licence);
+    attributions.insert(c.map.attribution);
+    sources.push_back({{"clip", c.name}, {"skeleton", c.map.name}, {"licence", c.map.licence}, {"style", c.style}});
+  }
+  return {{"command", command},
+          {"generator", "stylewalk mocap (issue 4/6)"},
+          {"rate_hz", kFeatureRate},
+          {"window_offsets_s", {-1.0, -0.8, -0.6, -0.4, -0.2, 0.0, 0.2, 0.4, 0.6, 0.8, 1.0, 1.2}},
+          {"mirrored", dp.mirror},
+          {"validation_fraction", dp.validation_fraction},
+          {"licences", licences},
+          {"non_commercial", licences.count("CC BY-NC 4.0") > 0},
+          {"attribution", attributions},
+          {"sources", sources}};
+}
+
+}  // namespace
+
+DatasetBuild buildDataset(const std::vector<ClipSource>& clips, const robot::MjModelPtr& model,
+                          const RetargetParams& rp, const DatasetParams& dp, const std::string& command,
+                          std::ostream* progress) {
+  const auto t0 = std::chrono::steady_clock::now();
+  std::vector<ClipResult> results(clips.size());
+  std::atomic<int> next{0}, done{0};
+  std::exception_ptr error;
+  std::mutex error_mutex;
+  io::ProgressBar bar(progress, "dataset", static_cast<int>(clips.size()));
+  const auto worker = [&] {
+    Retargeter r(model, rp);
+    const Mirror mirror(r.model());
+    for (int i; (i = next++) < static_cast<int>(clips.size());) {
+      try {
+        results[i] = processClip(r, mirror, clips[i], dp.mirror, dp.contact_height);
+      } catch (...) {
+        std::lock_guard lock(error_mutex);
+        if (!error) error = std::current_exception();
+        next = static_cast<int>(clips.size());
+      }
+      bar.update(++done, clips[i].name);
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int t = 0; t < std::min<int>(dp.threads, std::max<size_t>(clips.size(), 1)); ++t) pool.emplace_back(worker);
+  for (auto& t : pool) t.join();
+  if (error) std::rethrow_exception(error);
+  const double retarget_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+  DatasetBuild b;
+  auto& d = b.dataset;
+  d.input_names = inputNames();
+  d.output_names = outputNames();
+  d.X.resize(0, kInputSize);
+  d.Y.resize(0, kOutputSize);
+  robot::RobotModel fk(model);
+  MotionQuality worst;
+  long source_frames = 0;
+  for (size_t i = 0; i < clips.size(); ++i) {
+    const bool val = isValidation(static_cast<int>(i), dp.validation_fraction);
+    addClip(d, fk, results[i].motion, clips[i], val, false);
+    if (dp.mirror) addClip(d, fk, results[i].mirrored, clips[i], val, true);
+    worst.max_stance_slip_m = std::max(worst.max_stance_slip_m, results[i].quality.max_stance_slip_m);
+    worst.max_penetration_m = std::max(worst.max_penetration_m, results[i].quality.max_penetration_m);
+    worst.max_other_foot_slide_m =
+        std::max(worst.max_other_foot_slide_m, results[i].quality.max_other_foot_slide_m);
+    worst.step_slip_m.insert(worst.step_slip_m.end(), results[i].quality.step_slip_m.begin(),
+                             results[i].quality.step_slip_m.end());
+    worst.joint_limit_violations += results[i].quality.joint_limit_violations;
+    source_frames += results[i].source_frames;
+  }
+  if (d.samples() == 0) throw io::InputError("no samples: every selected clip is shorter than the 2.24 s window");
+  d.computeNormalisation();
+  d.meta = provenance(clips, dp, command);
+  b.summary = {{"command", "dataset"},
+               {"samples", d.samples()},
+               {"input_size", d.inputSize()},
+               {"output_size", d.outputSize()},
+               {"clips", clips.size()},
+               {"dataset_clips", d.clips.size()},
+               {"validation_samples", d.rows(true).size()},
+               {"max_stance_slip_m", worst.max_stance_slip_m},
+               {"max_penetration_m", worst.max_penetration_m},
+               {"max_other_foot_slide_m", worst.max_other_foot_slide_m},
+               {"steps", worst.step_slip_m.size()},
+               {"steps_slip_over_1cm", std::count_if(worst.step_slip_m.begin(), worst.step_slip_m.end(),
+                                                     [](double v) { return v > 0.01; })},
+               {"joint_limit_violations", worst.joint_limit_violations},
+               {"source_frames", source_frames},
+               {"retarget_wall_time_s", retarget_s},
+               {"retarget_frames_per_s", source_frames / std::max(retarget_s, 1e-9)},
+               {"non_commercial", d.meta["non_commercial"]}};
+  return b;
+}
+
+}  // namespace stylewalk::mocap

@@ -1,0 +1,139 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "MocapTestData.hpp"
+#include "stylewalk/mocap/DatasetBuilder.hpp"
+#include "stylewalk/mocap/Features.hpp"
+#include "stylewalk/robot/MujocoModel.hpp"
+
+namespace mocap = stylewalk::mocap;
+namespace robot = stylewalk::robot;
+namespace io = stylewalk::io;
+
+namespace {
+
+robot::MjModelPtr model() {
+  static const auto m = robot::loadModel(robot::defaultModelPath());
+  return m;
+}
+
+const Eigen::Matrix3d kReflect = Eigen::Vector3d(1, -1, 1).asDiagonal();
+
+// Walking straight along a heading at constant speed, joints still.
+mocap::RobotMotion straight(double heading, double speed, int frames) {
+  mocap::RobotMotion m;
+  m.rate = mocap::kFeatureRate;
+  const Eigen::Vector3d dir(std::cos(heading), std::sin(heading), 0);
+  for (int k = 0; k < frames; ++k) {
+    m.base_position.push_back(Eigen::Vector3d(1, 2, 0.7) + speed * k / m.rate * dir);
+    m.base_orientation.push_back(Eigen::Quaterniond(Eigen::AngleAxisd(heading, Eigen::Vector3d::UnitZ())));
+    m.joints.push_back(robot::JointVector::Zero());
+    m.contact.push_back(0);
+  }
+  return m;
+}
+
+}  // namespace
+
+TEST(Features, SizesAndNamesAreTheMannLayout) {
+  EXPECT_EQ(mocap::kInputSize, 124);
+  EXPECT_EQ(mocap::kOutputSize, 91);
+  const auto in = mocap::inputNames(), out = mocap::outputNames();
+  ASSERT_EQ(in.size(), 124u);
+  ASSERT_EQ(out.size(), 91u);
+  EXPECT_EQ(in[0], "base_pos_x_0");
+  EXPECT_EQ(in[1], "base_pos_y_0");
+  EXPECT_EQ(in[24], "facing_x_0");
+  EXPECT_EQ(in[48], "base_vel_x_0");
+  EXPECT_EQ(in[72], "s_l_hip_pitch");
+  EXPECT_EQ(in[98], "ds_l_hip_pitch");
+  EXPECT_EQ(out[0], "base_pos_x_6");
+  EXPECT_EQ(out[36], "s_l_hip_pitch");
+  EXPECT_EQ(out[90], "base_yaw_rate");
+}
+
+// Straight walking at 0.5 m/s along any heading: in the facing frame the base points lie on the x axis at
+// 0.2 s * 0.5 m/s per point, facing (1, 0), velocity (0.5, 0); the output base velocity is (0.5, 0, 0).
+TEST(Features, StraightWalkInTheFacingFrame) {
+  robot::RobotModel rm(model());
+  for (double heading : {0.0, 1.0, -2.5}) {
+    const auto m = straight(heading, 0.5, 200);
+    io::FeatureMatrix X(0, mocap::kInputSize), Y(0, mocap::kOutputSize);
+    mocap::appendFeatures(rm, m, X, Y);
+    ASSERT_EQ(X.rows(), mocap::featureSamples(200));
+    ASSERT_EQ(X.rows(), 200 - 111);
+    for (int r = 0; r < X.rows(); r += 17) {
+      for (int i = 0; i < mocap::kPoints; ++i) {
+        EXPECT_NEAR(X(r, 2 * i), 0.5 * 0.2 * (i - 5), 1e-5);
+        EXPECT_NEAR(X(r, 2 * i + 1), 0.0, 1e-5);
+        EXPECT_NEAR(X(r, 24 + 2 * i), 1.0, 1e-5);
+        EXPECT_NEAR(X(r, 48 + 2 * i), 0.5, 1e-5);
+      }
+      EXPECT_NEAR(Y(r, 0), 0.5 * 0.2, 1e-5);  // first future point of t+1
+      EXPECT_NEAR(Y(r, 88), 0.5, 1e-5);
+      EXPECT_NEAR(Y(r, 89), 0.0, 1e-5);
+      EXPECT_NEAR(Y(r, 90), 0.0, 1e-5);
+    }
+  }
+}
+
+// Outputs at t are the inputs' quantities at t+1 (the network predicts the next step).
+TEST(Features, OutputJointsAreTheNextFrame) {
+  robot::RobotModel rm(model());
+  auto m = straight(0.3, 0.4, 150);
+  for (int k = 0; k < m.size(); ++k) m.joints[k][3] = -0.01 * k;  // l_knee ramps
+  io::FeatureMatrix X(0, mocap::kInputSize), Y(0, mocap::kOutputSize);
+  mocap::appendFeatures(rm, m, X, Y);
+  for (int r = 0; r + 1 < X.rows(); ++r) {
+    EXPECT_FLOAT_EQ(Y(r, 36 + 3), X(r + 1, 72 + 3));
+    EXPECT_NEAR(X(r, 98 + 3), -0.01 * mocap::kFeatureRate, 1e-4);
+  }
+}
+
+TEST(Motion, TargetsResampledTo50HzKeepDurationAndInterpolate) {
+  std::vector<mocap::LinkTargets> t(31);
+  for (size_t k = 0; k < t.size(); ++k)
+    for (auto& R : t[k].R) R = Eigen::AngleAxisd(0.01 * k, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  const auto r = mocap::resample(t, 30, 50);
+  ASSERT_EQ(r.size(), 51u);  // 1 s at 30 Hz -> 1 s at 50 Hz
+  for (size_t k = 0; k < r.size(); ++k)
+    EXPECT_NEAR(Eigen::AngleAxisd(r[k].R[3]).angle(), 0.01 * (k * 30.0 / 50.0), 1e-9);  // source frame k*30/50
+}
+
+// Mirroring is a reflection of the whole body through the world x-z plane: every link of the mirrored motion
+// is the reflection of its partner link (forward kinematics of the model).
+TEST(Motion, MirrorReflectsEveryLinkOntoItsPartner) {
+  robot::RobotModel rm(model());
+  const mocap::Mirror mirror(rm);
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(0, 1);
+  mocap::RobotMotion m;
+  m.rate = 50;
+  robot::JointVector s;
+  for (int j = 0; j < robot::kJoints; ++j) s[j] = rm.jointLower()[j] + u(rng) * (rm.jointUpper()[j] - rm.jointLower()[j]);
+  m.joints = {s};
+  m.contact = {1};  // left foot, front right corner -> right foot, front left corner
+  m.base_position = {Eigen::Vector3d(0.3, 0.4, 0.8)};
+  m.base_orientation = {Eigen::Quaterniond(Eigen::AngleAxisd(0.7, Eigen::Vector3d(0.2, 0.3, 1).normalized()))};
+  const auto mm = mirror(m);
+  const auto partner = [](std::string n) {
+    if (n.rfind("l_", 0) == 0) n[0] = 'r';
+    else if (n.rfind("r_", 0) == 0) n[0] = 'l';
+    return n;
+  };
+  std::vector<Eigen::Isometry3d> a, b;
+  const std::vector<std::string> links = {"l_sole", "r_sole", "l_forearm", "r_upper_arm", "head", "chest", "l_lower_leg"};
+  rm.setState(m.base_position[0], m.base_orientation[0], m.joints[0]);
+  for (const auto& l : links) a.push_back(rm.framePose(rm.frame(l)));
+  rm.setState(mm.base_position[0], mm.base_orientation[0], mm.joints[0]);
+  for (const auto& l : links) b.push_back(rm.framePose(rm.frame(partner(l))));
+  for (size_t i = 0; i < links.size(); ++i) {
+    EXPECT_LT((kReflect * a[i].translation() - b[i].translation()).norm(), 1e-5) << links[i];  // the MJCF right leg is symmetric to ~1e-6
+    // reflected frame: M R M (axes reflected, then the y axis flipped back to keep it right-handed)
+    EXPECT_LT((kReflect * a[i].linear() * kReflect - b[i].linear()).norm(), 1e-5) << links[i];  // the MJCF right leg is symmetric to ~1e-6
+  }
+  EXPECT_EQ(mm.contact[0], 7);
+  EXPECT_TRUE(mirror(mm).joints[0].isApprox(s, 1e-12));  // an involution
+}

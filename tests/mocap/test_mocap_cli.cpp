@@ -1,0 +1,126 @@
+// `stylewalk retarget` and `stylewalk dataset` as a user runs them, on a small folder of real clips
+// (symlinked into /tmp; the mocap is never copied into the project).
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <set>
+#include <fstream>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "MocapTestData.hpp"
+#include "stylewalk/io/Dataset.hpp"
+
+namespace fs = std::filesystem;
+namespace io = stylewalk::io;
+namespace mt = stylewalk::mocap::test;
+
+namespace {
+
+// Exit status and the combined output (kept in a file next to the outputs).
+std::pair<int, std::string> runStylewalk(const std::string& args, const fs::path& log) {
+  const int st = std::system((std::string(STYLEWALK_BINARY) + " " + args + " >" + log.string() + " 2>&1").c_str());
+  std::ifstream in(log);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return {WIFEXITED(st) ? WEXITSTATUS(st) : -1, ss.str()};
+}
+
+nlohmann::json readJson(const fs::path& f) { return nlohmann::json::parse(std::ifstream(f)); }
+
+// A folder with three clips of both skeletons, one normal-style turn that is trimmed, one style clip.
+fs::path smallFolder(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / name;
+  fs::remove_all(d);
+  for (const std::string& rel : {std::string(mt::kStyleWalk), std::string(mt::kBandaiWalk),
+                                std::string("bandai_namco_CC-BY-NC-4.0/dataset-2/dataset-2_walk-turn-left_normal_031.bvh"),
+                                std::string("bandai_namco_CC-BY-NC-4.0/styles/elderly/dataset-2_walk_elderly_002.bvh")}) {
+    fs::create_directories((d / rel).parent_path());
+    fs::create_symlink(mt::clip(rel), d / rel);
+  }
+  return d;
+}
+
+}  // namespace
+
+// Must-show: a folder becomes one dataset with one command: 124/91 features, clips split by clip with their
+// mirrored copies, styles from the folders, provenance and licences, no joint-limit violation.
+TEST(MocapCli, DatasetOfAFolder) {
+  REQUIRE_MOCAP();
+  const fs::path in = smallFolder("stylewalk_mocap_cli_in"), out = in.string() + "_out";
+  fs::remove_all(out);
+  const auto [st, text] = runStylewalk("dataset " + in.string() + " --out " + out.string(), in.string() + ".log");
+  ASSERT_EQ(st, 0) << text;
+  const auto s = readJson(out / "summary.json");
+  EXPECT_EQ(s["clips"], 4);
+  EXPECT_EQ(s["input_size"], 124);
+  EXPECT_EQ(s["output_size"], 91);
+  EXPECT_EQ(s["joint_limit_violations"], 0);
+  EXPECT_TRUE(s["non_commercial"].get<bool>());
+  for (const char* k : {"samples", "max_stance_slip_m", "retarget_frames_per_s"}) EXPECT_TRUE(s.contains(k)) << k;
+  const auto d = io::readDataset(out);
+  EXPECT_EQ(d.samples(), s["samples"].get<int>());
+  EXPECT_EQ(d.input_names[72], "s_l_hip_pitch");
+  ASSERT_EQ(d.clips.size(), 8u);  // each clip and its mirrored copy
+  std::set<std::string> styles;
+  for (size_t i = 0; i < d.clips.size(); i += 2) {
+    EXPECT_EQ(d.clips[i + 1].name, d.clips[i].name + "_mirrored");
+    EXPECT_TRUE(d.clips[i + 1].mirrored);
+    EXPECT_EQ(d.clips[i + 1].validation, d.clips[i].validation);  // never split a clip from its mirror
+    EXPECT_EQ(d.clips[i + 1].count, d.clips[i].count);
+    styles.insert(d.clips[i].style);
+  }
+  EXPECT_EQ(styles, (std::set<std::string>{"normal", "elderly"}));
+  EXPECT_EQ(d.meta["licences"].size(), 2u);
+  EXPECT_NE(d.meta["command"].get<std::string>().find("dataset"), std::string::npos);
+  // 100STYLE: 20 s, 2 s trimmed -> 900 frames at 50 Hz -> 900 - 111 samples.
+  EXPECT_EQ(d.clips[0].name, "100style_neutral_CC-BY-4.0/Neutral_FW");
+  EXPECT_EQ(d.clips[0].count, 900 - 111);
+
+  // --style picks the clips of one style only.
+  const auto [st2, text2] =
+      runStylewalk("dataset " + in.string() + " --style elderly --no-mirror --out " + out.string() + "_elderly", in.string() + ".log");
+  ASSERT_EQ(st2, 0) << text2;
+  const auto e = io::readDataset(out.string() + "_elderly");
+  ASSERT_EQ(e.clips.size(), 1u);
+  EXPECT_EQ(e.clips[0].style, "elderly");
+}
+
+// Must-show: a malformed BVH in the folder: non-zero exit, the file and the line, no dataset left behind.
+TEST(MocapCli, MalformedBvhLeavesNoDataset) {
+  REQUIRE_MOCAP();
+  const fs::path in = smallFolder("stylewalk_mocap_cli_bad"), out = in.string() + "_out";
+  fs::remove_all(out);
+  {
+    std::ifstream src(mt::clip(mt::kBandaiWalk));
+    std::ofstream bad(in / "broken.bvh");
+    std::string line;
+    for (int i = 0; i < 140 && std::getline(src, line); ++i) bad << line << "\n";
+    bad << "1.0 2.0 oops\n";
+  }
+  const auto [st, text] = runStylewalk("dataset " + in.string() + " --out " + out.string(), in.string() + ".log");
+  EXPECT_EQ(st, 2) << text;
+  EXPECT_NE(text.find("broken.bvh:141:"), std::string::npos) << text;
+  EXPECT_NE(text.find("expected"), std::string::npos) << text;
+  EXPECT_FALSE(fs::exists(out / "dataset.json"));
+  EXPECT_FALSE(fs::exists(out / "inputs.f32"));
+  EXPECT_FALSE(fs::exists(out / "summary.json"));
+}
+
+TEST(MocapCli, RetargetWritesARenderableLog) {
+  REQUIRE_MOCAP();
+  const fs::path out = fs::temp_directory_path() / "stylewalk_mocap_cli_retarget";
+  fs::remove_all(out);
+  const auto [st, text] =
+      runStylewalk("retarget " + mt::clip(mt::kBandaiWalk).string() + " --no-render --out " + out.string(), out.string() + ".log");
+  ASSERT_EQ(st, 0) << text;
+  const auto s = readJson(out / "summary.json");
+  EXPECT_EQ(s["skeleton"], "bandai");
+  EXPECT_EQ(s["frames"], 444);  // 267 frames at 30 Hz -> 8.87 s at 50 Hz
+  EXPECT_EQ(s["joint_limit_violations"], 0);
+  std::ifstream log(out / "log.csv");
+  std::string header;
+  std::getline(log, header);
+  EXPECT_EQ(header.rfind("t,base_x,base_y,base_z,base_qw,base_qx,base_qy,base_qz,s_l_hip_pitch", 0), 0u) << header;
+}
