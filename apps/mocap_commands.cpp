@@ -50,17 +50,21 @@ MocapSetup loadSetup(const MocapArgs& a) {
   return s;
 }
 
-// The human skeleton of every motion frame as bone segments, shifted 1 m to the robot's left.
-std::vector<std::vector<Eigen::Vector3d>> skeletonOverlay(const sw::mocap::Bvh& bvh, int first, double src_rate,
-                                                          int frames, double rate, const Eigen::Vector3d& shift) {
-  std::vector<std::vector<Eigen::Vector3d>> out(frames);
+// The human skeleton of every motion frame as bone segments, beside the robot: its pelvis 1 m to the left of the
+// robot's base (the robot walks shorter steps, so a fixed offset would leave it behind).
+std::vector<std::vector<Eigen::Vector3d>> skeletonOverlay(const sw::mocap::Bvh& bvh, const sw::mocap::SkeletonMap& map,
+                                                          int first, const sw::mocap::RobotMotion& m) {
+  std::vector<std::vector<Eigen::Vector3d>> out(m.size());
   const int n = static_cast<int>(bvh.frames.size());
-  for (int k = 0; k < frames; ++k) {
-    const int src = std::min(n - 1, first + static_cast<int>(std::lround(k / rate * src_rate)));
+  const int pelvis = bvh.skeleton.find(map.segments[0].joint);
+  for (int k = 0; k < m.size(); ++k) {
+    const int src = std::min(n - 1, first + static_cast<int>(std::lround(k / m.rate * bvh.rate())));
     const auto pose = sw::mocap::poseAt(bvh, src);
+    Eigen::Vector3d shift = m.base_position[k] - pose.position[pelvis] + m.base_orientation[0] * Eigen::Vector3d::UnitY();
+    shift.z() = 0;
     for (size_t j = 0; j < bvh.skeleton.joints.size(); ++j) {
       const int parent = bvh.skeleton.joints[j].parent;
-      if (parent < 0) continue;
+      if (parent < 0 || (parent == 0 && pelvis != 0)) continue;  // Bandai: no bone from the static joint_Root
       out[k].push_back(pose.position[parent] + shift);
       out[k].push_back(pose.position[j] + shift);
     }
@@ -100,9 +104,7 @@ int retarget(const MocapArgs& a) {
                             {"log", "log.csv"}};
   if (!a.no_render && motion.size() > 0) {
     sw::sim::RenderParams p;
-    p.video = true;
-    const Eigen::Vector3d left = motion.base_orientation[0] * Eigen::Vector3d(0, 1.0, 0);
-    p.overlay = skeletonOverlay(bvh, first, bvh.rate(), motion.size(), motion.rate, Eigen::Vector3d(left.x(), left.y(), 0));
+    p.overlay = skeletonOverlay(bvh, map, first, motion);
     const auto res = sw::sim::renderLog(s.model, sw::io::readLog(out / "log.csv"), out / "render", p);
     summary["render_frames"] = res.frames;
   }

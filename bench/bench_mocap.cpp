@@ -23,7 +23,8 @@ int main(int argc, char** argv) {
     const auto& s = b.summary;
     std::cout << "clips " << clips.size() << ", source frames " << s["source_frames"] << ", threads " << dp.threads
               << "\nretargeting (read, IK, contacts, resample, assess): " << s["retarget_wall_time_s"].get<double>()
-              << " s = " << s["retarget_frames_per_s"].get<double>() << " frames/s (goal >= 2000)"
+              << " s = " << s["retarget_frames_per_s"].get<double>() << " source frames/s (goal >= 2000); "
+              << s["motion_frames"] << " robot frames at 50 Hz"
               << "\nwhole dataset in memory (+ mirror, features, statistics): " << total << " s, " << s["samples"]
               << " samples\n";
   } catch (const sw::io::InputError& e) {

@@ -140,6 +140,13 @@ void addClip(io::Dataset& d, robot::RobotModel& model, const RobotMotion& m, con
   if (clip.count > 0) d.clips.push_back(clip);
 }
 
+double percentile(std::vector<double> v, double p) {
+  if (v.empty()) return 0.0;
+  const auto k = v.begin() + static_cast<long>(p * (v.size() - 1));
+  std::nth_element(v.begin(), k, v.end());
+  return *k;
+}
+
 nlohmann::json provenance(const std::vector<ClipSource>& clips, const DatasetParams& dp, const std::string& command) {
   std::set<std::string> licences, attributions;
   nlohmann::json sources = nlohmann::json::array();
@@ -199,7 +206,7 @@ DatasetBuild buildDataset(const std::vector<ClipSource>& clips, const robot::MjM
   d.Y.resize(0, kOutputSize);
   robot::RobotModel fk(model);
   MotionQuality worst;
-  long source_frames = 0;
+  long source_frames = 0, motion_frames = 0;
   for (size_t i = 0; i < clips.size(); ++i) {
     const bool val = isValidation(static_cast<int>(i), dp.validation_fraction);
     addClip(d, fk, results[i].motion, clips[i], val, false);
@@ -212,6 +219,7 @@ DatasetBuild buildDataset(const std::vector<ClipSource>& clips, const robot::MjM
                              results[i].quality.step_slip_m.end());
     worst.joint_limit_violations += results[i].quality.joint_limit_violations;
     source_frames += results[i].source_frames;
+    motion_frames += results[i].motion.size();
   }
   if (d.samples() == 0) throw io::InputError("no samples: every selected clip is shorter than the 2.24 s window");
   d.computeNormalisation();
@@ -227,10 +235,12 @@ DatasetBuild buildDataset(const std::vector<ClipSource>& clips, const robot::MjM
                {"max_penetration_m", worst.max_penetration_m},
                {"max_other_foot_slide_m", worst.max_other_foot_slide_m},
                {"steps", worst.step_slip_m.size()},
+               {"step_slip_p95_m", percentile(worst.step_slip_m, 0.95)},
                {"steps_slip_over_1cm", std::count_if(worst.step_slip_m.begin(), worst.step_slip_m.end(),
                                                      [](double v) { return v > 0.01; })},
                {"joint_limit_violations", worst.joint_limit_violations},
                {"source_frames", source_frames},
+               {"motion_frames", motion_frames},
                {"retarget_wall_time_s", retarget_s},
                {"retarget_frames_per_s", source_frames / std::max(retarget_s, 1e-9)},
                {"non_commercial", d.meta["non_commercial"]}};

@@ -115,7 +115,8 @@ int Retargeter::Support::update(const std::array<Eigen::Vector3d, 8>& c, const E
   const int support = contact / 4, other = 1 - support;
   const double other_height = base.z() + c[low[other]].z();
   if (other_height > lift_height) swinging[other] = true;
-  if (swinging[other] && other_height <= 0.0) {  // the swing foot lands: it supports now
+  // The swing foot lands, or the other foot sinks lift_height into the ground without a swing (shuffling).
+  if ((swinging[other] && other_height <= 0.0) || other_height < -lift_height) {
     swinging[other] = false;
     return contact = low[other];
   }

@@ -6,7 +6,7 @@
 // human pelvis'; the base position follows by kinematics from the lowest foot vertex held fixed on the ground,
 // so that the stance foot does not slide. The contact vertex is the lowest vertex of the support foot; the
 // support passes to the other foot when that foot, after a swing (its lowest vertex above lift_height), reaches
-// the ground. The robot's proportions are not the human's, so in double support the two feet do not reach the
+// the ground, or when it is lift_height below the ground (a foot shuffled without a swing). The robot's proportions are not the human's, so in double support the two feet do not reach the
 // ground together: with the lowest vertex of both feet, the contact would chatter between them and the free
 // foot slide.
 #include <array>
@@ -27,7 +27,7 @@ struct RetargetParams {
   double damping = 1e-4;            // weight of the step size (Levenberg-Marquardt), per rad^2
   double foot_length = 0.23625;     // m, sole rectangle of the model (foot box), centred on the sole frame
   double foot_width = 0.100;        // m
-  double lift_height = 0.02;        // m, a foot whose lowest vertex rises above this is swinging
+  double lift_height = 0.02;        // m, above: the foot swings; below minus this: it takes the support anyway
   // Reads [mocap.retarget]; throws io::InputError naming a key out of range.
   static RetargetParams fromConfig(io::Config& c);
 };
