@@ -33,22 +33,20 @@ void plotLoss(const std::filesystem::path& png, const std::vector<learn::EpochRe
   io::writeLinePlot(png, {train, val}, {"MANN training: MSE of the z-scored outputs", "epoch", "loss", true});
 }
 
-// The [learn] table of a config file: its other tables belong to (and are checked by) the other subcommands,
-// so one file can serve them all.
-io::Config learnConfig(const std::string& file) {
+}  // namespace
+
+io::Config tableConfig(const std::string& file, const std::string& table) {
   if (file.empty()) return {};
   io::Config::fromFile(file);  // a missing or malformed file is reported as everywhere
   const auto all = toml::parse_file(file);
-  toml::table learn;
-  if (const auto* t = all["learn"].as_table()) learn.insert("learn", *t);
+  toml::table one;
+  if (const auto* t = all[table].as_table()) one.insert(table, *t);
   std::ostringstream text;
-  text << learn;
+  text << one;
   return io::Config::fromString(text.str(), file);
 }
 
-}  // namespace
-
-LearnCommands::LearnCommands(CLI::App& app) {
+LearnCommands::LearnCommands(CLI::App& app) : generate_(app) {
   auto* c = train_cmd_ = app.add_subcommand("train", "train the MANN on a dataset folder (stylewalk dataset)");
   auto& a = train_;
   c->add_option("DATASET", a.dataset, "dataset folder (dataset.json, inputs.f32, outputs.f32)")->required();
@@ -65,9 +63,10 @@ LearnCommands::LearnCommands(CLI::App& app) {
 }
 
 std::optional<int> LearnCommands::run() const {
+  if (const auto rc = generate_.run()) return rc;
   if (!train_cmd_->parsed()) return std::nullopt;
   const auto& a = train_;
-  io::Config config = learnConfig(a.config);
+  io::Config config = tableConfig(a.config, "learn");
   auto p = learn::TrainParams::fromConfig(config);
   config.rejectUnknown();
   if (a.epochs > 0) p.epochs = a.epochs;

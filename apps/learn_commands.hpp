@@ -1,11 +1,19 @@
 #pragma once
-// The learning subcommands of the `stylewalk` command line (issue 5/6): `train`.
+// The learning subcommands of the `stylewalk` command line (issue 5/6): `train`, and `generate`
+// (generate_commands.hpp).
 #include <CLI/CLI.hpp>
 
 #include <optional>
 #include <string>
 
+#include "generate_commands.hpp"
+#include "stylewalk/io/Config.hpp"
+
 namespace stylewalk::apps {
+
+// One table of a config file (empty file name: the defaults): the file's other tables belong to (and are
+// checked by) the other subcommands, so one file can serve them all.
+io::Config tableConfig(const std::string& file, const std::string& table);
 
 class LearnCommands {
  public:
@@ -22,6 +30,7 @@ class LearnCommands {
   };
   TrainArgs train_;
   CLI::App* train_cmd_ = nullptr;
+  GenerateCommand generate_;
 };
 
 }  // namespace stylewalk::apps

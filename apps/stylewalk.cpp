@@ -6,6 +6,7 @@
 
 #include "learn_commands.hpp"
 #include "mocap_commands.hpp"
+#include "stylewalk/generation/MannGenerator.hpp"
 #include "stylewalk/io/Config.hpp"
 #include "stylewalk/learn/Training.hpp"
 #include "stylewalk/robot/Posture.hpp"
@@ -50,6 +51,7 @@ Setup loadSetup(const RunArgs& a) {
   s.plant = sw::sim::PlantParams::fromConfig(s.config);
   s.walking = sw::walking::WalkingParams::fromConfig(s.config);  // one config file serves every subcommand
   sw::learn::TrainParams::fromConfig(s.config);                   // [learn] (train's) is valid here too
+  sw::generation::MannGeneratorParams::fromConfig(s.config);      // [generation] (generate's) too
   markMocapKeys(s.config);                                        // [mocap] (retarget's, dataset's) too
   s.config.rejectUnknown();
   s.model = sw::robot::loadModel(model_path);

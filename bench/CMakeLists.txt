@@ -9,6 +9,9 @@ target_link_libraries(bench_control PRIVATE stylewalk_walking PkgConfig::IPOPT b
 add_executable(bench_adjustment bench_adjustment.cpp)
 target_link_libraries(bench_adjustment PRIVATE stylewalk_adjustment stylewalk_generation)
 
+add_executable(bench_generation bench_generation.cpp)
+target_link_libraries(bench_generation PRIVATE stylewalk_generation)
+
 add_executable(bench_learn bench_learn.cpp)
 target_link_libraries(bench_learn PRIVATE stylewalk_learn)
 

@@ -28,7 +28,8 @@ pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
 add_library(stylewalk_adjustment adjustment/CentroidalMpc.cpp)
 target_link_libraries(stylewalk_adjustment PUBLIC stylewalk_control PRIVATE PkgConfig::IPOPT ${CMAKE_DL_LIBS})
 
-add_library(stylewalk_generation generation/SimplePlanner.cpp generation/Mann.cpp generation/MannSchedule.cpp)
+add_library(stylewalk_generation generation/SimplePlanner.cpp generation/Mann.cpp generation/MannSchedule.cpp
+  generation/MannFeatures.cpp generation/Joystick.cpp generation/Autoregression.cpp generation/MannGenerator.cpp)
 target_link_libraries(stylewalk_generation PUBLIC stylewalk_control)
 
 # MANN training: the only library that links libtorch (keep it out of every other target: it compiles slowly).

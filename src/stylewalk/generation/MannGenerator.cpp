@@ -1,0 +1,220 @@
+#include "stylewalk/generation/MannGenerator.hpp"
+
+#include <cmath>
+#include <limits>
+
+#include "stylewalk/math/SO3.hpp"
+
+namespace stylewalk::generation {
+
+namespace {
+constexpr double kInf = std::numeric_limits<double>::infinity();
+}
+
+MannGeneratorParams MannGeneratorParams::fromConfig(io::Config& c) {
+  MannGeneratorParams p;
+  const std::string k = "generation.";
+  p.spatial_scaling = c.number(k + "spatial_scaling", p.spatial_scaling, 0.05, 2);
+  p.time_scaling = c.number(k + "time_scaling", p.time_scaling, 0.25, 10);
+  p.horizon = c.number(k + "horizon", p.horizon, 0.1, 10);
+  p.mpc_period = c.number(k + "mpc_period", p.mpc_period, 0.005, 1);
+  p.autoregression = AutoregressionParams::fromConfig(c);
+  p.contacts.contact_height = c.number(k + "contact_height", p.contacts.contact_height, 0, 0.2);
+  p.contacts.release_height = c.number(k + "release_height", p.contacts.release_height, 0, 0.2);
+  p.contacts.switch_on_after = c.number(k + "switch_on_after", p.contacts.switch_on_after, 0, 1);
+  p.contacts.switch_off_after = c.number(k + "switch_off_after", p.contacts.switch_off_after, 0, 1);
+  p.joystick = JoystickParams::fromConfig(c);
+  p.validate();
+  return p;
+}
+
+int MannGeneratorParams::steps() const { return std::max(1, static_cast<int>(std::lround(horizon / knotPeriod()))); }
+
+void MannGeneratorParams::validate() const {
+  contacts.validate();
+  const auto schedule = regenerationSchedule(mpc_period, kNetworkPeriod, time_scaling);
+  if (schedule.merge_index > steps()) {
+    throw io::InputError("generation.horizon (" + std::to_string(horizon) + " s) is shorter than the regeneration period " +
+                         std::to_string(schedule.period) + " s = lcm(generation.mpc_period, time_scaling x 0.02 s)");
+  }
+}
+
+MannTrajectoryGenerator::MannTrajectoryGenerator(MannWeights weights, const robot::MjModelPtr& model,
+                                                 const MannGeneratorParams& p, const std::string& origin)
+    : p_(p), net_(std::move(weights), model, p.autoregression, origin) {
+  p_.validate();
+}
+
+GenerationState MannTrajectoryGenerator::initialState(const robot::JointVector& s, const Eigen::Isometry3d& base,
+                                                      double t) {
+  GenerationState x;
+  x.net = net_.initialState(s, base);
+  x.t = t;
+  for (int f = 0; f < 2; ++f) {
+    x.trigger[f] = ContactTrigger(p_.contacts, true);
+    const Eigen::Isometry3d& sole = x.net.posture.sole[f];
+    x.contact_nominal[f] = {sole.translation().x(), sole.translation().y(), 0.0};
+    x.contact[f].position = x.contact_nominal[f];
+    x.contact[f].yaw = math::yawOf(sole.linear());
+    x.contact[f].t_on = -kInf;
+    x.contact[f].t_off = kInf;
+  }
+  x.com = x.net.posture.com;
+  x.base = x.net.posture.base_position;
+  return x;
+}
+
+void MannTrajectoryGenerator::advance(GenerationState& x, const DesiredTrajectory& d,
+                                      std::array<control::ContactSequence, 2>& feet) {
+  const MannPosture& P = x.net.posture;
+  const Eigen::Vector3d com_before = P.com, base_before = P.base_position;
+  net_.step(x.net, d);
+  const double g = p_.spatial_scaling;
+  x.t += p_.knotPeriod();
+  x.com += g * (P.com - com_before);  // eq. scaling, CoM: step to step
+  x.base += g * (P.base_position - base_before);
+  for (int f = 0; f < 2; ++f) {
+    const bool was = x.trigger[f].inContact();
+    const bool now = x.trigger[f].update(P.lowest_corner[f], kNetworkPeriod);
+    if (was && !now) {
+      x.contact[f].t_off = x.t;
+      feet[f].steps.back().t_off = x.t;
+    } else if (!was && now) {
+      const Eigen::Vector3d nominal(P.sole[f].translation().x(), P.sole[f].translation().y(), 0.0);
+      control::Footstep step;
+      step.position = x.contact[f].position + g * (nominal - x.contact_nominal[f]);  // eq. scaling, footsteps
+      step.yaw = math::yawOf(P.sole[f].linear());
+      step.t_on = x.t;
+      step.t_off = kInf;
+      x.contact[f] = step;
+      x.contact_nominal[f] = nominal;
+      feet[f].steps.push_back(step);
+    }
+  }
+}
+
+namespace {
+
+GeneratedKnot knotOf(const GenerationState& x, const MannGeneratorParams& p) {
+  const MannPosture& P = x.net.posture;
+  GeneratedKnot k;
+  k.t = x.t;
+  k.base_position = x.base;
+  k.base_orientation = P.base_orientation;
+  k.s = P.s;
+  k.com = x.com;
+  k.com_velocity = P.com_velocity * (p.spatial_scaling / p.time_scaling);
+  k.angular_momentum = P.angular_momentum / p.time_scaling;
+  k.contact = {x.inContact(0), x.inContact(1)};
+  k.joint_limit_excess = P.joint_limit_excess;
+  return k;
+}
+
+}  // namespace
+
+void MannTrajectoryGenerator::generate(const GenerationState& x0, const JoystickInput& joystick,
+                                       GeneratedTrajectory& out) {
+  const DesiredTrajectory d = desiredTrajectory(p_.joystick, joystick);
+  out.knots.clear();
+  out.states.clear();
+  for (int f = 0; f < 2; ++f) {
+    out.feet[f].steps.clear();
+    out.feet[f].steps.push_back(x0.contact[f]);
+  }
+  out.states.push_back(x0);
+  out.knots.push_back(knotOf(x0, p_));
+  for (int k = 0; k < p_.steps(); ++k) {
+    out.states.push_back(out.states.back());
+    advance(out.states.back(), d, out.feet);
+    out.knots.push_back(knotOf(out.states.back(), p_));
+  }
+}
+
+MannPlan toPlan(const GeneratedTrajectory& traj, double mpc_period) {
+  const auto& K = traj.knots;
+  const double dt = K.size() > 1 ? K[1].t - K[0].t : mpc_period;
+  std::vector<Eigen::VectorXd> knots;
+  knots.reserve(K.size());
+  for (const auto& k : K) {
+    Eigen::VectorXd v(9 + robot::kJoints);
+    v << k.com, k.com_velocity, k.angular_momentum, k.s;
+    knots.push_back(v);
+  }
+  const auto samples = resampleLinear(knots, dt, mpc_period, K.back().t - K.front().t);
+  MannPlan out;
+  out.plan.feet[0] = traj.feet[0];
+  out.plan.feet[1] = traj.feet[1];
+  out.plan.posture = K.front().s;
+  out.plan.centroidal.t0 = K.front().t;
+  out.plan.centroidal.dt = mpc_period;
+  for (const auto& v : samples) {
+    control::CentroidalSample c;
+    c.com = v.segment<3>(0);
+    c.com_vel = v.segment<3>(3);
+    c.ang_mom = v.segment<3>(6);
+    c.zmp = c.com.head<2>();  // not generated: the CoM's ground projection
+    out.plan.centroidal.samples.push_back(c);
+    out.joints.push_back(v.tail<robot::kJoints>());
+  }
+  return out;
+}
+
+MannPlanner::MannPlanner(MannTrajectoryGenerator& generator, GenerationState initial)
+    : gen_(generator),
+      schedule_(regenerationSchedule(generator.params().mpc_period, kNetworkPeriod, generator.params().time_scaling)),
+      start_(std::move(initial)) {}
+
+const GeneratedTrajectory& MannPlanner::next(const JoystickInput& joystick) {
+  gen_.generate(start_, joystick, traj_);
+  start_ = traj_.states[static_cast<size_t>(schedule_.merge_index)];
+  return traj_;
+}
+
+AsyncMannGenerator::AsyncMannGenerator(MannWeights weights, const robot::MjModelPtr& model,
+                                       const MannGeneratorParams& p)
+    : gen_(std::move(weights), model, p) {}
+
+AsyncMannGenerator::~AsyncMannGenerator() {
+  {
+    std::lock_guard lock(mutex_);
+    stop_ = true;
+  }
+  cv_.notify_all();
+  if (thread_.joinable()) thread_.join();
+}
+
+void AsyncMannGenerator::start() {
+  if (!thread_.joinable()) thread_ = std::thread([this] { work(); });
+}
+
+void AsyncMannGenerator::request(const GenerationState& x0, const JoystickInput& joystick) {
+  std::unique_lock lock(mutex_);
+  cv_.wait(lock, [this] { return !pending_; });  // the previous one is finished
+  x0_ = x0;
+  joystick_ = joystick;
+  pending_ = true;
+  done_ = false;
+  cv_.notify_all();
+}
+
+const GeneratedTrajectory& AsyncMannGenerator::result() {
+  std::unique_lock lock(mutex_);
+  cv_.wait(lock, [this] { return done_; });
+  return out_;
+}
+
+void AsyncMannGenerator::work() {
+  std::unique_lock lock(mutex_);
+  while (true) {
+    cv_.wait(lock, [this] { return pending_ || stop_; });
+    if (stop_) return;
+    lock.unlock();
+    gen_.generate(x0_, joystick_, out_);  // x0_, joystick_ and out_ are the worker's while pending
+    lock.lock();
+    pending_ = false;
+    done_ = true;
+    cv_.notify_all();
+  }
+}
+
+}  // namespace stylewalk::generation

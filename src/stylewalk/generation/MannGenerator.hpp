@@ -1,0 +1,136 @@
+#pragma once
+// Trajectories over a horizon from the autoregressive MANN (paper III-E):
+//  C1  contacts by the Schmitt trigger on each foot's lowest corner, contact poses by kinematics with the
+//      height zeroed; CoM and angular momentum by kinematics (Autoregression); positions scaled in space by
+//      gamma (eq. scaling: CoM step to step, contacts footstep to footstep of the same foot) and the time by
+//      eta (a network step of T_DNN lasts eta T_DNN; velocities and angular momentum divided by eta);
+//  C2  the network iterated over the horizon with the joystick held, the state stored at every knot, the next
+//      trajectory generated every delta_DNN from the state at the merge index (MannPlanner; AsyncMannGenerator
+//      runs the generation in its own thread);
+//  C3  the knots resampled at T_MPC into control::Plan (toPlan).
+#include <array>
+#include <condition_variable>
+#include <memory>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+#include "stylewalk/control/Plan.hpp"
+#include "stylewalk/generation/Autoregression.hpp"
+#include "stylewalk/generation/MannSchedule.hpp"
+
+namespace stylewalk::generation {
+
+struct MannGeneratorParams {
+  double spatial_scaling = 0.6;  // gamma (the paper's MPC experiment; 0.7 in its RHP experiment)
+  double time_scaling = 3.0;     // eta
+  double horizon = 2.4;          // s of robot time per generated trajectory (the authors: 0.8 s x eta)
+  double mpc_period = 0.05;      // s, T_MPC: regeneration period delta_DNN and resampling (C2, C3)
+  AutoregressionParams autoregression;
+  ContactTriggerParams contacts;
+  JoystickParams joystick;
+  static MannGeneratorParams fromConfig(io::Config& c);  // keys generation.*
+  void validate() const;                                 // throws io::InputError naming the key
+  double knotPeriod() const { return time_scaling * kNetworkPeriod; }  // s of robot time
+  int steps() const;                                     // network steps per horizon
+};
+
+// Everything C2 needs to restart a trajectory from a knot: the network's state, the contact triggers,
+// the last contact of each foot and the scaled positions.
+struct GenerationState {
+  AutoregressiveState net;
+  std::array<ContactTrigger, 2> trigger{ContactTrigger(ContactTriggerParams{}), ContactTrigger(ContactTriggerParams{})};
+  std::array<control::Footstep, 2> contact;  // the last contact of each foot, scaled (t_off = inf while on)
+  std::array<Eigen::Vector3d, 2> contact_nominal{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
+  Eigen::Vector3d com = Eigen::Vector3d::Zero(), base = Eigen::Vector3d::Zero();  // scaled, world
+  double t = 0;  // s, robot time
+  bool inContact(int foot) const { return trigger[foot].inContact(); }
+};
+
+// One knot of a generated trajectory (robot time, scaled positions).
+struct GeneratedKnot {
+  double t = 0;
+  Eigen::Vector3d base_position = Eigen::Vector3d::Zero();
+  Eigen::Quaterniond base_orientation = Eigen::Quaterniond::Identity();
+  robot::JointVector s = robot::JointVector::Zero();
+  Eigen::Vector3d com = Eigen::Vector3d::Zero(), com_velocity = Eigen::Vector3d::Zero();
+  Eigen::Vector3d angular_momentum = Eigen::Vector3d::Zero();  // per unit mass, m^2/s
+  std::array<bool, 2> contact{true, true};
+  double joint_limit_excess = 0;  // rad, before clamping
+};
+
+struct GeneratedTrajectory {
+  std::vector<GeneratedKnot> knots;    // every eta T_DNN from knots[0].t; knot 0 is the start state
+  std::vector<GenerationState> states;  // the state at every knot (C2)
+  std::array<control::ContactSequence, 2> feet;  // contacts from the one before the start to the horizon
+};
+
+class MannTrajectoryGenerator {
+ public:
+  MannTrajectoryGenerator(MannWeights weights, const robot::MjModelPtr& model, const MannGeneratorParams& p,
+                          const std::string& origin = "model");
+  // Standing still in posture s with the base at `base`, at robot time t.
+  GenerationState initialState(const robot::JointVector& s, const Eigen::Isometry3d& base, double t = 0);
+  // One horizon from x0 with the joystick held; `out` is reused (no allocation once it has its size).
+  void generate(const GenerationState& x0, const JoystickInput& joystick, GeneratedTrajectory& out);
+  const MannGeneratorParams& params() const { return p_; }
+
+ private:
+  void advance(GenerationState& x, const DesiredTrajectory& d, std::array<control::ContactSequence, 2>& feet);
+
+  MannGeneratorParams p_;
+  MannAutoregression net_;
+};
+
+// C3: the trajectory resampled every T_MPC over its horizon. The plan carries one posture (the joints of the
+// first knot); `joints` holds them at every sample.
+struct MannPlan {
+  control::Plan plan;
+  std::vector<robot::JointVector> joints;
+};
+MannPlan toPlan(const GeneratedTrajectory& traj, double mpc_period);
+
+// C2 in lockstep: the first trajectory from the initial state, then each next one from the state at the
+// merge index of the previous, every delta_DNN.
+class MannPlanner {
+ public:
+  MannPlanner(MannTrajectoryGenerator& generator, GenerationState initial);
+  const GeneratedTrajectory& next(const JoystickInput& joystick);
+  const RegenerationSchedule& schedule() const { return schedule_; }
+  // The state the next trajectory starts from.
+  const GenerationState& restartState() const { return start_; }
+
+ private:
+  MannTrajectoryGenerator& gen_;
+  RegenerationSchedule schedule_;
+  GenerationState start_;
+  GeneratedTrajectory traj_;
+};
+
+// The generation in its own thread: request() hands it a start state and a joystick input and returns at
+// once; result() waits for that trajectory. One request at a time.
+class AsyncMannGenerator {
+ public:
+  AsyncMannGenerator(MannWeights weights, const robot::MjModelPtr& model, const MannGeneratorParams& p);
+  ~AsyncMannGenerator();
+  AsyncMannGenerator(const AsyncMannGenerator&) = delete;
+  AsyncMannGenerator& operator=(const AsyncMannGenerator&) = delete;
+  void start();  // launches the thread
+  void request(const GenerationState& x0, const JoystickInput& joystick);
+  const GeneratedTrajectory& result();  // valid until the next request
+  MannTrajectoryGenerator& generator() { return gen_; }
+
+ private:
+  void work();
+
+  MannTrajectoryGenerator gen_;
+  std::thread thread_;
+  std::mutex mutex_;
+  std::condition_variable cv_;
+  GenerationState x0_;
+  JoystickInput joystick_;
+  GeneratedTrajectory out_;
+  bool pending_ = false, done_ = false, stop_ = false;
+};
+
+}  // namespace stylewalk::generation

@@ -1,0 +1,213 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "MannTestModel.hpp"
+#include "stylewalk/generation/MannGenerator.hpp"
+#include "stylewalk/math/SO3.hpp"
+
+namespace gen = stylewalk::generation;
+namespace robot = stylewalk::robot;
+namespace io = stylewalk::io;
+namespace test = stylewalk::test;
+
+namespace {
+
+const robot::MjModelPtr& model() {
+  static const auto m = robot::loadModel(robot::defaultModelPath());
+  return m;
+}
+
+Eigen::Isometry3d standingBase() {
+  robot::RobotModel kin(model());
+  return robot::standingBasePose(kin, robot::initialPosture());
+}
+
+gen::MannGeneratorParams params(double gamma = 0.6, double eta = 3) {
+  gen::MannGeneratorParams p;
+  p.spatial_scaling = gamma;
+  p.time_scaling = eta;
+  return p;
+}
+
+}  // namespace
+
+TEST(MannAutoregression, RejectsAModelOfAnotherLayout) {
+  auto w = test::testMannWeights();
+  w.input_names.assign(gen::kInputSize, "x");
+  EXPECT_THROW(gen::MannAutoregression(w, model(), {}), io::InputError);
+  auto small = test::testMannWeights();
+  small.x_mean.conservativeResize(100);
+  EXPECT_THROW(gen::MannAutoregression(small, model(), {}), io::InputError);
+}
+
+TEST(MannAutoregression, StandingStartHasTheSupportCornerOnTheGround) {
+  gen::MannAutoregression net(test::testMannWeights(), model(), {});
+  const auto x = net.initialState(robot::initialPosture(), standingBase());
+  EXPECT_NEAR(std::min(x.posture.lowest_corner[0], x.posture.lowest_corner[1]), 0.0, 1e-12);
+  EXPECT_NEAR(x.posture.lowest_corner[0], 0.0, 2e-3);  // both soles flat
+  EXPECT_NEAR(x.posture.lowest_corner[1], 0.0, 2e-3);
+  EXPECT_NEAR(x.facing.x(), 1.0, 1e-3);
+  EXPECT_NEAR(x.posture.com.z(), 0.7176, 2e-3);  // README: initial CoM 0.7176 m above the soles
+}
+
+TEST(MannAutoregression, SupportCornerStaysPutAndJointsAreFedBack) {
+  gen::MannAutoregression net(test::testMannWeights(), model(), {});
+  auto x = net.initialState(robot::initialPosture(), standingBase());
+  const auto d = gen::desiredTrajectory({}, gen::joystickPreset("forward"));
+  for (int k = 0; k < 60; ++k) {
+    const int foot = x.support_foot, corner = x.support_corner;
+    const Eigen::Vector2d anchor = x.anchor;
+    net.step(x, d);
+    EXPECT_NEAR(std::min(x.posture.lowest_corner[0], x.posture.lowest_corner[1]), 0.0, 1e-9);
+    if (x.support_foot == foot && x.support_corner == corner) EXPECT_EQ(x.anchor, anchor);  // no slide
+    // the corner's world position by a fresh forward kinematics of the new state
+    robot::RobotModel kin(model());
+    kin.setState(x.posture.base_position, x.posture.base_orientation, x.posture.s);
+    const double c[4][2] = {{0.08, 0.03}, {0.08, -0.03}, {-0.08, 0.03}, {-0.08, -0.03}};
+    const auto sole = kin.framePose(kin.frame(x.support_foot == 0 ? "l_sole" : "r_sole"));
+    const Eigen::Vector3d w = sole * Eigen::Vector3d(c[x.support_corner][0], c[x.support_corner][1], 0);
+    EXPECT_NEAR((w.head<2>() - x.anchor).norm(), 0.0, 1e-9);
+    EXPECT_NEAR(w.z(), 0.0, 1e-9);
+    EXPECT_TRUE((x.posture.s.array() >= kin.jointLower().array()).all());
+    EXPECT_TRUE((x.posture.s.array() <= kin.jointUpper().array()).all());
+  }
+}
+
+TEST(MannAutoregression, YawIntegratesThePredictedRateUnlessStopped) {
+  test::TestModelOptions o;
+  o.yaw_rate = 0.5;
+  o.joint_std = 0;  // constant joints: the posture, hence the base, does not move
+  o.base_std = 1e-6f;
+  gen::AutoregressionParams never_stopped;
+  never_stopped.stopped_tolerance = 0;
+  gen::MannAutoregression net(test::testMannWeights(o), model(), never_stopped);
+  auto x = net.initialState(robot::initialPosture(), standingBase());
+  const auto yaw = [](const gen::AutoregressiveState& s) {
+    return stylewalk::math::yawOf(s.posture.base_orientation.toRotationMatrix());
+  };
+  const double yaw0 = yaw(x);
+  const auto d = gen::desiredTrajectory({}, gen::joystickPreset("left"));
+  for (int k = 0; k < 50; ++k) net.step(x, d);
+  EXPECT_NEAR(yaw(x) - yaw0, 50 * 0.02 * 0.5, 1e-5);
+  // the oldest of the 51 past samples is 50 steps (1 s) old: the robot faced 0.5 rad to the right of now
+  const Eigen::Vector2d past = gen::toFacingFrame(x.facing) * x.past_facing[x.head];
+  EXPECT_NEAR(std::atan2(past.y(), past.x()), -0.5, 1e-5);
+
+  // with the authors' tolerance the unchanged input means "stopped": no more turning
+  gen::MannAutoregression authors(test::testMannWeights(o), model(), {});
+  auto y = authors.initialState(robot::initialPosture(), standingBase());
+  for (int k = 0; k < 50; ++k) authors.step(y, d);
+  EXPECT_TRUE(y.stopped);
+  EXPECT_LT(yaw(y) - yaw0, 0.1);
+}
+
+TEST(MannGenerator, KnotsScalingAndContactsAreConsistent) {
+  gen::MannTrajectoryGenerator g1(test::testMannWeights(), model(), params(1.0, 3));
+  gen::MannTrajectoryGenerator g6(test::testMannWeights(), model(), params(0.6, 2));
+  gen::GeneratedTrajectory a, b;
+  const auto in = gen::joystickPreset("forward");
+  g1.generate(g1.initialState(robot::initialPosture(), standingBase()), in, a);
+  g6.generate(g6.initialState(robot::initialPosture(), standingBase()), in, b);
+  ASSERT_EQ(a.knots.size(), size_t(g1.params().steps() + 1));
+  ASSERT_EQ(a.knots.size(), 41u);  // 2.4 s at eta 3: 40 steps of 60 ms
+  ASSERT_EQ(b.knots.size(), 61u);  // at eta 2: 60 steps of 40 ms
+  for (size_t k = 0; k < a.knots.size(); ++k) {
+    EXPECT_NEAR(a.knots[k].t, 0.06 * double(k), 1e-9);
+    // the same network steps, scaled: eq. scaling
+    EXPECT_NEAR((b.knots[k].com - b.knots[0].com - 0.6 * (a.knots[k].com - a.knots[0].com)).norm(), 0, 1e-9);
+    EXPECT_NEAR((b.knots[k].base_position - b.knots[0].base_position -
+                 0.6 * (a.knots[k].base_position - a.knots[0].base_position)).norm(), 0, 1e-9);
+    EXPECT_NEAR((b.knots[k].com_velocity - a.knots[k].com_velocity * 0.6 * 3 / 2).norm(), 0, 1e-9);
+    EXPECT_NEAR((b.knots[k].angular_momentum - a.knots[k].angular_momentum * 3 / 2).norm(), 0, 1e-9);
+  }
+  for (const auto* t : {&a, &b}) {
+    for (int f = 0; f < 2; ++f) {
+      const auto& steps = t->feet[f].steps;
+      for (size_t i = 0; i < steps.size(); ++i) {
+        EXPECT_LT(steps[i].t_on, steps[i].t_off);
+        EXPECT_EQ(steps[i].position.z(), 0.0);
+        if (i > 0) EXPECT_LE(steps[i - 1].t_off, steps[i].t_on);
+      }
+      for (const auto& k : t->knots) EXPECT_EQ(k.contact[f], t->feet[f].activeAt(k.t + 1e-9) >= 0) << k.t;
+    }
+  }
+}
+
+TEST(MannGenerator, ContactFootstepsAreScaledFromTheSameFoot) {
+  // swinging knees: the feet lift and land in turn within the horizon
+  gen::MannTrajectoryGenerator g1(test::oscillatorMannWeights(), model(), params(1.0, 1));
+  gen::MannTrajectoryGenerator g5(test::oscillatorMannWeights(), model(), params(0.5, 1));
+  gen::GeneratedTrajectory a, b;
+  g1.generate(g1.initialState(test::swingingPosture(), standingBase()), gen::joystickPreset("forward"), a);
+  g5.generate(g5.initialState(test::swingingPosture(), standingBase()), gen::joystickPreset("forward"), b);
+  int landings = 0;
+  for (int f = 0; f < 2; ++f) {
+    ASSERT_EQ(a.feet[f].steps.size(), b.feet[f].steps.size());
+    for (size_t i = 1; i < a.feet[f].steps.size(); ++i, ++landings) {
+      const Eigen::Vector3d na = a.feet[f].steps[i].position - a.feet[f].steps[i - 1].position;
+      const Eigen::Vector3d nb = b.feet[f].steps[i].position - b.feet[f].steps[i - 1].position;
+      EXPECT_NEAR((nb - 0.5 * na).norm(), 0, 1e-9);
+      EXPECT_EQ(a.feet[f].steps[i].t_on, b.feet[f].steps[i].t_on);
+    }
+  }
+  EXPECT_GE(landings, 4);  // 2.4 s of a 1 s swing
+  // contacts alternate: a foot lands while the other one stands
+  for (int f = 0; f < 2; ++f) {
+    for (size_t i = 1; i < a.feet[f].steps.size(); ++i) EXPECT_GE(a.feet[1 - f].activeAt(a.feet[f].steps[i].t_on), 0);
+  }
+}
+
+TEST(MannGenerator, RegenerationContinuesFromTheMergeIndex) {
+  gen::MannTrajectoryGenerator g(test::testMannWeights(), model(), params());
+  gen::MannPlanner planner(g, g.initialState(robot::initialPosture(), standingBase()));
+  EXPECT_NEAR(planner.schedule().period, 0.3, 1e-12);  // T_MPC 50 ms, eta 3
+  ASSERT_EQ(planner.schedule().merge_index, 5);
+  const auto first = planner.next(gen::joystickPreset("forward"));  // a copy
+  const auto& second = planner.next(gen::joystickPreset("forward"));
+  const auto& m = first.knots[5];
+  EXPECT_NEAR(second.knots[0].t, 0.3, 1e-12);
+  EXPECT_EQ(second.knots[0].com, m.com);
+  EXPECT_EQ(second.knots[0].s, m.s);
+  // the same joystick: the overlap is the same trajectory
+  for (size_t k = 0; k + 5 < first.knots.size(); ++k) EXPECT_EQ(second.knots[k].base_position, first.knots[k + 5].base_position);
+}
+
+TEST(MannGenerator, ThreadedGenerationEqualsLockstep) {
+  gen::MannTrajectoryGenerator lockstep(test::testMannWeights(), model(), params());
+  gen::MannPlanner planner(lockstep, lockstep.initialState(robot::initialPosture(), standingBase()));
+  gen::AsyncMannGenerator async(test::testMannWeights(), model(), params());
+  async.start();
+  auto x = async.generator().initialState(robot::initialPosture(), standingBase());
+  const char* inputs[] = {"forward", "left", "left", "stop"};
+  for (const char* name : inputs) {
+    const auto in = gen::joystickPreset(name);
+    async.request(x, in);
+    const auto& expected = planner.next(in);
+    const auto& got = async.result();
+    ASSERT_EQ(got.knots.size(), expected.knots.size());
+    for (size_t k = 0; k < got.knots.size(); ++k) {
+      EXPECT_EQ(got.knots[k].base_position, expected.knots[k].base_position);
+      EXPECT_EQ(got.knots[k].s, expected.knots[k].s);
+      EXPECT_EQ(got.knots[k].angular_momentum, expected.knots[k].angular_momentum);
+    }
+    x = got.states[5];
+  }
+}
+
+TEST(MannGenerator, PlanIsResampledAtTheMpcPeriod) {
+  gen::MannTrajectoryGenerator g(test::testMannWeights(), model(), params());
+  gen::GeneratedTrajectory t;
+  g.generate(g.initialState(robot::initialPosture(), standingBase(), 1.5), gen::joystickPreset("forward"), t);
+  const auto p = gen::toPlan(t, 0.05);
+  EXPECT_EQ(p.plan.centroidal.t0, 1.5);
+  EXPECT_EQ(p.plan.centroidal.dt, 0.05);
+  ASSERT_EQ(p.plan.centroidal.samples.size(), 49u);  // 2.4 s / 50 ms + 1
+  ASSERT_EQ(p.joints.size(), 49u);
+  EXPECT_NEAR((p.plan.centroidal.samples[0].com - t.knots[0].com).norm(), 0, 1e-12);
+  // 0.15 s = knot 2.5: the mean of knots 2 and 3 (first order)
+  EXPECT_NEAR((p.plan.centroidal.samples[3].com - 0.5 * (t.knots[2].com + t.knots[3].com)).norm(), 0, 1e-12);
+  EXPECT_NEAR((p.plan.centroidal.samples.back().com - t.knots.back().com).norm(), 0, 1e-12);
+  for (int f = 0; f < 2; ++f) EXPECT_EQ(p.plan.feet[f].steps.size(), t.feet[f].steps.size());
+  EXPECT_EQ(p.plan.posture, t.knots[0].s);
+}
