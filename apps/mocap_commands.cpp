@@ -79,7 +79,7 @@ int retarget(const MocapArgs& a) {
   const auto [first, count] = sw::mocap::trimmedRange(bvh, map, fs::path(a.input).stem().string());
   sw::mocap::Retargeter r(s.model, s.retarget);
   const auto t0 = std::chrono::steady_clock::now();
-  const auto motion = sw::mocap::retargetClip(r, bvh, map, first, count);
+  const auto motion = sw::mocap::retargetClip(r, bvh, map, first, count, &std::cerr);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const auto q = sw::mocap::assess(r, motion, s.dataset.contact_height);
   const fs::path out = a.out;
@@ -105,6 +105,7 @@ int retarget(const MocapArgs& a) {
   if (!a.no_render && motion.size() > 0) {
     sw::sim::RenderParams p;
     p.overlay = skeletonOverlay(bvh, map, first, motion);
+    std::cerr << "render: " << out.string() << "/render (about 0.1 s per frame) ...\n";
     const auto res = sw::sim::renderLog(s.model, sw::io::readLog(out / "log.csv"), out / "render", p);
     summary["render_frames"] = res.frames;
   }

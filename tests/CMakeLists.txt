@@ -39,3 +39,5 @@ stylewalk_test(test_mann_generation SOURCES generation/test_joystick.cpp generat
   LIBS stylewalk_generation LABEL unit)
 stylewalk_test(test_generate_cli SOURCES generation/test_generate_cli.cpp LIBS stylewalk_generation LABEL cli)
 add_dependencies(test_generate_cli stylewalk)
+stylewalk_test(test_mocap_folder SOURCES mocap/test_mocap_folder.cpp LIBS stylewalk_io LABEL long)
+add_dependencies(test_mocap_folder stylewalk)

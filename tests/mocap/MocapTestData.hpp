@@ -5,7 +5,10 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <string>
+#include <utility>
 
 namespace stylewalk::mocap::test {
 
@@ -33,5 +36,16 @@ inline std::filesystem::path clip(const std::string& rel) { return mocapDir() / 
 
 inline const char* kBandaiWalk = "bandai_namco_CC-BY-NC-4.0/dataset-2/dataset-2_walk_normal_005.bvh";
 inline const char* kStyleWalk = "100style_neutral_CC-BY-4.0/Neutral_FW.bvh";
+
+#ifdef STYLEWALK_BINARY
+// Runs the stylewalk binary; exit status and the combined output (kept in `log`).
+inline std::pair<int, std::string> runStylewalk(const std::string& args, const std::filesystem::path& log) {
+  const int st = std::system((std::string(STYLEWALK_BINARY) + " " + args + " >" + log.string() + " 2>&1").c_str());
+  std::ifstream in(log);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return {WIFEXITED(st) ? WEXITSTATUS(st) : -1, ss.str()};
+}
+#endif
 
 }  // namespace stylewalk::mocap::test

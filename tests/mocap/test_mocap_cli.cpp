@@ -18,14 +18,7 @@ namespace mt = stylewalk::mocap::test;
 
 namespace {
 
-// Exit status and the combined output (kept in a file next to the outputs).
-std::pair<int, std::string> runStylewalk(const std::string& args, const fs::path& log) {
-  const int st = std::system((std::string(STYLEWALK_BINARY) + " " + args + " >" + log.string() + " 2>&1").c_str());
-  std::ifstream in(log);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return {WIFEXITED(st) ? WEXITSTATUS(st) : -1, ss.str()};
-}
+using mt::runStylewalk;
 
 nlohmann::json readJson(const fs::path& f) { return nlohmann::json::parse(std::ifstream(f)); }
 

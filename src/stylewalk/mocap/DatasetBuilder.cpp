@@ -54,7 +54,8 @@ std::pair<int, int> trimmedRange(const Bvh& bvh, const SkeletonMap& map, const s
   return {first, std::max(0, last - first)};
 }
 
-RobotMotion retargetClip(Retargeter& r, const Bvh& bvh, const SkeletonMap& map, int first, int count) {
+RobotMotion retargetClip(Retargeter& r, const Bvh& bvh, const SkeletonMap& map, int first, int count,
+                         std::ostream* progress) {
   std::vector<LinkTargets> targets;
   targets.reserve(count);
   Eigen::Vector2d start = Eigen::Vector2d::Zero();
@@ -64,7 +65,7 @@ RobotMotion retargetClip(Retargeter& r, const Bvh& bvh, const SkeletonMap& map, 
     if (k == first) start = pose.position[pelvis].head<2>();
     targets.push_back(r.targets(map, bvh.skeleton, pose));
   }
-  return r.retarget(resample(targets, bvh.rate(), kFeatureRate), kFeatureRate, start);
+  return r.retarget(resample(targets, bvh.rate(), kFeatureRate), kFeatureRate, start, progress);
 }
 
 MotionQuality assess(Retargeter& r, const RobotMotion& m, double contact_height) {

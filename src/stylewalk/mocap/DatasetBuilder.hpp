@@ -51,7 +51,8 @@ struct MotionQuality {
 MotionQuality assess(Retargeter& r, const RobotMotion& m, double contact_height);
 
 // A whole clip: the link targets of the frames [first, first + count), resampled to 50 Hz, then the IK.
-RobotMotion retargetClip(Retargeter& r, const Bvh& bvh, const SkeletonMap& map, int first, int count);
+RobotMotion retargetClip(Retargeter& r, const Bvh& bvh, const SkeletonMap& map, int first, int count,
+                         std::ostream* progress = nullptr);
 // The frames kept after trimming.
 std::pair<int, int> trimmedRange(const Bvh& bvh, const SkeletonMap& map, const std::string& clip_stem);
 

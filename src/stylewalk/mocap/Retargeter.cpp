@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "stylewalk/io/Progress.hpp"
 #include "stylewalk/math/SO3.hpp"
 
 namespace stylewalk::mocap {
@@ -126,7 +127,9 @@ int Retargeter::Support::update(const std::array<Eigen::Vector3d, 8>& c, const E
 // Paper III-A: the lowest foot vertex is the fixed contact point. While it stays the contact, the base moves so
 // that it keeps its world position; when another vertex becomes the contact (Support::update), that vertex's
 // world position with the old contact kept, lowered onto the ground, becomes the new contact point.
-RobotMotion Retargeter::retarget(const std::vector<LinkTargets>& frames, double rate, const Eigen::Vector2d& start_xy) {
+RobotMotion Retargeter::retarget(const std::vector<LinkTargets>& frames, double rate, const Eigen::Vector2d& start_xy,
+                                 std::ostream* progress) {
+  io::ProgressBar bar(progress, "retarget", static_cast<int>(frames.size()));
   RobotMotion m;
   m.rate = rate;
   robot::JointVector s = robot::JointVector::Zero();
@@ -147,6 +150,7 @@ RobotMotion Retargeter::retarget(const std::vector<LinkTargets>& frames, double 
     m.base_orientation.push_back(q);
     m.joints.push_back(s);
     m.contact.push_back(support.contact);
+    bar.update(m.size(), "frames at 50 Hz");
   }
   return m;
 }

@@ -10,6 +10,7 @@
 // ground together: with the lowest vertex of both feet, the contact would chatter between them and the free
 // foot slide.
 #include <array>
+#include <ostream>
 #include <vector>
 
 #include "stylewalk/io/Config.hpp"
@@ -50,8 +51,9 @@ class Retargeter {
   // Joint positions that best match `t` (base orientation = t.R[0]), from `s0`.
   robot::JointVector solveJoints(const LinkTargets& t, const robot::JointVector& s0);
   // A whole clip: joints per frame, then the base position from the lowest-vertex contact. `start_xy` places
-  // the first frame (the human pelvis).
-  RobotMotion retarget(const std::vector<LinkTargets>& frames, double rate, const Eigen::Vector2d& start_xy);
+  // the first frame (the human pelvis); `progress` (nullptr: none) gets a progress bar.
+  RobotMotion retarget(const std::vector<LinkTargets>& frames, double rate, const Eigen::Vector2d& start_xy,
+                       std::ostream* progress = nullptr);
 
   // The 8 sole corners (left 0-3, right 4-7; bit 0: front, bit 1: left side) relative to the base position,
   // world axes.
