@@ -17,3 +17,6 @@ target_link_libraries(bench_learn PRIVATE stylewalk_learn)
 
 add_executable(bench_mocap bench_mocap.cpp)
 target_link_libraries(bench_mocap PRIVATE stylewalk_mocap)
+
+add_executable(bench_push_recovery bench_push_recovery.cpp)
+target_link_libraries(bench_push_recovery PRIVATE stylewalk_walking)

@@ -47,10 +47,11 @@ struct CentroidalMpcParams {
   int cbf_horizon = 2;
   double cbf_gamma = 0.1;
   double tolerance = 1e-3;         // Ipopt tol
-  // Ipopt stops at the first iterate whose error is below acceptable_tolerance (acceptable_iter 1) and whose
-  // constraint violation is below acceptable_constraint_violation: a warm start from the re-integrated
-  // previous plan is usually acceptable after one or two iterations (p99 7 instead of 10; 0 = off)
-  int acceptable_iterations = 1;
+  // acceptable_iterations > 0: Ipopt stops once that many consecutive iterates have an error below
+  // acceptable_tolerance and a constraint violation below acceptable_constraint_violation. With 1, warm solves
+  // take 3 iterations (median) / 8 (p99) instead of 4 / 10, but in the closed loop a 30 N push that the full
+  // solves survive was not survived, so it is off by default (0).
+  int acceptable_iterations = 0;
   double acceptable_tolerance = 1e-2;
   double acceptable_constraint_violation = 1e-6;  // the dynamics residual the plan may have
   int max_iterations = 30;         // per solve (Ipopt 3.11's max_cpu_time counts across warm-started solves)
