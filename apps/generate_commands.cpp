@@ -115,7 +115,7 @@ std::optional<int> GenerateCommand::run() const {
   int regenerations = 0;
   const auto start = std::chrono::steady_clock::now();
   const gen::GeneratedTrajectory* traj = nullptr;
-  gen::GenerationState last;
+  gen::GenerationState last = planner.restartState();
   for (bool done = false; !done; ++regenerations) {
     {
       io::ScopedTimer timer(timing.at("generation"));
@@ -129,12 +129,9 @@ std::optional<int> GenerateCommand::run() const {
       if (k == schedule_c2.merge_index && !done) break;  // the next trajectory starts here
       logKnot(log, knot, x, row);
       max_excess = std::max(max_excess, knot.joint_limit_excess);
-      if (k > 0) {
-        const auto& before = traj->states[static_cast<size_t>(k - 1)];
-        for (int f = 0; f < 2; ++f) {
-          if (x.contact[f].t_on != before.contact[f].t_on) {
-            landings.push_back({f, x.contact[f].t_on, x.contact[f].position.head<2>(), before.contact[f].position.head<2>()});
-          }
+      for (int f = 0; f < 2; ++f) {  // a landing: a new contact since the previous executed knot
+        if (x.contact[f].t_on != last.contact[f].t_on) {
+          landings.push_back({f, x.contact[f].t_on, x.contact[f].position.head<2>(), last.contact[f].position.head<2>()});
         }
       }
       last = x;

@@ -41,3 +41,6 @@ stylewalk_test(test_generate_cli SOURCES generation/test_generate_cli.cpp LIBS s
 add_dependencies(test_generate_cli stylewalk)
 stylewalk_test(test_mocap_folder SOURCES mocap/test_mocap_folder.cpp LIBS stylewalk_io LABEL long)
 add_dependencies(test_mocap_folder stylewalk)
+# the shipped model's must-show (models/mann/default.mann, through the CLI)
+stylewalk_test(test_mann_default SOURCES generation/test_mann_default.cpp LIBS stylewalk_robot stylewalk_io LABEL cli)
+add_dependencies(test_mann_default stylewalk)

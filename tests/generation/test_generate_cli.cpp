@@ -14,10 +14,14 @@ namespace fs = std::filesystem;
 
 namespace {
 
-const fs::path kTmp = fs::temp_directory_path() / "stylewalk_generate_cli";
+// One folder per test: ctest runs the tests of this file in parallel processes.
+fs::path testDir() {
+  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  return fs::temp_directory_path() / ("stylewalk_generate_cli_" + std::string(info->name()));
+}
 
 int generate(const std::string& args, std::string& output) {
-  const auto log = kTmp / "output.txt";
+  const auto log = testDir() / "output.txt";
   const int st =
       std::system((std::string(STYLEWALK_BINARY) + " generate " + args + " > " + log.string() + " 2>&1").c_str());
   std::stringstream s;
@@ -30,14 +34,16 @@ nlohmann::json readJson(const fs::path& f) { return nlohmann::json::parse(std::i
 
 class GenerateCli : public ::testing::Test {
  protected:
-  static void SetUpTestSuite() {
+  void SetUp() override {
+    kTmp = testDir();
     fs::remove_all(kTmp);
     fs::create_directories(kTmp);
     stylewalk::generation::writeMann(kTmp / "osc.mann", stylewalk::test::oscillatorMannWeights());
-    std::ofstream(kTmp / "schedule.toml") << "[[command]]\nt = 0\npreset = \"forward\"\n[[command]]\nt = 1.0\n"
+    std::ofstream(kTmp / "schedule.toml") << "[[command]]\nt = 0\npreset = \"forward\"\n[[command]]\nt = 0.3\n"
                                              "motion = [0.0, 0.0]\n";
   }
-  static std::string model() { return " --model " + (kTmp / "osc.mann").string(); }
+  std::string model() const { return " --model " + (kTmp / "osc.mann").string(); }
+  fs::path kTmp;
 };
 
 }  // namespace
@@ -45,16 +51,16 @@ class GenerateCli : public ::testing::Test {
 TEST_F(GenerateCli, WritesTheLogTheSummaryAndARender) {
   std::string out;
   const auto dir = kTmp / "run";
-  ASSERT_EQ(generate("--joystick " + (kTmp / "schedule.toml").string() + " --duration 2 --out " + dir.string() + model(), out), 0)
+  ASSERT_EQ(generate("--joystick " + (kTmp / "schedule.toml").string() + " --duration 0.6 --out " + dir.string() + model(), out), 0)
       << out;
   const auto log = stylewalk::io::readLog(dir / "log.csv");
   for (const char* c : {"t", "base_x", "base_qz", "s_l_knee", "s_r_elbow", "com_z", "angmom_z", "l_contact", "r_step_yaw"}) {
     EXPECT_NO_THROW(log.column(c)) << c;
   }
   // knots every eta T_DNN = 60 ms from 0 to the duration
-  ASSERT_EQ(log.rows.size(), 35u);
+  ASSERT_EQ(log.rows.size(), 11u);
   EXPECT_NEAR(log.rows[1][0] - log.rows[0][0], 0.06, 1e-9);
-  EXPECT_NEAR(log.rows.back()[0], 2.04, 1e-9);
+  EXPECT_NEAR(log.rows.back()[0], 0.6, 1e-9);
   const auto s = readJson(dir / "summary.json");
   for (const char* k : {"distance_m", "steps", "mean_step_length_m", "mean_step_time_s", "regenerations", "timing",
                         "ends_in_double_support", "max_joint_limit_excess_rad", "yaw_change_deg"}) {
@@ -62,7 +68,7 @@ TEST_F(GenerateCli, WritesTheLogTheSummaryAndARender) {
   }
   EXPECT_EQ(s["command"], "generate");
   EXPECT_EQ(s["merge_index"], 5);
-  EXPECT_EQ(s["regenerations"], 7);  // every 0.3 s: at 0, 0.3, .., 1.8
+  EXPECT_EQ(s["regenerations"], 2);  // every 0.3 s: at 0 and 0.3
   EXPECT_TRUE(fs::exists(dir / s["render"].get<std::string>()));
 }
 

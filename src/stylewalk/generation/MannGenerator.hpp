@@ -27,7 +27,9 @@ struct MannGeneratorParams {
   double horizon = 2.4;          // s of robot time per generated trajectory (the authors: 0.8 s x eta)
   double mpc_period = 0.05;      // s, T_MPC: regeneration period delta_DNN and resampling (C2, C3)
   AutoregressionParams autoregression;
-  ContactTriggerParams contacts;
+  // The authors' 0.02 / 0.02 m split and missed steps of our retargeted motion: its swing foot clears the
+  // ground by 1-3 cm, with a dip to about 1 cm mid-swing. 2 mm to land, 15 mm to lift, held 0.04 s each.
+  ContactTriggerParams contacts{0.002, 0.015, 0.04, 0.04};
   JoystickParams joystick;
   static MannGeneratorParams fromConfig(io::Config& c);  // keys generation.*
   void validate() const;                                 // throws io::InputError naming the key

@@ -1,0 +1,82 @@
+// The shipped model (models/mann/default.mann) driven by the joystick, as `stylewalk generate` runs it: the
+// must-show of issue 5/6. Run at eta = 1 (the network's own time: step times are the model's) and the default
+// gamma = 0.6 (distances are the scaled ones a plan would carry).
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "stylewalk/io/TickLog.hpp"
+#include "stylewalk/robot/RobotModel.hpp"
+
+namespace fs = std::filesystem;
+using Json = nlohmann::json;
+
+namespace {
+
+const fs::path kTmp = fs::temp_directory_path() / "stylewalk_mann_default";
+
+// Runs `stylewalk generate --joystick JOYSTICK --duration 10` with the shipped model into kTmp/NAME; returns
+// its summary.json.
+Json generate(const std::string& joystick, const std::string& name = "") {
+  const auto out = kTmp / (name.empty() ? joystick : name);  // one folder per run: ctest runs tests in parallel
+  fs::create_directories(out);
+  std::ofstream(out / "eta1.toml") << "[generation]\ntime_scaling = 1.0\n";
+  const std::string cmd = std::string(STYLEWALK_BINARY) + " generate --joystick " + joystick +
+                          " --duration 10 --no-render --config " + (out / "eta1.toml").string() + " --out " +
+                          out.string() + " > " + (out / "output.txt").string() + " 2>&1";
+  EXPECT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  return Json::parse(std::ifstream(out / "summary.json"));
+}
+
+}  // namespace
+
+TEST(MannDefault, ForwardWalksWithAlternatingStepsWithinTheJointLimits) {
+  const Json s = generate("forward");
+  EXPECT_GE(s["distance_m"].get<double>(), 2.0);
+  EXPECT_LE(s["distance_m"].get<double>(), 6.0);
+  EXPECT_GT(s["final_base_xy"][0].get<double>(), 2.0);  // forward, not anywhere
+  const auto& landings = s["landings"];
+  ASSERT_GE(landings.size(), 10u);
+  for (size_t i = 1; i < landings.size(); ++i) {
+    EXPECT_NE(landings[i]["foot"], landings[i - 1]["foot"]) << "landing " << i;
+    const double dt = landings[i]["t_s"].get<double>() - landings[i - 1]["t_s"].get<double>();
+    EXPECT_GE(dt, 0.3) << "landing " << i;
+    EXPECT_LE(dt, 1.0) << "landing " << i;
+  }
+  EXPECT_EQ(s["max_joint_limit_excess_rad"].get<double>(), 0.0);  // no prediction had to be clamped
+  const auto log = stylewalk::io::readLog(kTmp / "forward" / "log.csv");
+  stylewalk::robot::RobotModel model(stylewalk::robot::loadModel(stylewalk::robot::defaultModelPath()));
+  for (int j = 0; j < stylewalk::robot::kJoints; ++j) {
+    const int c = log.column("s_" + std::string(stylewalk::robot::kJointNames[j]));
+    for (const auto& row : log.rows) {
+      EXPECT_GE(row[c], model.jointLower()[j] - 1e-9);
+      EXPECT_LE(row[c], model.jointUpper()[j] + 1e-9);
+    }
+  }
+}
+
+TEST(MannDefault, LeftTurnsLeftAndRightTurnsRight) {
+  EXPECT_GT(generate("left")["yaw_change_deg"].get<double>(), 20.0);
+  EXPECT_LT(generate("right")["yaw_change_deg"].get<double>(), -20.0);
+}
+
+TEST(MannDefault, StopStaysInDoubleSupport) {
+  const Json s = generate("stop");
+  EXPECT_TRUE(s["ends_in_double_support"].get<bool>());
+  EXPECT_LT(s["distance_m"].get<double>(), 0.1);
+}
+
+TEST(MannDefault, WalkingThenStopEndsInDoubleSupport) {
+  fs::create_directories(kTmp);
+  const auto schedule = kTmp / "walk_stop.toml";
+  std::ofstream(schedule) << "[[command]]\nt = 0\npreset = \"forward\"\n[[command]]\nt = 4\npreset = \"stop\"\n";
+  const Json s = generate(schedule.string(), "walk_stop");
+  EXPECT_GT(s["distance_m"].get<double>(), 0.5);
+  EXPECT_TRUE(s["ends_in_double_support"].get<bool>());
+  ASSERT_FALSE(s["landings"].empty());
+  EXPECT_LT(s["landings"].back()["t_s"].get<double>(), 8.0);  // standing still for the last 2 s
+}
