@@ -152,9 +152,9 @@ mocap::RobotMotion retargetReal(mocap::Retargeter& r, const char* rel) {
 }  // namespace
 
 // Must-show on real clips (one per skeleton): no joint-limit violation; the stance foot's contact vertex stays
-// put: the issue asks for every step within 1 cm, this asserts what holds, 80% of the steps within 1 cm (a
-// corner touching within 5 mm of the ground) and all within 5 cm (Neutral_FW turns round on the spot four
-// times, the human foot pivoting on the ground); no sole corner deeper than lift_height into the ground.
+// put, every step within 1 cm (a corner touching within 5 mm of the ground), also in Neutral_FW, which turns
+// round on the spot four times with the human foot pivoting on the ground (the support foot's yaw is held:
+// RetargetParams::stance_yaw_weight); no sole corner deeper than lift_height into the ground.
 TEST(RealClips, JointLimitsAndStanceSlip) {
   REQUIRE_MOCAP();
   mocap::Retargeter r(model(), {});
@@ -163,9 +163,7 @@ TEST(RealClips, JointLimitsAndStanceSlip) {
     const auto q = mocap::assess(r, m, 0.005);
     EXPECT_EQ(q.joint_limit_violations, 0) << rel;
     ASSERT_GE(q.step_slip_m.size(), 10u) << rel;
-    const auto within = std::count_if(q.step_slip_m.begin(), q.step_slip_m.end(), [](double v) { return v <= 0.01; });
-    EXPECT_GE(within, 0.8 * q.step_slip_m.size()) << rel << ": max " << q.max_stance_slip_m;
-    EXPECT_LE(q.max_stance_slip_m, 0.05) << rel;
+    EXPECT_LE(q.max_stance_slip_m, 0.01) << rel;
     EXPECT_LE(q.max_penetration_m, r.params().lift_height + 1e-3) << rel;
     RecordProperty(std::string("max_stance_slip_m_") + (rel == mt::kStyleWalk ? "100style" : "bandai"),
                    std::to_string(q.max_stance_slip_m));

@@ -23,7 +23,10 @@ TEST(MocapFolder, OneCommandOneDataset) {
   EXPECT_EQ(s["joint_limit_violations"], 0);
   EXPECT_GT(s["samples"].get<int>(), 100000);
   EXPECT_LE(s["max_penetration_m"].get<double>(), 0.021);
-  EXPECT_LE(s["step_slip_p95_m"].get<double>(), 0.01);
+  EXPECT_LE(s["step_slip_p95_m"].get<double>(), 0.005);
+  // 2 of 6154 steps are above 1 cm (1.04 and 1.08 cm) with the support foot's yaw held
+  EXPECT_LE(s["steps_slip_over_1cm"].get<double>(), 0.001 * s["steps"].get<double>());
+  EXPECT_LE(s["max_stance_slip_m"].get<double>(), 0.015);
   RecordProperty("summary", s.dump());
   const auto d = stylewalk::io::readDataset(out);
   EXPECT_EQ(d.samples(), s["samples"].get<int>());

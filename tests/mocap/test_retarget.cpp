@@ -99,7 +99,9 @@ std::string synthesiseBvh(robot::RobotModel& rm, const mocap::SkeletonMap& map, 
 TEST(Retarget, RecoversKnownJointAnglesFromASynthesisedBvh) {
   const auto map = styleMap();
   robot::RobotModel rm(model());
-  mocap::Retargeter r(model(), {});
+  mocap::RetargetParams p;
+  p.stance_yaw_weight = 0;  // the orientation IK alone: the synthetic joints pivot the feet at random
+  mocap::Retargeter r(model(), p);
   const double rate = 50;  // the retargeting rate: the synthesised frames are the retargeted ones
   const auto known = knownMotion(rm, 240, rate, r.params().shoulder_roll_min + 0.05);
   const auto bvh = mocap::parseBvh(synthesiseBvh(rm, map, r, known, rate), "synthetic.bvh");

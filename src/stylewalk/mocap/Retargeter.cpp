@@ -41,6 +41,7 @@ RetargetParams RetargetParams::fromConfig(io::Config& c) {
   p.foot_length = c.number("mocap.retarget.foot_length", p.foot_length, 0.05, 0.5);
   p.foot_width = c.number("mocap.retarget.foot_width", p.foot_width, 0.02, 0.3);
   p.lift_height = c.number("mocap.retarget.lift_height", p.lift_height, 0.001, 0.2);
+  p.stance_yaw_weight = c.number("mocap.retarget.stance_yaw_weight", p.stance_yaw_weight, 0.0, 1e4);
   return p;
 }
 
@@ -94,6 +95,12 @@ robot::JointVector Retargeter::solveJoints(const LinkTargets& t, const robot::Jo
   return s;
 }
 
+void Retargeter::holdStanceYaw(LinkTargets& t, int foot, double yaw) const {
+  const int link = foot == 0 ? kLeftFoot : kRightFoot;
+  t.R[link] = math::rotZ(yaw - math::yawOf(t.R[link])) * t.R[link];
+  t.weight[link] *= p_.stance_yaw_weight;
+}
+
 std::array<Eigen::Vector3d, 8> Retargeter::soleCorners(const Eigen::Quaterniond& base, const robot::JointVector& s) {
   model_.setState(kZero, base, s);
   std::array<Eigen::Vector3d, 8> c;
@@ -135,7 +142,9 @@ RobotMotion Retargeter::retarget(const std::vector<LinkTargets>& frames, double 
   robot::JointVector s = robot::JointVector::Zero();
   Eigen::Vector3d base(start_xy.x(), start_xy.y(), 0.0), anchor = kZero;
   Support support;
-  for (const auto& t : frames) {
+  double stance_yaw = 0;
+  for (LinkTargets t : frames) {
+    if (support.contact >= 0 && p_.stance_yaw_weight > 0) holdStanceYaw(t, support.contact / 4, stance_yaw);
     s = solveJoints(t, s);
     const Eigen::Quaterniond q(t.R[0]);
     const auto c = soleCorners(q, s);
@@ -144,6 +153,8 @@ RobotMotion Retargeter::retarget(const std::vector<LinkTargets>& frames, double 
     if (support.update(c, held, p_.lift_height) != contact) {
       anchor = held + c[support.contact];
       anchor.z() = 0.0;
+      if (contact < 0 || support.contact / 4 != contact / 4)
+        stance_yaw = math::yawOf(model_.framePose(frames_[support.contact / 4 == 0 ? kLeftFoot : kRightFoot]).linear());
     }
     base = anchor - c[support.contact];
     m.base_position.push_back(base);

@@ -29,6 +29,10 @@ struct RetargetParams {
   double foot_length = 0.23625;     // m, sole rectangle of the model (foot box), centred on the sole frame
   double foot_width = 0.100;        // m
   double lift_height = 0.02;        // m, above: the foot swings; below minus this: it takes the support anyway
+  // The support foot keeps the yaw it had when it took the support (the human pivots on the ground when
+  // turning on the spot; the robot's foot would slide): its target yaw is held and its weight multiplied by
+  // this (0 = off, the human's foot orientation throughout).
+  double stance_yaw_weight = 10.0;
   // Reads [mocap.retarget]; throws io::InputError naming a key out of range.
   static RetargetParams fromConfig(io::Config& c);
 };
@@ -60,6 +64,9 @@ class Retargeter {
   std::array<Eigen::Vector3d, 8> soleCorners(const Eigen::Quaterniond& base, const robot::JointVector& s);
   // Which foot supports and which swing. update() takes the corners of soleCorners() and the base position
   // with the current contact point, and returns the new contact corner (the lowest of the support foot).
+  static constexpr int kLeftFoot = 9, kRightFoot = 12;  // in kLinkNames
+  static_assert(kLinkNames[kLeftFoot] == "l_foot" && kLinkNames[kRightFoot] == "r_foot");
+  void holdStanceYaw(LinkTargets& t, int foot, double yaw) const;
   struct Support {
     int contact = -1;                 // corner 0-7, -1 before the first frame
     std::array<bool, 2> swinging{};  // since its last support
