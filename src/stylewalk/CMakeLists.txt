@@ -20,8 +20,9 @@ add_library(stylewalk_control control/Plan.cpp control/SwingFootPlanner.cpp cont
   control/QpInverseKinematics.cpp control/TrajectoryController.cpp control/FootAdmittance.cpp)
 target_link_libraries(stylewalk_control PUBLIC stylewalk_robot stylewalk_math stylewalk_io)
 
-add_library(stylewalk_estimation estimation/LeggedOdometry.cpp estimation/MomentumObserver.cpp)
-target_link_libraries(stylewalk_estimation PUBLIC stylewalk_robot stylewalk_math)
+add_library(stylewalk_estimation estimation/LeggedOdometry.cpp estimation/MomentumObserver.cpp
+  estimation/JointKalmanFilter.cpp)
+target_link_libraries(stylewalk_estimation PUBLIC stylewalk_robot stylewalk_math stylewalk_io)
 
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
