@@ -25,6 +25,7 @@ void bench(const char* name, gen::MannWeights w, int horizons) {
   gen::MannGeneratorParams p;
   p.time_scaling = 3;
   p.horizon = 1.2;
+  gen::Mann mann(w);
   gen::MannTrajectoryGenerator g(std::move(w), model, p);
   sw::robot::RobotModel kin(model);
   const auto s0 = sw::robot::initialPosture();
@@ -39,6 +40,16 @@ void bench(const char* name, gen::MannWeights w, int horizons) {
     if (t.knots.size() != 21) std::abort();
   }
   std::sort(ms.begin(), ms.end());
+  // the inference alone (the rest of a step is the input, kinematics, contacts and scaling)
+  Eigen::VectorXf x = mann.weights().x_mean;
+  std::vector<double> us;
+  for (int i = 0; i < 2000; ++i) {
+    const auto t0 = std::chrono::steady_clock::now();
+    x[0] += 1e-3f * mann.predict(x)[0];
+    us.push_back(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());
+  }
+  std::sort(us.begin(), us.end());
+  std::printf("%s: inference alone median %.1f us\n", name, us[us.size() / 2]);
   std::printf("%s: one horizon (eta 3, 1.2 s, 20 steps): median %.2f ms, p99 %.2f ms, max %.2f ms (%.0f us per step)\n",
               name, ms[ms.size() / 2], ms[ms.size() * 99 / 100], ms.back(), 1e3 * ms[ms.size() / 2] / 20);
 }

@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 
 #include "MannTestModel.hpp"
 #include "stylewalk/generation/MannGenerator.hpp"
@@ -60,7 +61,9 @@ TEST(MannAutoregression, SupportCornerStaysPutAndJointsAreFedBack) {
     const Eigen::Vector2d anchor = x.anchor;
     net.step(x, d);
     EXPECT_NEAR(std::min(x.posture.lowest_corner[0], x.posture.lowest_corner[1]), 0.0, 1e-9);
-    if (x.support_foot == foot && x.support_corner == corner) EXPECT_EQ(x.anchor, anchor);  // no slide
+    if (x.support_foot == foot && x.support_corner == corner) {
+      EXPECT_EQ(x.anchor, anchor);  // no slide
+    }
     // the corner's world position by a fresh forward kinematics of the new state
     robot::RobotModel kin(model());
     kin.setState(x.posture.base_position, x.posture.base_orientation, x.posture.s);
@@ -127,7 +130,9 @@ TEST(MannGenerator, KnotsScalingAndContactsAreConsistent) {
       for (size_t i = 0; i < steps.size(); ++i) {
         EXPECT_LT(steps[i].t_on, steps[i].t_off);
         EXPECT_EQ(steps[i].position.z(), 0.0);
-        if (i > 0) EXPECT_LE(steps[i - 1].t_off, steps[i].t_on);
+        if (i > 0) {
+          EXPECT_LE(steps[i - 1].t_off, steps[i].t_on);
+        }
       }
       for (const auto& k : t->knots) EXPECT_EQ(k.contact[f], t->feet[f].activeAt(k.t + 1e-9) >= 0) << k.t;
     }
@@ -210,4 +215,24 @@ TEST(MannGenerator, PlanIsResampledAtTheMpcPeriod) {
   EXPECT_NEAR((p.plan.centroidal.samples.back().com - t.knots.back().com).norm(), 0, 1e-12);
   for (int f = 0; f < 2; ++f) EXPECT_EQ(p.plan.feet[f].steps.size(), t.feet[f].steps.size());
   EXPECT_EQ(p.plan.posture, t.knots[0].s);
+}
+
+TEST(MannGenerator, PlanCarriesTheGeneratedContactsInRobotTime) {
+  gen::MannTrajectoryGenerator g(test::oscillatorMannWeights(), model(), params(0.6, 3));
+  gen::GeneratedTrajectory t;
+  g.generate(g.initialState(test::swingingPosture(), standingBase()), gen::joystickPreset("forward"), t);
+  const auto p = gen::toPlan(t, 0.05);
+  int swings = 0;
+  for (int f = 0; f < 2; ++f) {
+    const auto& steps = p.plan.feet[f].steps;
+    ASSERT_GE(steps.size(), 2u);
+    EXPECT_EQ(steps.front().t_on, -std::numeric_limits<double>::infinity());  // standing at the start
+    for (size_t i = 1; i < steps.size(); ++i, ++swings) {
+      const double swing = steps[i].t_on - steps[i - 1].t_off;  // robot time: eta x the network's
+      EXPECT_GT(swing, 3 * 0.04 - 1e-9);                         // at least the two trigger delays
+      EXPECT_EQ(p.plan.feet[f].activeAt(0.5 * (steps[i].t_on + steps[i - 1].t_off)), -1);
+      EXPECT_EQ(p.plan.feet[f].nextAfter(steps[i - 1].t_off + 1e-6), int(i));
+    }
+  }
+  EXPECT_GE(swings, 2);
 }
