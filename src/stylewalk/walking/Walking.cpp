@@ -90,9 +90,9 @@ Eigen::Vector3d SimpleWalking::observedExternalForce(const sim::Sensors& s, bool
 }
 
 void SimpleWalking::estimateExternalWrench(const sim::Sensors& s) {
-  // arm F/T: the wrench the arm applies on the shoulder; minus its standing value (the arm's weight), the
-  // rest is what the environment applies on the arm. World frame, per unit mass, low-passed (the arm's own
-  // inertial forces ring at the servo frequency after a push), zeroed below the threshold.
+  // Either source, zeroed below the threshold. Arm F/T: the wrench the arm applies on the shoulder; minus its
+  // standing value (the arm's weight), the rest is what the environment applies on the arm. World frame, per
+  // unit mass, low-passed (the arm's own inertial forces ring at the servo frequency after a push).
   const sim::Wrench* w[2] = {&s.l_arm, &s.r_arm};
   const double first_lift = std::min(plan_.plan.feet[0].steps.front().t_off, plan_.plan.feet[1].steps.front().t_off);
   const bool settled = s.t >= 0.3, learning = s.t < first_lift - 0.3;  // standing still: learn the biases
