@@ -4,6 +4,7 @@
 #include <iostream>
 #include <optional>
 
+#include "estimation_commands.hpp"
 #include "learn_commands.hpp"
 #include "mocap_commands.hpp"
 #include "stylewalk/generation/MannGenerator.hpp"
@@ -53,6 +54,7 @@ Setup loadSetup(const RunArgs& a) {
   sw::learn::TrainParams::fromConfig(s.config);                   // [learn] (train's) is valid here too
   sw::generation::MannGeneratorParams::fromConfig(s.config);      // [generation] (generate's) too
   markMocapKeys(s.config);                                        // [mocap] (retarget's, dataset's) too
+  markEstimationKeys(s.config);                                   // [estimation.kalman, .tuning] too
   s.config.rejectUnknown();
   s.model = sw::robot::loadModel(model_path);
   return s;
@@ -152,10 +154,12 @@ int main(int argc, char** argv) {
   const sw::apps::LearnCommands learn_commands(app);
 
   MocapCommands mocap(app, argc, argv);
+  EstimationCommands estimation(app);
 
   CLI11_PARSE(app, argc, argv);
   try {
     if (mocap.parsed()) return mocap.run();
+    if (estimation.parsed()) return estimation.run();
     if (const auto rc = learn_commands.run()) return *rc;
     if (stand_cmd->parsed()) return stand(stand_args);
     if (walk_cmd->parsed()) return walk(walk_args);

@@ -41,6 +41,11 @@ add_library(stylewalk_walking walking/Runner.cpp walking/Walking.cpp)
 target_link_libraries(stylewalk_walking PUBLIC stylewalk_sim stylewalk_io stylewalk_control stylewalk_estimation
   stylewalk_generation stylewalk_adjustment)
 
+# KF tuning (GA, pagmo): the only library that links pagmo, kept out of the controller.
+find_package(Pagmo REQUIRED)
+add_library(stylewalk_tuning tuning/KalmanObjective.cpp tuning/JointDataset.cpp tuning/PaperGa.cpp tuning/KalmanTuning.cpp)
+target_link_libraries(stylewalk_tuning PUBLIC stylewalk_estimation stylewalk_io Pagmo::pagmo)
+
 add_library(stylewalk_mocap mocap/Bvh.cpp mocap/SkeletonMap.cpp mocap/Retargeter.cpp mocap/Motion.cpp
   mocap/Features.cpp mocap/DatasetBuilder.cpp)
 target_link_libraries(stylewalk_mocap PUBLIC stylewalk_robot stylewalk_math stylewalk_io)

@@ -58,6 +58,31 @@ TEST(Plant, EncodersAreQuantisedAndNoisy) {
   }
 }
 
+// The physics-rate joint samples: one per physics step, the last one the controller's reading, and recording
+// leaves the controller's readings unchanged.
+TEST(Plant, RecordsOneJointSamplePerPhysicsStep) {
+  sim::NoiseParams n;
+  auto recorded = makePlant(n), plain = makePlant(n);
+  recorded.recordJointSamples(true);
+  robot::JointVector ref = robot::initialPosture();
+  for (int k = 0; k < 50; ++k) {
+    ref[3] += 0.002;  // bend the left knee: the joint moves
+    recorded.step(ref);
+    plain.step(ref);
+    const auto& samples = recorded.jointSamples();
+    ASSERT_EQ(samples.size(), static_cast<size_t>(recorded.params().substeps()));
+    EXPECT_NEAR(samples.back().t, recorded.time(), 1e-12);
+    EXPECT_NEAR(samples.back().t - samples.front().t, recorded.params().control_dt - recorded.params().physics_dt, 1e-12);
+    EXPECT_EQ(samples.back().encoder, recorded.sensors().s);
+    EXPECT_EQ(samples.back().s, recorded.truth().s);
+    EXPECT_EQ(samples.back().ds, recorded.truth().ds);
+    EXPECT_NE(samples.front().s[3], samples.back().s[3]);
+    for (const auto& j : samples) EXPECT_LT((j.encoder - j.s).cwiseAbs().maxCoeff(), n.encoder_resolution_rad + 6 * n.encoder_std_rad);
+    EXPECT_EQ(recorded.sensors().s, plain.sensors().s);
+  }
+  EXPECT_TRUE(plain.jointSamples().empty());
+}
+
 TEST(Plant, FtNoiseHasTheConfiguredSpread) {
   sim::NoiseParams n = sim::NoiseParams::none();
   n.ft_force_std_n = 2.0;

@@ -78,7 +78,7 @@ void JointKalmanFilter::update(double y) {
   const double innovation = y - x_[0];
   if (!steady_) {
     const Vector3 k = P_.col(0) / (P_(0, 0) + p_.r);
-    steady_ = (k - K_).cwiseAbs().maxCoeff() <= 1e-13 * k.cwiseAbs().maxCoeff();
+    steady_ = (k - K_).cwiseAbs().maxCoeff() <= 1e-11 * k.cwiseAbs().maxCoeff();
     K_ = k;
     P_ -= K_ * P_.row(0);  // (I - K H) P
     P_ = 0.5 * (P_ + P_.transpose()).eval();

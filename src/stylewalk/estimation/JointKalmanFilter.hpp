@@ -54,7 +54,7 @@ class JointKalmanFilter {
   const Matrix3& covariance() const { return P_; }
   const Vector3& gain() const { return K_; }
   // The model is time invariant, so P reaches the Riccati fixed point; once the gain stops changing (relative
-  // 1e-13) the covariance update is skipped (same estimates, 3x cheaper: the GA runs the filter ~10^9 times).
+  // 1e-11) the covariance update is skipped (same estimates, 3x cheaper: the GA runs the filter ~10^9 times).
   bool steadyState() const { return steady_; }
 
  private:

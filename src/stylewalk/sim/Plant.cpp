@@ -115,6 +115,8 @@ void Plant::reset(const robot::JointVector& s0) {
     d->ctrl[ff_of_joint_[i]] = 0;
   }
   rng_.seed(params_.seed);
+  sample_rng_.seed(params_.seed + 0x9e3779b97f4a7c15ULL);
+  sample_normal_.reset();
   for (auto& ft : ft_) {
     for (int a = 0; a < 3; ++a) {
       ft.bias.force[a] = gauss(params_.noise.ft_force_bias_n);
@@ -173,10 +175,30 @@ void Plant::step(const robot::JointVector& s_ref, const robot::JointVector& ds_r
     // state) = one Euler mj_step, with position/velocity sensors and kinematics of the current state after it.
     mj_step2(m, d);
     mj_step1(m, d);
+    if (record_ && k + 1 < n) recordSample(false);
   }
   readSensors();
   readTruth();
   detectFall();
+  if (record_) recordSample(true);
+}
+
+void Plant::recordSample(bool last) {
+  if (samples_.size() >= static_cast<size_t>(params_.substeps())) samples_.clear();
+  JointSample& j = samples_.emplace_back();
+  j.t = data_->time;
+  for (int i = 0; i < kJoints; ++i) {
+    j.encoder[i] = last ? sensors_.s[i] : encoderReading(i, sample_rng_, sample_normal_);
+    j.s[i] = data_->qpos[kin_.qposAddress(i)];
+    j.ds[i] = data_->qvel[kin_.dofAddress(i)];
+  }
+}
+
+double Plant::encoderReading(int joint, std::mt19937_64& rng, std::normal_distribution<double>& normal) {
+  const NoiseParams& n = params_.noise;
+  const double q = data_->sensordata[enc_adr_[joint]] + (n.encoder_std_rad > 0 ? n.encoder_std_rad * normal(rng) : 0.0);
+  const double res = n.encoder_resolution_rad;
+  return res > 0 ? res * std::round(q / res) : q;
 }
 
 Wrench Plant::readFt(FtSensor& ft) {
@@ -195,11 +217,7 @@ void Plant::readSensors() {
   const double* s = data_->sensordata;
   const NoiseParams& n = params_.noise;
   sensors_.t = data_->time;
-  for (int i = 0; i < kJoints; ++i) {
-    const double q = s[enc_adr_[i]] + gauss(n.encoder_std_rad);
-    const double res = n.encoder_resolution_rad;
-    sensors_.s[i] = res > 0 ? res * std::round(q / res) : q;
-  }
+  for (int i = 0; i < kJoints; ++i) sensors_.s[i] = encoderReading(i, rng_, normal_);
   for (int a = 0; a < 3; ++a) {
     sensors_.gyro[a] = s[gyro_adr_ + a] + gauss(n.gyro_std_rads);
     sensors_.acc[a] = s[acc_adr_ + a] + gauss(n.acc_std_ms2);

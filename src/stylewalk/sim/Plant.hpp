@@ -65,6 +65,13 @@ struct TrueState {
   int l_contacts = 0, r_contacts = 0;
 };
 
+// One physics step's joint readings (Plant::recordJointSamples): the encoders as the controller would read them
+// and the true joint positions and velocities.
+struct JointSample {
+  double t = 0;
+  robot::JointVector encoder = robot::JointVector::Zero(), s = robot::JointVector::Zero(), ds = robot::JointVector::Zero();
+};
+
 class Plant {
  public:
   Plant(robot::MjModelPtr model, PlantParams params);
@@ -76,6 +83,12 @@ class Plant {
   // kp, damping and the torque limit from the model; the integral is clamped to half the torque limit.
   void step(const robot::JointVector& s_ref, const robot::JointVector& ds_ref = robot::JointVector::Zero());
   void addPush(const Push& p);  // throws io::InputError for an unknown body
+
+  // Datasets at the physics rate: while on, step() keeps one JointSample per physics step. The last one's
+  // encoders are sensors().s; the intermediate ones draw their noise from a separate generator, so the
+  // controller's readings do not depend on recording.
+  void recordJointSamples(bool on) { record_ = on; }
+  const std::vector<JointSample>& jointSamples() const { return samples_; }  // of the last step()
 
   const Sensors& sensors() const { return sensors_; }
   const TrueState& truth() const { return truth_; }
@@ -104,6 +117,8 @@ class Plant {
   void detectFall();
   Wrench readFt(FtSensor& ft);
   double gauss(double std) { return std > 0 ? std * normal_(rng_) : 0.0; }
+  double encoderReading(int joint, std::mt19937_64& rng, std::normal_distribution<double>& normal);
+  void recordSample(bool last);
 
   robot::MjModelPtr model_;
   PlantParams params_;
@@ -122,6 +137,10 @@ class Plant {
   std::normal_distribution<double> normal_{0.0, 1.0};
   Sensors sensors_;
   TrueState truth_;
+  bool record_ = false;
+  std::vector<JointSample> samples_;
+  std::mt19937_64 sample_rng_;
+  std::normal_distribution<double> sample_normal_{0.0, 1.0};
 };
 
 }  // namespace stylewalk::sim
