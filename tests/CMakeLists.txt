@@ -44,3 +44,6 @@ add_dependencies(test_mocap_folder stylewalk)
 # the shipped model's must-show (models/mann/default.mann, through the CLI)
 stylewalk_test(test_mann_default SOURCES generation/test_mann_default.cpp LIBS stylewalk_robot stylewalk_io LABEL cli)
 add_dependencies(test_mann_default stylewalk)
+# KF tuning: the paper's GA (pagmo UDA), the objective, tune-kf / record-joints through the CLI
+stylewalk_test(test_tuning SOURCES tuning/test_tuning.cpp LIBS stylewalk_tuning LABEL unit)
+add_dependencies(test_tuning stylewalk)
