@@ -77,6 +77,40 @@ TEST(MannAutoregression, SupportCornerStaysPutAndJointsAreFedBack) {
   }
 }
 
+TEST(MannAutoregression, InputBlendsThePredictedFutureIntoTheDesiredOne) {
+  gen::MannAutoregression net(test::testMannWeights(), model(), {});
+  auto x = net.initialState(robot::initialPosture(), standingBase());
+  const auto d = gen::desiredTrajectory({}, gen::joystickPreset("left"));
+  for (int k = 0; k < 20; ++k) net.step(x, d);
+  const auto before = x;  // the previous prediction, the past window, the joints
+  net.step(x, d);
+  const Eigen::VectorXf& in = net.lastInput();
+  const auto at = [&](int i) { return Eigen::Vector2d(in[i], in[i + 1]); };
+  const Eigen::Matrix2d R = gen::toFacingFrame(before.facing);
+  for (int i = 0; i < gen::kFuturePoints; ++i) {
+    const double a = (i + 1.0) / 6, tp = std::pow(a, 1.5), td = std::pow(a, 1.3);
+    const int c = 2 * (gen::kPastPoints + i);
+    EXPECT_NEAR((at(c) - ((1 - tp) * before.future_position[i] + tp * d.position[i])).norm(), 0, 1e-6);
+    EXPECT_NEAR((at(gen::kInVelocity + c) - ((1 - td) * before.future_velocity[i] + td * d.velocity[i])).norm(), 0, 1e-6);
+    const Eigen::Vector2d f = ((1 - td) * before.future_facing[i] + td * d.facing[i]).normalized();
+    EXPECT_NEAR((at(gen::kInFacing + c) - f).norm(), 0, 1e-6);
+  }
+  // the past: every 10th of the 51 samples, the present last, in the facing frame at the base
+  for (int i = 0; i < gen::kPastPoints; ++i) {
+    const int k = (before.head + 10 * i) % gen::kPastSamples;
+    const Eigen::Vector2d p = R * (before.past_position[k] - before.posture.base_position.head<2>());
+    EXPECT_NEAR((at(2 * i) - p).norm(), 0, 1e-6);
+    EXPECT_NEAR((at(gen::kInFacing + 2 * i) - R * before.past_facing[k]).norm(), 0, 1e-6);
+  }
+  EXPECT_NEAR((at(2 * (gen::kPastPoints - 1))).norm(), 0, 1e-6);  // the present is the origin
+  EXPECT_NEAR((at(gen::kInFacing + 2 * (gen::kPastPoints - 1)) - Eigen::Vector2d::UnitX()).norm(), 0, 1e-6);
+  // the joints fed back
+  for (int j = 0; j < robot::kJoints; ++j) {
+    EXPECT_FLOAT_EQ(in[gen::kInJoints + j], float(before.posture.s[j]));
+    EXPECT_FLOAT_EQ(in[gen::kInJoints + robot::kJoints + j], float(before.posture.ds[j]));
+  }
+}
+
 TEST(MannAutoregression, YawIntegratesThePredictedRateUnlessStopped) {
   test::TestModelOptions o;
   o.yaw_rate = 0.5;

@@ -72,6 +72,8 @@ class MannAutoregression {
   // One network step of T_DNN towards the desired trajectory.
   void step(AutoregressiveState& x, const DesiredTrajectory& desired);
   const robot::RobotModel& model() const { return model_; }
+  // The network input of the last step (dataset units).
+  const Eigen::VectorXf& lastInput() const { return input_; }
 
  private:
   void buildInput(const AutoregressiveState& x, const DesiredTrajectory& d);
