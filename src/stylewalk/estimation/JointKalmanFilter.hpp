@@ -12,8 +12,8 @@
 
 namespace stylewalk::estimation {
 
-// ξ = (λ, Q11, Q22, Q33, R) of one joint (paper: P0 = λ I3, v ~ N(0, diag Q), w ~ N(0, R)). Defaults: the
-// median of `stylewalk tune-kf` over the 26 joints of the default encoder noise (README "Estimation").
+// ξ = (λ, Q11, Q22, Q33, R) of one joint (paper: P0 = λ I3, v ~ N(0, diag Q), w ~ N(0, R)). Defaults: placeholders
+// of the order of the default encoder noise, to be replaced by tuned values (README "Estimation").
 struct KalmanParams {
   double lambda = 1e-4;  // rad², rad²/s², rad²/s⁴: initial state covariance P0 = λ I3
   double q_pos = 1e-10;  // rad², process noise variance of s per step
