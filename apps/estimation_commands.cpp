@@ -13,7 +13,7 @@
 #include "stylewalk/robot/Posture.hpp"
 #include "stylewalk/tuning/KalmanTuning.hpp"
 #include "stylewalk/walking/Walking.hpp"
-#include "mocap_commands.hpp"
+#include "config_keys.hpp"
 
 namespace sw = stylewalk;
 namespace fs = std::filesystem;
@@ -23,11 +23,6 @@ struct EstimationCommands::Args {
   double duration = 360;
   bool compare = false, quiet = false;
 };
-
-void markEstimationKeys(sw::io::Config& c) {
-  sw::estimation::JointKalmanParams::fromConfig(c);
-  sw::tuning::TuningParams::fromConfig(c);
-}
 
 EstimationCommands::EstimationCommands(CLI::App& app) : a_(std::make_shared<Args>()) {
   auto& a = *a_;
@@ -60,10 +55,7 @@ int recordJoints(const std::string& config_file, const fs::path& out, double dur
   const auto model_path = c.path("model.path", sw::robot::defaultModelPath());
   auto plant_params = sw::sim::PlantParams::fromConfig(c);
   const auto walking = sw::walking::WalkingParams::fromConfig(c);
-  markEstimationKeys(c);  // one config file serves every subcommand
-  sw::learn::TrainParams::fromConfig(c);
-  sw::generation::MannGeneratorParams::fromConfig(c);
-  markMocapKeys(c);
+  acceptEveryKey(c);  // one config file serves every subcommand
   c.rejectUnknown();
   const auto model = sw::robot::loadModel(model_path);
   sw::tuning::JointDataset d;
@@ -146,11 +138,7 @@ int tuneKf(const std::string& config_file, const std::string& data, const fs::pa
   auto c = loadConfig(config_file);
   const auto p = sw::tuning::TuningParams::fromConfig(c);
   sw::estimation::JointKalmanParams defaults = sw::estimation::JointKalmanParams::fromConfig(c);
-  sw::sim::PlantParams::fromConfig(c);  // the other subcommands' keys are valid here
-  sw::walking::WalkingParams::fromConfig(c);
-  sw::learn::TrainParams::fromConfig(c);
-  sw::generation::MannGeneratorParams::fromConfig(c);
-  markMocapKeys(c);
+  acceptEveryKey(c);  // the other subcommands' keys are valid here
   c.rejectUnknown();
   const auto joints = parseJoints(joint_list);
   const auto dataset = sw::tuning::readJointDataset(data);  // everything is checked before any output

@@ -7,7 +7,6 @@
 #include "stylewalk/io/Config.hpp"
 
 // Reads the [estimation.kalman] and [estimation.tuning] keys (so the other subcommands accept them).
-void markEstimationKeys(stylewalk::io::Config& c);
 
 class EstimationCommands {
  public:

@@ -1,6 +1,8 @@
 // `stylewalk retarget FILE.bvh --out DIR` and `stylewalk dataset MOCAP_DIR --out DIR` (README "Mocap -> dataset").
 #include "mocap_commands.hpp"
 
+#include "config_keys.hpp"
+
 #include <iostream>
 #include <chrono>
 #include <memory>
@@ -41,9 +43,7 @@ MocapSetup loadSetup(const MocapArgs& a) {
   const auto model_path = c.path("model.path", sw::robot::defaultModelPath());
   s.retarget = sw::mocap::RetargetParams::fromConfig(c);
   s.dataset = sw::mocap::DatasetParams::fromConfig(c);
-  sw::sim::PlantParams::fromConfig(c);  // one config file serves every subcommand: the others' keys are valid
-  sw::walking::WalkingParams::fromConfig(c);
-  sw::learn::TrainParams::fromConfig(c);
+  acceptEveryKey(c);  // one config file serves every subcommand: the others' keys are valid
   c.rejectUnknown();
   s.model = sw::robot::loadModel(model_path);
   s.mappings = a.mappings.empty() ? sw::mocap::defaultMappingDir() : fs::path(a.mappings);
@@ -164,11 +164,6 @@ MocapCommands::MocapCommands(CLI::App& app, int argc, char** argv) : args_(std::
   dataset_->add_option("--style", a.style, "only clips of this style (e.g. normal, elderly)");
   dataset_->add_option("--clip", a.clip, "only clips whose name contains this text");
   dataset_->add_flag("--no-mirror", a.no_mirror, "leave out the mirrored copies");
-}
-
-void markMocapKeys(stylewalk::io::Config& c) {
-  sw::mocap::RetargetParams::fromConfig(c);
-  sw::mocap::DatasetParams::fromConfig(c);
 }
 
 bool MocapCommands::parsed() const { return retarget_->parsed() || dataset_->parsed(); }

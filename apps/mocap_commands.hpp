@@ -8,7 +8,6 @@
 struct MocapArgs;
 
 // Reads the [mocap.*] keys (so that the other subcommands accept a config that sets them).
-void markMocapKeys(stylewalk::io::Config& c);
 
 class MocapCommands {
  public:

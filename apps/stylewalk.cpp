@@ -4,6 +4,7 @@
 #include <iostream>
 #include <optional>
 
+#include "config_keys.hpp"
 #include "estimation_commands.hpp"
 #include "learn_commands.hpp"
 #include "mocap_commands.hpp"
@@ -50,11 +51,8 @@ Setup loadSetup(const RunArgs& a) {
   if (!a.config.empty()) s.config = sw::io::Config::fromFile(a.config);
   const auto model_path = s.config.path("model.path", sw::robot::defaultModelPath());
   s.plant = sw::sim::PlantParams::fromConfig(s.config);
-  s.walking = sw::walking::WalkingParams::fromConfig(s.config);  // one config file serves every subcommand
-  sw::learn::TrainParams::fromConfig(s.config);                   // [learn] (train's) is valid here too
-  sw::generation::MannGeneratorParams::fromConfig(s.config);      // [generation] (generate's) too
-  markMocapKeys(s.config);                                        // [mocap] (retarget's, dataset's) too
-  markEstimationKeys(s.config);                                   // [estimation.kalman, .tuning] too
+  s.walking = sw::walking::WalkingParams::fromConfig(s.config);
+  acceptEveryKey(s.config);  // one config file serves every subcommand
   s.config.rejectUnknown();
   s.model = sw::robot::loadModel(model_path);
   return s;

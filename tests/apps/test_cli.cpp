@@ -79,6 +79,19 @@ TEST(Cli, ShippedDefaultConfigIsValid) {
   EXPECT_TRUE(fs::exists(d / "out" / "summary.json"));
 }
 
+// One config file serves every subcommand: those that read the whole file accept the shipped one (the config
+// is read before anything runs, so a missing input afterwards is the only error).
+TEST(Cli, EverySubcommandAcceptsTheDefaultConfig) {
+  const auto d = fresh("stylewalk_cli_default_all");
+  const std::string config = " --config " + std::string(STYLEWALK_ROOT_DIR) + "/config/default.toml";
+  const std::string clip = std::string(STYLEWALK_ROOT_DIR) + "/../shared/mocap/100style_neutral_CC-BY-4.0/Neutral_ID.bvh";
+  for (const std::string& cmd : std::vector<std::string>{"retarget --no-render " + clip, "record-joints --duration 0.01",
+                                "tune-kf " + (d / "missing").string()}) {
+    const Result r = runCli(cmd + config + " --out " + (d / "out").string());
+    EXPECT_EQ(r.output.find("unknown key"), std::string::npos) << cmd << ": " << r.output;
+  }
+}
+
 TEST(Cli, StandWritesTheSummarySchema) {
   const auto d = fresh("stylewalk_cli_stand");
   const Result r = runCli("stand --duration 0.5 --push t=0.1,f=20,dur=0.1,dir=right --out " + (d / "out").string());
