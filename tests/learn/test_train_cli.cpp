@@ -14,7 +14,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-const fs::path kTmp = fs::temp_directory_path() / "stylewalk_train_cli";
+// One folder per test: ctest runs the tests of this file in parallel processes.
+fs::path kTmp;
 
 // Runs the binary with `args`; returns the exit status and puts stdout + stderr in `output`.
 int train(const std::string& args, std::string& output) {
@@ -28,7 +29,8 @@ int train(const std::string& args, std::string& output) {
 
 class TrainCli : public ::testing::Test {
  protected:
-  static void SetUpTestSuite() {
+  void SetUp() override {
+    kTmp = fs::temp_directory_path() / "stylewalk_train_cli" / ::testing::UnitTest::GetInstance()->current_test_info()->name();
     fs::remove_all(kTmp);
     fs::create_directories(kTmp);
     stylewalk::io::writeDataset(kTmp / "dataset", stylewalk::testing::syntheticDataset(400));
