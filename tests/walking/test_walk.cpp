@@ -21,6 +21,15 @@ nlohmann::json walkPlan(const sw::walking::WalkingParams& params, const std::str
   std::filesystem::remove_all(o.out);
   return sw::walking::run(plant, walker, o);
 }
+
+// An NMPC walk of the whole plan, undisturbed: no fall, no solver failure, steps within 1 cm of the nominal.
+void expectUndisturbedAdjustedWalk(const nlohmann::json& s, const std::string& mode) {
+  EXPECT_FALSE(s["fell"].get<bool>());
+  EXPECT_EQ(s["solver_failures"], 0);
+  EXPECT_LT(s["max_step_adjustment_m"].get<double>(), 0.01);
+  EXPECT_LT(s["final_base_error_m"].get<double>(), 0.10);
+  EXPECT_EQ(s["adjust"], mode);
+}
 }  // namespace
 
 TEST(Walk, ScriptedPlanForwardTurnLateralStop) {
@@ -62,11 +71,7 @@ TEST(Walk, RecedingHorizonPlannerKeepsTheNominalStepsUndisturbed) {
   sw::walking::WalkingParams params;
   params.adjust = sw::walking::AdjustMode::Rhp;
   const auto s = walkPlan(params, "stylewalk_walk_rhp");
-  EXPECT_FALSE(s["fell"].get<bool>());
-  EXPECT_EQ(s["solver_failures"], 0);
-  EXPECT_LT(s["max_step_adjustment_m"].get<double>(), 0.01);
-  EXPECT_LT(s["final_base_error_m"].get<double>(), 0.10);
-  EXPECT_EQ(s["adjust"], "rhp");
+  expectUndisturbedAdjustedWalk(s, "rhp");
   EXPECT_GT(s["timing"]["adjustment"]["calls"].get<int>(), 600);
 }
 
@@ -75,11 +80,7 @@ TEST(Walk, MpcWithMeasuredComWalksThePlanUndisturbed) {
   sw::walking::WalkingParams params;
   params.adjust = sw::walking::AdjustMode::Mpc;
   const auto s = walkPlan(params, "stylewalk_walk_mpc");
-  EXPECT_FALSE(s["fell"].get<bool>());
-  EXPECT_EQ(s["solver_failures"], 0);
-  EXPECT_LT(s["max_step_adjustment_m"].get<double>(), 0.01);
-  EXPECT_LT(s["final_base_error_m"].get<double>(), 0.10);
-  EXPECT_EQ(s["adjust"], "mpc");
+  expectUndisturbedAdjustedWalk(s, "mpc");
 }
 
 // A solver failure inside the controller (iteration limit 1 for half a second, 10 solves) keeps the shifted

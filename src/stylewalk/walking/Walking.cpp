@@ -77,12 +77,16 @@ int SimpleWalking::anchorFoot(double t, const sim::Sensors& sensors) {
   return anchor_;
 }
 
+Eigen::Vector3d SimpleWalking::addToMean(const Eigen::Vector3d& mean, const Eigen::Vector3d& sample) const {
+  return (mean * bias_samples_ + sample) / (bias_samples_ + 1);
+}
+
 Eigen::Vector3d SimpleWalking::observedExternalForce(const sim::Sensors& s, bool learning) {
   const Eigen::Vector3d feet = odometry_.sole(0).linear() * s.l_foot.force + odometry_.sole(1).linear() * s.r_foot.force;
   const Eigen::Vector3d r = momentum_observer_.step(odometry_.comVelocity(), feet, control_.ik().totalMass(), dt_);
   if (learning) {
     // standing still: what the observer sees is the F/T sensors' bias (and model mismatch), not a push
-    observer_bias_ = (observer_bias_ * arm_bias_samples_ + r) / (arm_bias_samples_ + 1);
+    observer_bias_ = addToMean(observer_bias_, r);
     return Eigen::Vector3d::Zero();
   }
   // horizontal only: the vertical part carries the foot F/T bias drift and is not a push
@@ -100,14 +104,14 @@ void SimpleWalking::estimateExternalWrench(const sim::Sensors& s) {
   for (int k = 0; k < 2; ++k) {
     arm_world_[k] = odometry_.frame(arm_ft_[k]).linear() * w[k]->force;
     if (learning) {
-      if (settled) arm_bias_[k] = (arm_bias_[k] * arm_bias_samples_ + arm_world_[k]) / (arm_bias_samples_ + 1);
+      if (settled) arm_bias_[k] = addToMean(arm_bias_[k], arm_world_[k]);
       continue;
     }
     const Eigen::Vector3d f = (arm_world_[k] - arm_bias_[k]) / control_.ik().totalMass();
     arm_force_[k] += a * (f - arm_force_[k]);
   }
   observed_force_ = observedExternalForce(s, learning && settled);
-  if (learning && settled) ++arm_bias_samples_;
+  if (learning && settled) ++bias_samples_;
   const bool momentum = p_.external_force_source == ExternalForceSource::Momentum;
   const Eigen::Vector3d total = momentum ? observed_force_ : Eigen::Vector3d(arm_force_[0] + arm_force_[1]);
   const bool on = total.norm() >= p_.external_force_threshold;

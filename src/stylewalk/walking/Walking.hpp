@@ -60,6 +60,8 @@ class SimpleWalking : public Controller {
   void adjust(double t);
   void estimateExternalWrench(const sim::Sensors& sensors);
   Eigen::Vector3d observedExternalForce(const sim::Sensors& sensors, bool learning);
+  // the running mean of the standing biases with one more sample
+  Eigen::Vector3d addToMean(const Eigen::Vector3d& mean, const Eigen::Vector3d& sample) const;
 
   WalkingParams p_;
   double dt_;
@@ -74,7 +76,7 @@ class SimpleWalking : public Controller {
   const control::ControlOutput* out_ = nullptr;
   robot::Frame arm_ft_[2];
   Eigen::Vector3d arm_bias_[2] = {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};  // world, from standing
-  int arm_bias_samples_ = 0;
+  int bias_samples_ = 0;  // standing samples in the bias means (arm F/T, observer)
   Eigen::Vector3d observed_force_ = Eigen::Vector3d::Zero();  // momentum observer, per unit mass, world
   Eigen::Vector3d external_force_ = Eigen::Vector3d::Zero(), external_torque_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d arm_force_[2] = {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};  // per unit mass, filtered
