@@ -27,7 +27,8 @@ std::vector<std::string> logColumns() {
   for (auto n : robot::kJointNames) c.push_back("s_" + std::string(n));
   for (const char* n : {"com_x", "com_y", "com_z", "comvel_x", "comvel_y", "comvel_z", "angmom_x", "angmom_y",
                         "angmom_z", "l_contact", "r_contact", "l_step_x", "l_step_y", "l_step_yaw", "r_step_x",
-                        "r_step_y", "r_step_yaw"}) {
+                        "r_step_y", "r_step_yaw", "l_corner_z", "r_corner_z", "l_sole_x", "l_sole_y", "r_sole_x",
+                        "r_sole_y"}) {
     c.push_back(n);
   }
   return c;
@@ -41,6 +42,10 @@ void logKnot(io::TickLog& log, const gen::GeneratedKnot& k, const gen::Generatio
   for (const auto* v : {&k.com, &k.com_velocity, &k.angular_momentum}) row.insert(row.end(), v->data(), v->data() + 3);
   row.insert(row.end(), {double(k.contact[0]), double(k.contact[1])});
   for (const auto& c : x.contact) row.insert(row.end(), {c.position.x(), c.position.y(), c.yaw});
+  // the network's own feet (unscaled kinematics): what the contact trigger (C1) sees
+  const auto& P = x.net.posture;
+  row.insert(row.end(), {P.lowest_corner[0], P.lowest_corner[1]});
+  for (const auto& sole : P.sole) row.insert(row.end(), {sole.translation().x(), sole.translation().y()});
   log.row(row);
 }
 

@@ -75,15 +75,20 @@ int stand(const RunArgs& a) {
 
 struct WalkArgs {
   RunArgs run;
-  std::string planner = "simple";
-  std::string adjust;  // empty: adjustment.mode of the config (default none)
+  std::string planner;   // empty: planner.source of the config (default simple)
+  std::string adjust;    // empty: adjustment.mode of the config (default none)
+  std::string joystick;  // empty: planner.mann.joystick of the config
+  std::string model;     // empty: planner.mann.model of the config
 };
 
 int walk(const WalkArgs& a) {
   Setup s = loadSetup(a.run);
   if (!a.adjust.empty()) s.walking.adjust = sw::walking::parseAdjustMode(a.adjust);
+  if (!a.planner.empty()) s.walking.planner_kind = sw::walking::parsePlannerKind(a.planner);
+  if (!a.joystick.empty()) s.walking.mann.joystick = a.joystick;
+  if (!a.model.empty()) s.walking.mann.model = a.model;
   sw::sim::Plant plant(s.model, s.plant);
-  sw::walking::SimpleWalking controller(s.model, s.walking, s.plant.control_dt);
+  sw::walking::Walking controller(s.model, s.walking, s.plant.control_dt);
   sw::walking::RunOptions o;
   o.command = "walk";
   o.duration_s = a.run.duration > 0 ? a.run.duration : controller.duration();
@@ -131,10 +136,16 @@ int main(int argc, char** argv) {
   addRunOptions(stand_cmd, stand_args, 10.0);
 
   WalkArgs walk_args;
-  auto* walk_cmd = app.add_subcommand("walk", "walk a scripted plan: forward, a 90 deg turn, lateral steps, stop");
+  auto* walk_cmd = app.add_subcommand(
+      "walk", "walk in MuJoCo: a scripted plan (forward, a 90 deg turn, lateral steps, stop) or the MANN from a joystick");
   addRunOptions(walk_cmd, walk_args.run, 0.0);
-  walk_cmd->add_option("--planner", walk_args.planner, "plan source: simple (model-based footsteps + DCM)")
-      ->check(CLI::IsMember({"simple"}));
+  walk_cmd->add_option("--planner", walk_args.planner,
+                       "plan source: simple (model-based footsteps + DCM) or mann (the network from --joystick)")
+      ->check(CLI::IsMember({"simple", "mann"}));
+  walk_cmd->add_option("--joystick", walk_args.joystick,
+                       "mann: forward, left, right, backward, stop or a schedule SCHEDULE.toml (times from the start)");
+  walk_cmd->add_option("--model", walk_args.model, "mann: MANN model file (default models/mann/default.mann)")
+      ->check(CLI::ExistingFile);
   walk_cmd->add_option("--adjust", walk_args.adjust,
                        "trajectory adjustment: none, mpc (measured feedback) or rhp (receding-horizon planner)")
       ->check(CLI::IsMember({"none", "mpc", "rhp"}));

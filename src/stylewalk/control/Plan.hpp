@@ -47,10 +47,20 @@ struct CentroidalReference {
   double endTime() const { return t0 + dt * static_cast<double>(samples.size() - 1); }
 };
 
+// Nominal joints sampled every dt from t0 (the network's posture); linear interpolation in between.
+struct PostureReference {
+  double t0 = 0, dt = 0.01;
+  std::vector<robot::JointVector> samples;
+  robot::JointVector at(double t) const;
+  robot::JointVector velocity(double t) const;  // rad/s, of the segment holding t (zero outside the samples)
+};
+
 struct Plan {
   ContactSequence feet[2];
   CentroidalReference centroidal;
-  robot::JointVector posture = robot::JointVector::Zero();  // nominal joints (IK postural)
+  robot::JointVector posture = robot::JointVector::Zero();  // nominal joints (IK postural) where `postures` is empty
+  PostureReference postures;                                 // nominal joints over time (generated plans)
+  robot::JointVector postureAt(double t) const { return postures.samples.empty() ? posture : postures.at(t); }
 };
 
 }  // namespace stylewalk::control

@@ -69,10 +69,10 @@ void QpInverseKinematics::buildCost(const IkTargets& t) {
   const auto Al = J_.bottomRows<3>();
   qp_.H.noalias() += p_.angular_momentum_weight * Al.transpose() * Al;
   qp_.g.noalias() -= p_.angular_momentum_weight * Al.transpose() * t.angular_momentum;
-  // joint regularisation: ds = kp (s_postural - s)
+  // joint regularisation: ds = ds_postural + kp (s_postural - s)
   for (int i = 0; i < kJoints; ++i) {
     qp_.H(6 + i, 6 + i) += joint_weights_[i];
-    qp_.g[6 + i] -= joint_weights_[i] * p_.joint_kp * (t.posture[i] - s_[i]);
+    qp_.g[6 + i] -= joint_weights_[i] * (t.posture_velocity[i] + p_.joint_kp * (t.posture[i] - s_[i]));
   }
   qp_.H.diagonal().head<6>().array() += p_.base_regularisation;
 }

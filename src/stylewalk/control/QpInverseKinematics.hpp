@@ -36,6 +36,7 @@ struct IkTargets {
   Eigen::Matrix3d root = Eigen::Matrix3d::Identity();   // desired root orientation (only its tilt is a task)
   Eigen::Vector3d angular_momentum = Eigen::Vector3d::Zero();  // desired, about the CoM, kg m^2/s
   robot::JointVector posture = robot::JointVector::Zero();
+  robot::JointVector posture_velocity = robot::JointVector::Zero();  // rad/s, feedforward of a moving posture
 };
 
 class QpInverseKinematics {

@@ -152,9 +152,16 @@ MannPlan toPlan(const GeneratedTrajectory& traj, double mpc_period) {
     c.com = v.segment<3>(0);
     c.com_vel = v.segment<3>(3);
     c.ang_mom = v.segment<3>(6);
-    c.zmp = c.com.head<2>();  // not generated: the CoM's ground projection
     out.plan.centroidal.samples.push_back(c);
     out.joints.push_back(v.tail<robot::kJoints>());
+  }
+  // not generated: the ZMP of the linear inverted pendulum, zmp = c - c_z / g * cddot (central differences)
+  auto& S = out.plan.centroidal.samples;
+  for (size_t k = 0; k < S.size(); ++k) {
+    const size_t a = k > 0 ? k - 1 : k, b = std::min(k + 1, S.size() - 1);
+    const double span = std::max<double>(static_cast<double>(b - a), 1.0) * mpc_period;
+    const Eigen::Vector2d acc = (S[b].com_vel - S[a].com_vel).head<2>() / span;
+    S[k].zmp = S[k].com.head<2>() - S[k].com.z() / 9.81 * acc;
   }
   return out;
 }

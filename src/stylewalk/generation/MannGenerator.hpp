@@ -84,8 +84,8 @@ class MannTrajectoryGenerator {
   MannAutoregression net_;
 };
 
-// C3: the trajectory resampled every T_MPC over its horizon. The plan carries one posture (the joints of the
-// first knot); `joints` holds them at every sample.
+// C3: the trajectory resampled every T_MPC over its horizon, with the ZMP of the linear inverted pendulum.
+// The plan's posture is the joints of the first knot; `joints` holds them at every sample.
 struct MannPlan {
   control::Plan plan;
   std::vector<robot::JointVector> joints;

@@ -12,9 +12,21 @@ AdjustMode parseAdjustMode(const std::string& s) {
   throw io::InputError("adjustment mode must be none, mpc or rhp, got '" + s + "'");
 }
 
+PlannerKind parsePlannerKind(const std::string& s) {
+  if (s == "simple") return PlannerKind::Simple;
+  if (s == "mann") return PlannerKind::Mann;
+  throw io::InputError("planner must be simple or mann, got '" + s + "'");
+}
+
 WalkingParams WalkingParams::fromConfig(io::Config& c) {
   WalkingParams p;
+  try {
+    p.planner_kind = parsePlannerKind(c.string("planner.source", "simple"));
+  } catch (const io::InputError& e) {
+    throw io::InputError("config " + c.origin() + ": key 'planner.source': " + e.what());
+  }
   p.planner = generation::SimplePlannerParams::fromConfig(c);
+  p.mann = MannPlannerParams::fromConfig(c);
   p.control = control::TrajectoryControlParams::fromConfig(c);
   p.mpc = adjustment::CentroidalMpcParams::fromConfig(c);
   try {
@@ -42,7 +54,7 @@ WalkingParams WalkingParams::fromConfig(io::Config& c) {
   return p;
 }
 
-SimpleWalking::SimpleWalking(robot::MjModelPtr model, const WalkingParams& p, double control_dt)
+Walking::Walking(robot::MjModelPtr model, const WalkingParams& p, double control_dt)
     : p_(p),
       dt_(control_dt),
       odometry_(model),
@@ -52,7 +64,25 @@ SimpleWalking::SimpleWalking(robot::MjModelPtr model, const WalkingParams& p, do
       control_timing_(control_dt * 1e3),
       adjustment_timing_(p.mpc.sampling_time * 1e3) {
   plan_ = generation::planFromStandingPosture(p.planner, model);
+  walk_start_ = std::min(plan_.plan.feet[0].steps.front().t_off, plan_.plan.feet[1].steps.front().t_off);
+  if (p.planner_kind == PlannerKind::Mann) {
+    if (p.adjust != AdjustMode::None && std::abs(p.mann.generator.mpc_period - p.mpc.sampling_time) > 1e-9) {
+      throw io::InputError("generation.mpc_period must equal adjustment.sampling_time (T_MPC)");
+    }
+    mann_ = std::make_unique<MannNominal>(p.mann, model, plan_.plan.posture, plan_.start_base, plan_.plan);
+    const double covered = p.mann.generator.horizon - mann_->period() - p.mpc.knots * p.mpc.sampling_time;
+    if (p.adjust != AdjustMode::None && covered < -1e-9) {
+      throw io::InputError("generation.horizon must cover the regeneration period plus the NMPC horizon (" +
+                           std::to_string(mann_->period() + p.mpc.knots * p.mpc.sampling_time) + " s)");
+    }
+    walk_start_ = p.mann.start_time;
+    plan_.end_time = p.mann.duration;
+  }
   control_plan_ = plan_.plan;
+  for (int f = 0; f < 2; ++f) {
+    control_plan_.feet[f].steps.reserve(plan_.plan.feet[f].steps.capacity());
+    adjustment_offsets_[f].reserve(plan_.plan.feet[f].steps.capacity());
+  }
   control_.reset(plan_.start_base, plan_.plan.posture);
   arm_ft_[0] = odometry_.frameId("l_arm_ft");
   arm_ft_[1] = odometry_.frameId("r_arm_ft");
@@ -65,7 +95,7 @@ SimpleWalking::SimpleWalking(robot::MjModelPtr model, const WalkingParams& p, do
   }
 }
 
-int SimpleWalking::anchorFoot(double t, const sim::Sensors& sensors) {
+int Walking::anchorFoot(double t, const sim::Sensors& sensors) {
   // the foot on the ground; in double support the more loaded one (with hysteresis): the foot about to lift
   // must not stay the anchor while it unloads, or its motion shows up as CoM velocity
   constexpr double kHysteresis = 50;  // N
@@ -77,11 +107,47 @@ int SimpleWalking::anchorFoot(double t, const sim::Sensors& sensors) {
   return anchor_;
 }
 
-Eigen::Vector3d SimpleWalking::addToMean(const Eigen::Vector3d& mean, const Eigen::Vector3d& sample) const {
+void Walking::regenerate(double t) {
+  // the NMPC's adjustments of the steps the nominal already had survive its replacement
+  for (int f = 0; f < 2; ++f) {
+    const auto &C = control_plan_.feet[f].steps, &N = plan_.plan.feet[f].steps;
+    adjustment_offsets_[f].resize(C.size());
+    for (size_t i = 0; i < C.size(); ++i) adjustment_offsets_[f][i] = C[i].position - N[i].position;
+  }
+  if (!mann_->update(t, plan_.plan)) return;
+  for (int f = 0; f < 2; ++f) {
+    auto& C = control_plan_.feet[f].steps;
+    const auto& N = plan_.plan.feet[f].steps;
+    const size_t kept = C.size();
+    C.resize(N.size());
+    for (size_t i = 0; i < N.size(); ++i) {
+      control::Footstep s = N[i];
+      if (i < kept && N[i].t_on <= t) {  // on the ground: where it really is
+        s.position = C[i].position;
+        s.yaw = C[i].yaw;
+      } else if (i < kept) {
+        s.position += adjustment_offsets_[f][i];
+      }
+      C[i] = s;
+    }
+  }
+  if (!mpc_) control_plan_.centroidal = plan_.plan.centroidal;
+  control_plan_.posture = plan_.plan.posture;
+  control_plan_.postures = plan_.plan.postures;
+}
+
+int Walking::landings(double t) const {
+  int n = 0;
+  for (const auto& seq : control_plan_.feet)
+    for (const auto& step : seq.steps) n += step.t_on > 0 && step.t_on <= t;
+  return n;
+}
+
+Eigen::Vector3d Walking::addToMean(const Eigen::Vector3d& mean, const Eigen::Vector3d& sample) const {
   return (mean * bias_samples_ + sample) / (bias_samples_ + 1);
 }
 
-Eigen::Vector3d SimpleWalking::observedExternalForce(const sim::Sensors& s, bool learning) {
+Eigen::Vector3d Walking::observedExternalForce(const sim::Sensors& s, bool learning) {
   const Eigen::Vector3d feet = odometry_.sole(0).linear() * s.l_foot.force + odometry_.sole(1).linear() * s.r_foot.force;
   const Eigen::Vector3d r = momentum_observer_.step(odometry_.comVelocity(), feet, control_.ik().totalMass(), dt_);
   if (learning) {
@@ -93,13 +159,12 @@ Eigen::Vector3d SimpleWalking::observedExternalForce(const sim::Sensors& s, bool
   return {r.x() - observer_bias_.x(), r.y() - observer_bias_.y(), 0.0};
 }
 
-void SimpleWalking::estimateExternalWrench(const sim::Sensors& s) {
+void Walking::estimateExternalWrench(const sim::Sensors& s) {
   // Either source, zeroed below the threshold. Arm F/T: the wrench the arm applies on the shoulder; minus its
   // standing value (the arm's weight), the rest is what the environment applies on the arm. World frame, per
   // unit mass, low-passed (the arm's own inertial forces ring at the servo frequency after a push).
   const sim::Wrench* w[2] = {&s.l_arm, &s.r_arm};
-  const double first_lift = std::min(plan_.plan.feet[0].steps.front().t_off, plan_.plan.feet[1].steps.front().t_off);
-  const bool settled = s.t >= 0.3, learning = s.t < first_lift - 0.3;  // standing still: learn the biases
+  const bool settled = s.t >= 0.3, learning = s.t < walk_start_ - 0.3;  // standing still: learn the biases
   const double a = dt_ / (p_.external_force_filter_time + dt_);
   for (int k = 0; k < 2; ++k) {
     arm_world_[k] = odometry_.frame(arm_ft_[k]).linear() * w[k]->force;
@@ -121,7 +186,7 @@ void SimpleWalking::estimateExternalWrench(const sim::Sensors& s) {
     external_torque_ += (odometry_.frame(arm_ft_[k]).translation() - odometry_.com()).cross(arm_force_[k]);
 }
 
-void SimpleWalking::adjust(double t) {
+void Walking::adjust(double t) {
   const auto t0 = std::chrono::steady_clock::now();
   // rhp: the state the previous solution predicted for now (the nominal plan's before the first solve);
   // mpc: the measured state, blended with that prediction per quantity (1 = measured alone, 0 = predicted)
@@ -166,9 +231,14 @@ void SimpleWalking::adjust(double t) {
   adjustment_timing_.add(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
 }
 
-void SimpleWalking::step(const sim::Sensors& sensors, robot::JointVector& s_ref, robot::JointVector& ds_ref) {
+void Walking::step(const sim::Sensors& sensors, robot::JointVector& s_ref, robot::JointVector& ds_ref) {
   const auto t_start = std::chrono::steady_clock::now();
-  const double t = sensors.t;
+  const double t = last_t_ = sensors.t;
+  if (mann_) regenerate(t);
+  if (t >= walk_start_) {
+    postural_sq_ += (sensors.s - control_plan_.postureAt(t)).cwiseAbs2();
+    ++postural_samples_;
+  }
   const int anchor = anchorFoot(t, sensors);
   const auto& seq = control_plan_.feet[anchor];
   const int idx = std::max(seq.activeAt(t), 0);
@@ -201,18 +271,20 @@ void SimpleWalking::step(const sim::Sensors& sensors, robot::JointVector& s_ref,
                       adjustment_ms);
 }
 
-void SimpleWalking::addTimings(io::TimingTable& t) const {
+void Walking::addTimings(io::TimingTable& t) const {
   t.insert_or_assign("control", control_timing_);
   if (mpc_) t.insert_or_assign("adjustment", adjustment_timing_);
 }
 
-std::vector<std::string> SimpleWalking::logColumns() const {
-  return {"com_ref_x", "com_ref_y", "com_ref_z", "com_des_x", "com_des_y", "com_meas_x", "com_meas_y",
+std::vector<std::string> Walking::logColumns() const {
+  std::vector<std::string> c = {"com_ref_x", "com_ref_y", "com_ref_z", "com_des_x", "com_des_y", "com_meas_x", "com_meas_y",
           "zmp_ref_x", "zmp_ref_y", "zmp_meas_x", "zmp_meas_y", "l_foot_des_x", "l_foot_des_y", "l_foot_des_z",
           "r_foot_des_x", "r_foot_des_y", "r_foot_des_z", "ik_status", "ext_fx", "ext_fy", "ext_fz", "obs_fx", "obs_fy", "l_arm_fx", "l_arm_fy", "l_arm_fz", "r_arm_fx", "r_arm_fy", "r_arm_fz"};
+  for (const auto name : robot::kJointNames) c.push_back("posture_" + std::string(name));  // the nominal (postural)
+  return c;
 }
 
-void SimpleWalking::logValues(double* v) const {
+void Walking::logValues(double* v) const {
   if (!out_) return;
   const auto& r = out_->reference;
   const double values[] = {r.com.x(), r.com.y(), r.com.z(), out_->com_des.x(), out_->com_des.y(),
@@ -225,22 +297,35 @@ void SimpleWalking::logValues(double* v) const {
                            static_cast<double>(out_->ik_status), external_force_.x(), external_force_.y(),
                            external_force_.z(), observed_force_.x(), observed_force_.y(), arm_world_[0].x(), arm_world_[0].y(), arm_world_[0].z(),
                            arm_world_[1].x(), arm_world_[1].y(), arm_world_[1].z()};
-  std::copy(std::begin(values), std::end(values), v);
+  v = std::copy(std::begin(values), std::end(values), v);
+  const robot::JointVector posture = control_plan_.postureAt(last_t_);
+  std::copy(posture.data(), posture.data() + robot::kJoints, v);
 }
 
-void SimpleWalking::addSummary(nlohmann::json& s, const sim::TrueState& end) const {
-  s["planner"] = "simple";
+void Walking::addSummary(nlohmann::json& s, const sim::TrueState& end) const {
+  s["planner"] = mann_ ? "mann" : "simple";
   s["adjust"] = p_.adjust == AdjustMode::None ? "none" : p_.adjust == AdjustMode::Mpc ? "mpc" : "rhp";
-  s["steps"] = plan_.swings;
-  s["plan_end_time_s"] = plan_.end_time;
-  s["plan_final_base_xy"] = {plan_.final_base_xy.x(), plan_.final_base_xy.y()};
-  s["final_base_error_m"] = (end.base_pos.head<2>() - plan_.final_base_xy).norm();
+  s["steps"] = mann_ ? landings(end.t) : plan_.swings;
+  s["plan_end_time_s"] = duration();
+  const Eigen::Vector2d final_base = mann_ ? Eigen::Vector2d(mann_->baseAt(end.t).head<2>()) : plan_.final_base_xy;
+  s["plan_final_base_xy"] = {final_base.x(), final_base.y()};
+  s["final_base_error_m"] = (end.base_pos.head<2>() - final_base).norm();
+  if (mann_) {
+    s["mann"] = {{"model", std::filesystem::absolute(p_.mann.model).string()}, {"joystick", p_.mann.joystick},
+                 {"start_time_s", p_.mann.start_time}, {"time_scaling", p_.mann.generator.time_scaling},
+                 {"spatial_scaling", p_.mann.generator.spatial_scaling},
+                 {"regeneration_period_s", mann_->period()}, {"regenerations", mann_->regenerations()}};
+  }
   s["ik_failures"] = control_.ik().failures();
   s["ik_fallbacks"] = control_.ik().fallbacks();
   s["swing_replans"] = control_.swingReplans();
   s["solver_failures"] = mpc_ ? mpc_->failures() : 0;
   s["max_step_adjustment_m"] = max_adjustment_;
   s["max_step_adjustment_at"] = max_adjustment_at_;
+  nlohmann::json rmse = nlohmann::json::object();
+  for (int i = 0; i < robot::kJoints && postural_samples_ > 0; ++i)
+    rmse[std::string(robot::kJointNames[i])] = std::sqrt(postural_sq_[i] / static_cast<double>(postural_samples_));
+  s["postural_rmse_rad"] = rmse;  // measured joints vs the nominal posture (the network's, with mann), walking
   if (mpc_) {
     s["mpc_problem"] = {{"variables", mpc_->variables()}, {"constraints", mpc_->constraints()},
                         {"jacobian_nonzeros", mpc_->jacobianNonzeros()}, {"hessian_nonzeros", mpc_->hessianNonzeros()}};

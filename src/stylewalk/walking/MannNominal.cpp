@@ -1,0 +1,109 @@
+#include "stylewalk/walking/MannNominal.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+#include "stylewalk/generation/Mann.hpp"
+
+namespace stylewalk::walking {
+
+namespace {
+constexpr size_t kStepCapacity = 1024;  // per foot: the plans grow without allocating in the control loop
+}  // namespace
+
+std::filesystem::path defaultMannModelPath() {
+  return std::filesystem::path(STYLEWALK_ROOT) / "models" / "mann" / "default.mann";
+}
+
+MannPlannerParams MannPlannerParams::fromConfig(io::Config& c) {
+  MannPlannerParams p;
+  if (!c.string("planner.mann.model", "").empty()) p.model = c.path("planner.mann.model", {});  // empty: shipped
+  p.joystick = c.string("planner.mann.joystick", p.joystick);
+  p.start_time = c.number("planner.mann.start_time", p.start_time, 0.5, 60);
+  p.duration = c.number("planner.mann.duration", p.duration, 0.1, 3600);
+  p.com_height = c.number("planner.mann.com_height", p.com_height, 0.5, 0.8);
+  p.generator = generation::MannGeneratorParams::fromConfig(c);
+  return p;
+}
+
+MannNominal::MannNominal(const MannPlannerParams& p, const robot::MjModelPtr& model, const robot::JointVector& posture,
+                         const Eigen::Isometry3d& base, control::Plan& plan)
+    : p_(p),
+      joystick_(generation::JoystickSchedule::parse(p.joystick)),
+      generator_(generation::readMann(p.model), model, p.generator),
+      schedule_(generation::regenerationSchedule(p.generator.mpc_period, generation::kNetworkPeriod,
+                                                 p.generator.time_scaling)),
+      next_t_(p.start_time) {
+  const generation::GenerationState x0 = generator_.generator().initialState(posture, base, p.start_time);
+  const robot::JointVector standing = posture;  // `posture` may be plan.posture
+  plan = {};
+  for (int f = 0; f < 2; ++f) {
+    plan.feet[f].steps.reserve(kStepCapacity);
+    plan.feet[f].steps.push_back(x0.contact[f]);  // on the ground from -inf
+  }
+  com_shift_ = p.com_height - x0.com.z();
+  planStanding(x0.com, plan);
+  plan.posture = standing;
+  knots_.emplace_back();
+  knots_.back().t = p.start_time;
+  knots_.back().base_position = x0.base;
+  generator_.start();
+  generator_.request(x0, joystick_.at(0.0));
+}
+
+bool MannNominal::update(double t, control::Plan& plan) {
+  if (t < next_t_ - 1e-9) return false;
+  const generation::GeneratedTrajectory& traj = generator_.result();
+  const generation::MannPlan resampled = generation::toPlan(traj, p_.generator.mpc_period);
+  knots_ = traj.knots;
+  merge(resampled, plan);
+  // the next one starts at the merge index, with the joystick as the user holds it now
+  const auto& restart = traj.states.at(static_cast<size_t>(schedule_.merge_index));
+  generator_.request(restart, joystick_.at(t - p_.start_time));
+  next_t_ = restart.t;
+  ++regenerations_;
+  return true;
+}
+
+void MannNominal::planStanding(const Eigen::Vector3d& com0, control::Plan& plan) const {
+  // the CoM lowers to com_height along half a cosine in the first 80 % of the standing time
+  const double dt = p_.generator.mpc_period, t_settle = 0.8 * p_.start_time;
+  plan.centroidal.t0 = 0;
+  plan.centroidal.dt = dt;
+  plan.centroidal.samples.clear();
+  for (int k = 0; k * dt <= p_.start_time + 1e-9; ++k) {
+    const double a = std::min(k * dt / t_settle, 1.0);
+    control::CentroidalSample s;
+    s.com = com0 + Eigen::Vector3d(0, 0, com_shift_ * 0.5 * (1 - std::cos(M_PI * a)));
+    s.com_vel.z() = a < 1 ? com_shift_ * 0.5 * M_PI / t_settle * std::sin(M_PI * a) : 0.0;
+    s.zmp = com0.head<2>();
+    plan.centroidal.samples.push_back(s);
+  }
+}
+
+void MannNominal::merge(const generation::MannPlan& traj, control::Plan& plan) const {
+  for (int f = 0; f < 2; ++f) {
+    auto& steps = plan.feet[f].steps;
+    const auto& fresh = traj.plan.feet[f].steps;
+    // fresh[0] is the contact the trajectory starts from: the plan's step with the same touchdown
+    size_t j = steps.size();
+    while (j > 0 && steps[j - 1].t_on != fresh.front().t_on) --j;
+    if (j == 0) throw std::logic_error("MannNominal: a generated trajectory does not continue the plan");
+    steps.resize(j - 1);
+    steps.insert(steps.end(), fresh.begin(), fresh.end());
+  }
+  plan.centroidal = traj.plan.centroidal;
+  for (auto& sample : plan.centroidal.samples) sample.com.z() += com_shift_;
+  plan.posture = traj.plan.posture;
+  plan.postures.t0 = traj.plan.centroidal.t0;
+  plan.postures.dt = traj.plan.centroidal.dt;
+  plan.postures.samples = traj.joints;
+}
+
+Eigen::Vector3d MannNominal::baseAt(double t) const {
+  size_t i = 0;
+  while (i + 1 < knots_.size() && knots_[i + 1].t <= t) ++i;
+  return knots_[i].base_position;
+}
+
+}  // namespace stylewalk::walking

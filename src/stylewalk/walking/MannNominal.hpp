@@ -1,0 +1,60 @@
+#pragma once
+// The nominal plan of `stylewalk walk --planner mann` (paper III-E, C2 and C3 inside the walking stack):
+// standing until start_time, then one generated trajectory every delta_DNN, each from the state at the merge
+// index of the previous one. The generation runs in its own thread (AsyncMannGenerator): the next trajectory is
+// requested as soon as the current one arrives, with the joystick held at that moment, and collected when it is
+// due, so a lockstep run stays deterministic. Each trajectory, resampled at T_MPC, replaces the future of the
+// nominal plan; its footsteps keep their indices (the NMPC and the control layer index the steps of both plans
+// alike), and the steps already on the ground keep their times.
+#include <filesystem>
+#include <string>
+
+#include "stylewalk/generation/MannGenerator.hpp"
+
+namespace stylewalk::walking {
+
+std::filesystem::path defaultMannModelPath();  // models/mann/default.mann
+
+struct MannPlannerParams {
+  std::filesystem::path model = defaultMannModelPath();  // .mann file
+  std::string joystick = "forward";  // a preset (forward, left, right, backward, stop) or a schedule TOML file
+  double start_time = 1.5;           // s standing before the network runs (the estimator learns its biases)
+  double duration = 20.0;            // s of the whole walk (the run's default --duration)
+  // m: the CoM lowers to this while standing, and the generated CoM height is shifted by as much (the network's
+  // standing CoM is the initial posture's, above the NMPC's CBF band)
+  double com_height = 0.70;
+  generation::MannGeneratorParams generator;  // keys generation.*
+  static MannPlannerParams fromConfig(io::Config& c);  // keys planner.mann.* and generation.*
+};
+
+class MannNominal {
+ public:
+  // Standing still in `posture` with the base at `base` until p.start_time; `plan` receives the standing plan.
+  MannNominal(const MannPlannerParams& p, const robot::MjModelPtr& model, const robot::JointVector& posture,
+              const Eigen::Isometry3d& base, control::Plan& plan);
+  MannNominal(const MannNominal&) = delete;
+  MannNominal& operator=(const MannNominal&) = delete;
+
+  // At (or after) the next regeneration time: the new trajectory replaces the future of `plan`. True if it did.
+  bool update(double t, control::Plan& plan);
+  double nextRegeneration() const { return next_t_; }
+  double period() const { return schedule_.period; }
+  int regenerations() const { return regenerations_; }
+  // The generated base position at t (from the latest trajectory; held beyond it).
+  Eigen::Vector3d baseAt(double t) const;
+
+ private:
+  void merge(const generation::MannPlan& traj, control::Plan& plan) const;
+  void planStanding(const Eigen::Vector3d& com0, control::Plan& plan) const;
+
+  MannPlannerParams p_;
+  generation::JoystickSchedule joystick_;
+  generation::AsyncMannGenerator generator_;
+  generation::RegenerationSchedule schedule_;
+  std::vector<generation::GeneratedKnot> knots_;  // the latest trajectory's
+  double next_t_ = 0;
+  double com_shift_ = 0;  // m, com_height - the network's standing CoM height
+  int regenerations_ = 0;
+};
+
+}  // namespace stylewalk::walking

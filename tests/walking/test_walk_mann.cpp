@@ -1,0 +1,46 @@
+// Closed loop in MuJoCo with the network as the plan source (`walk --planner mann`): the shipped MANN from a
+// forward joystick, regenerated every delta_DNN, adjusted by the NMPC, tracked by the control layer with the
+// network's joints as the IK postural.
+#include <gtest/gtest.h>
+
+#include "stylewalk/walking/Walking.hpp"
+
+namespace sw = stylewalk;
+
+namespace {
+nlohmann::json walkMann(sw::walking::WalkingParams params, const std::string& name) {
+  const auto model = sw::robot::loadModel(sw::robot::defaultModelPath());
+  sw::sim::Plant plant(model, sw::sim::PlantParams{});
+  params.planner_kind = sw::walking::PlannerKind::Mann;
+  sw::walking::Walking walker(model, params, plant.params().control_dt);
+  sw::walking::RunOptions o;
+  o.command = "walk";
+  o.duration_s = walker.duration();
+  o.out = std::filesystem::temp_directory_path() / name;
+  std::filesystem::remove_all(o.out);
+  return sw::walking::run(plant, walker, o);
+}
+}  // namespace
+
+TEST(WalkMann, MpcWalksForwardOnTheGeneratedPlanInTheNetworksPosture) {
+  sw::walking::WalkingParams params;
+  params.adjust = sw::walking::AdjustMode::Mpc;
+  params.mann.generator.spatial_scaling = 0.3;  // 0.4 and more fall within 20 s (README)
+  params.mann.duration = 20;
+  const auto s = walkMann(params, "stylewalk_walk_mann_mpc");
+  EXPECT_EQ(s["planner"], "mann");
+  EXPECT_FALSE(s["fell"].get<bool>());
+  EXPECT_GT(s["distance_m"].get<double>(), 1.0);
+  EXPECT_GE(s["steps"].get<int>(), 8);
+  EXPECT_EQ(s["ik_failures"], 0);
+  EXPECT_EQ(s["joint_limit_violations"], 0);
+  EXPECT_LT(s["final_base_error_m"].get<double>(), 0.25);  // where the network's base ended
+  // regenerated every delta_DNN = 0.3 s from the start of walking
+  EXPECT_EQ(s["mann"]["regenerations"].get<int>(), static_cast<int>((20 - params.mann.start_time) / 0.3) + 1);
+  // the upper body follows the network's posture, loosely: the IK's angular-momentum task moves the arms and
+  // the neck away from it (README "Trajectory generation"); measured 0.06-0.36 rad per joint
+  ASSERT_EQ(s["postural_rmse_rad"].size(), 26u);
+  for (const char* joint : {"torso_pitch", "l_elbow", "r_elbow", "l_shoulder_yaw", "r_shoulder_yaw"}) {
+    EXPECT_LT(s["postural_rmse_rad"][joint].get<double>(), 0.2) << joint;
+  }
+}
