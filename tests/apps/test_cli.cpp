@@ -128,7 +128,23 @@ TEST(Cli, WalkWritesTheSummaryOfThePlan) {
   for (const char* k : {"steps", "final_base_error_m", "max_stance_slip_m", "joint_limit_violations", "ik_failures"})
     EXPECT_TRUE(s.contains(k)) << k;
   EXPECT_GT(s["timing"]["control"]["calls"].get<int>(), 1000);
-  EXPECT_NE(runCli("walk --planner mann --out " + (d / "out2").string()).status, 0);  // not available yet
+  EXPECT_NE(runCli("walk --planner fancy --out " + (d / "out2").string()).status, 0);
+}
+
+TEST(Cli, WalkOnTheNetworksPlan) {
+  const auto d = fresh("stylewalk_cli_walk_mann");
+  const Result r = runCli("walk --planner mann --joystick forward --duration 2.5 --out " + (d / "out").string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  std::ifstream in(d / "out" / "summary.json");
+  const auto s = nlohmann::json::parse(in);
+  EXPECT_EQ(s["planner"], "mann");
+  EXPECT_EQ(s["mann"]["joystick"], "forward");
+  EXPECT_EQ(s["mann"]["regenerations"], 4);  // at 1.5, 1.8, 2.1 and 2.4 s
+  EXPECT_EQ(s["postural_rmse_rad"].size(), 26u);
+  expectRejected("walk --planner mann --joystick sideways --out " + (d / "bad").string(), "sideways", d / "bad");
+  std::ofstream(d / "c.toml") << "[planner]\nsource = \"dnn\"\n";
+  expectRejected("walk --config " + (d / "c.toml").string() + " --out " + (d / "bad").string(), "planner.source",
+                 d / "bad");
 }
 
 TEST(Cli, BadAdjustmentModeIsNamed) {

@@ -57,10 +57,11 @@ bool MannNominal::update(double t, control::Plan& plan) {
   const generation::MannPlan resampled = generation::toPlan(traj, p_.generator.mpc_period);
   knots_ = traj.knots;
   merge(resampled, plan);
-  // the next one starts at the merge index, with the joystick as the user holds it now
+  // the next one starts at the merge index, with the joystick as the user holds it now; `traj` is the worker's
+  // again once requested
   const auto& restart = traj.states.at(static_cast<size_t>(schedule_.merge_index));
-  generator_.request(restart, joystick_.at(t - p_.start_time));
   next_t_ = restart.t;
+  generator_.request(restart, joystick_.at(t - p_.start_time));
   ++regenerations_;
   return true;
 }
@@ -93,7 +94,10 @@ void MannNominal::merge(const generation::MannPlan& traj, control::Plan& plan) c
     steps.insert(steps.end(), fresh.begin(), fresh.end());
   }
   plan.centroidal = traj.plan.centroidal;
-  for (auto& sample : plan.centroidal.samples) sample.com.z() += com_shift_;
+  for (auto& sample : plan.centroidal.samples) {  // the authors' constant CoM height (the network's bobs)
+    sample.com.z() = p_.com_height;
+    sample.com_vel.z() = 0;
+  }
   plan.posture = traj.plan.posture;
   plan.postures.t0 = traj.plan.centroidal.t0;
   plan.postures.dt = traj.plan.centroidal.dt;

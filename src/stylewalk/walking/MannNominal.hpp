@@ -20,8 +20,8 @@ struct MannPlannerParams {
   std::string joystick = "forward";  // a preset (forward, left, right, backward, stop) or a schedule TOML file
   double start_time = 1.5;           // s standing before the network runs (the estimator learns its biases)
   double duration = 20.0;            // s of the whole walk (the run's default --duration)
-  // m: the CoM lowers to this while standing, and the generated CoM height is shifted by as much (the network's
-  // standing CoM is the initial posture's, above the NMPC's CBF band)
+  // m: the CoM lowers to this while standing and then keeps it (the authors overwrite the generated CoM height
+  // with 0.70 m; the network's standing CoM is the initial posture's, above the NMPC's CBF band)
   double com_height = 0.70;
   generation::MannGeneratorParams generator;  // keys generation.*
   static MannPlannerParams fromConfig(io::Config& c);  // keys planner.mann.* and generation.*
