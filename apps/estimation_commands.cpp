@@ -2,6 +2,7 @@
 #include "estimation_commands.hpp"
 
 #include <chrono>
+#include <fstream>
 #include <iostream>
 
 #include "stylewalk/estimation/JointKalmanFilter.hpp"
@@ -96,6 +97,14 @@ int recordJoints(const std::string& config_file, const fs::path& out, double dur
   return 0;
 }
 
+// The 1-minute load average (/proc/loadavg), to read the timings by: the machine is shared. -1 if unknown.
+double loadAverage() {
+  std::ifstream f("/proc/loadavg");
+  double l = -1;
+  f >> l;
+  return f ? l : -1.0;
+}
+
 std::vector<int> parseJoints(const std::string& list) {
   std::vector<int> joints;
   if (list.empty()) {
@@ -147,6 +156,7 @@ int tuneKf(const std::string& config_file, const std::string& data, const fs::pa
   if (compare) methods.insert(methods.end(), {sw::tuning::Method::Cmaes, sw::tuning::Method::De});
   sw::io::ProgressBar bar(quiet ? nullptr : &std::cerr, "tune-kf", static_cast<int>(joints.size() * p.ga.generations));
   const auto start = std::chrono::steady_clock::now();
+  const double load_start = loadAverage();
   const auto all = sw::tuning::tuneJoints(dataset, joints, p, methods, &bar);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   std::vector<sw::tuning::JointResult> ga;
@@ -154,7 +164,8 @@ int tuneKf(const std::string& config_file, const std::string& data, const fs::pa
   for (const auto& r : all) {
     auto& j = per_joint[std::string(sw::robot::kJointNames[r.joint])];
     if (r.method != sw::tuning::Method::PaperGa) {
-      j["compare"][sw::tuning::methodName(r.method)] = {{"best_G", r.best_g}, {"time_s", r.seconds}};
+      j["compare"][sw::tuning::methodName(r.method)] = {
+          {"best_G", r.best_g}, {"time_s", r.seconds}, {"cpu_time_s", r.cpu_seconds}};
       continue;
     }
     ga.push_back(r);
@@ -162,21 +173,24 @@ int tuneKf(const std::string& config_file, const std::string& data, const fs::pa
     const auto xi = r.xi.asVector();
     j["best_G"] = r.best_g;
     j["time_s"] = r.seconds;
+    j["cpu_time_s"] = r.cpu_seconds;
     j["xi"] = {{"lambda", xi[0]}, {"q_pos", xi[1]}, {"q_vel", xi[2]}, {"q_acc", xi[3]}, {"r", xi[4]}};
     j["kf_velocity_rmse"] = r.kf_velocity_rmse;
     j["fd_velocity_rmse"] = r.fd_velocity_rmse;
     j["fd_window_ms"] = r.fd_window_ms;
     j["kf_over_fd_rmse"] = r.kf_velocity_rmse / r.fd_velocity_rmse;
   }
-  double time_sum = 0;
-  for (const auto& r : ga) time_sum += r.seconds;
+  double time_sum = 0, cpu_sum = 0;
+  for (const auto& r : ga) time_sum += r.seconds, cpu_sum += r.cpu_seconds;
   writeHistory(out, ga);
   sw::io::writeFileAtomically(out / "kalman.toml",
                               "# stylewalk tune-kf " + data + ": tuned joint Kalman filters (--config accepts it)\n\n" +
                                   defaults.toToml());
   nlohmann::json summary = {{"command", "tune-kf"}, {"data", data}, {"samples", dataset.samples()},
                             {"joints", per_joint}, {"threads", p.threads}, {"wall_time_s", wall},
+                            {"load_average", {{"start", load_start}, {"end", loadAverage()}}},
                             {"mean_time_per_joint_s", time_sum / ga.size()},
+                            {"mean_cpu_time_per_joint_s", cpu_sum / ga.size()},
                             {"ga", {{"generations", p.ga.generations}, {"population", p.population},
                                     {"parents", p.ga.parents}, {"tournament", p.ga.tournament},
                                     {"mutation_rate", p.ga.mutation_rate}, {"elitism", p.ga.elitism}}}};

@@ -20,3 +20,6 @@ target_link_libraries(bench_mocap PRIVATE stylewalk_mocap)
 
 add_executable(bench_push_recovery bench_push_recovery.cpp)
 target_link_libraries(bench_push_recovery PRIVATE stylewalk_walking)
+
+add_executable(bench_estimation bench_estimation.cpp)
+target_link_libraries(bench_estimation PRIVATE stylewalk_tuning)

@@ -4,6 +4,8 @@
 
 #include <Eigen/Dense>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <random>
 #include <vector>
 
@@ -137,6 +139,7 @@ TEST(JointKalmanFilter, BeatsFiniteDifferencesOnNoisyEncoders) {
 TEST(JointKalmanParams, DefaultsAndPerJointOverrides) {
   auto c = stylewalk::io::Config::fromString(R"(
 [estimation.kalman]
+tuning = ""
 r = 2e-8
 q_acc = 0.5
 [estimation.kalman.joints.l_knee]
@@ -152,13 +155,48 @@ q_vel = 0.0
   EXPECT_EQ(p.joints[3].q_vel, 0.0);
   EXPECT_EQ(p.joints[3].r, 2e-8);       // the table's default
   // toToml reads back to the same values
-  auto back = stylewalk::io::Config::fromString(p.toToml());
+  auto back = stylewalk::io::Config::fromString("estimation.kalman.tuning = \"\"\n" + p.toToml());
   const auto q = est::JointKalmanParams::fromConfig(back);
   back.rejectUnknown();
   for (int i = 0; i < stylewalk::robot::kJoints; ++i) {
     EXPECT_NEAR(q.joints[i].asVector()[4] / p.joints[i].asVector()[4], 1.0, 1e-6);
     EXPECT_NEAR(q.joints[i].lambda, p.joints[i].lambda, 1e-6 * p.joints[i].lambda);
   }
+}
+
+TEST(JointKalmanParams, TheShippedTuningUnderTheConfigsOwnTables) {
+  // without a config: the shipped GA tuning (config/kalman.toml), one table per joint
+  stylewalk::io::Config none;
+  const auto shipped = est::JointKalmanParams::fromConfig(none);
+  auto file = stylewalk::io::Config::fromFile(est::JointKalmanParams::shippedTuningPath());
+  for (int i = 0; i < stylewalk::robot::kJoints; ++i) {
+    const std::string t = "estimation.kalman.joints." + std::string(stylewalk::robot::kJointNames[i]) + ".";
+    EXPECT_EQ(shipped.joints[i].r, file.number(t + "r", -1, -1, 1)) << i;
+    EXPECT_EQ(shipped.joints[i].q_acc, file.number(t + "q_acc", -1, -1, 1e12)) << i;
+    EXPECT_NE(shipped.joints[i].asVector(), est::KalmanParams{}.asVector()) << "joint " << i << " not tuned";
+  }
+  // a config's per-joint table overrides it; another tuning file replaces it; a missing one is an error
+  auto c = stylewalk::io::Config::fromString("[estimation.kalman.joints.l_knee]\nr = 3e-9\n");
+  const auto p = est::JointKalmanParams::fromConfig(c);
+  EXPECT_EQ(p.joints[3].r, 3e-9);
+  EXPECT_EQ(p.joints[3].lambda, shipped.joints[3].lambda);
+  EXPECT_EQ(p.joints[4].asVector(), shipped.joints[4].asVector());
+  const auto dir = std::filesystem::temp_directory_path() / "stylewalk_test_kalman_tuning";
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / "mine.toml") << "[estimation.kalman.joints.neck_yaw]\nq_vel = 1e-3\n";
+  auto other = stylewalk::io::Config::fromString("[estimation.kalman]\ntuning = \"" + (dir / "mine.toml").string() +
+                                                 "\"\nq_acc = 7.0\n");
+  const auto q = est::JointKalmanParams::fromConfig(other);
+  other.rejectUnknown();
+  EXPECT_EQ(q.joints[17].q_vel, 1e-3);  // neck_yaw
+  EXPECT_EQ(q.joints[17].q_acc, 7.0);
+  EXPECT_EQ(q.joints[0].q_acc, 7.0);
+  auto missing = stylewalk::io::Config::fromString("estimation.kalman.tuning = \"/nonexistent/kalman.toml\"\n");
+  EXPECT_THROW(est::JointKalmanParams::fromConfig(missing), stylewalk::io::InputError);
+  std::ofstream(dir / "typo.toml") << "[estimation.kalman.joints.neck_yaw]\nq_vell = 1e-3\n";
+  auto typo = stylewalk::io::Config::fromString("estimation.kalman.tuning = \"" + (dir / "typo.toml").string() + "\"\n");
+  EXPECT_THROW(est::JointKalmanParams::fromConfig(typo), stylewalk::io::InputError);
+  std::filesystem::remove_all(dir);
 }
 
 TEST(JointKalmanParams, BadKeysAndValuesAreNamed) {

@@ -65,6 +65,59 @@ tu::TuningParams smallParams() {
 }
 }  // namespace
 
+namespace {
+// The objective written plainly: one JointKalmanFilter run over the samples, restarted at each segment.
+double plainObjective(const stylewalk::estimation::KalmanParams& xi, const tu::JointTrack& t, const tu::ObjectiveParams& p) {
+  const long window = std::lround(p.drift_window_s / t.dt);
+  double sum = 0;
+  for (std::size_t seg = 0; seg < t.segment_starts.size(); ++seg) {
+    const std::size_t begin = t.segment_starts[seg];
+    const std::size_t end = seg + 1 < t.segment_starts.size() ? t.segment_starts[seg + 1] : t.measured.size();
+    stylewalk::estimation::JointKalmanFilter kf(xi, t.dt);
+    kf.reset(t.measured[begin]);
+    double s_v = t.measured[begin], s_a = s_v, v_a = 0, prev_acc = 0;
+    long since = 0;
+    for (std::size_t k = begin + 1; k < end; ++k) {
+      kf.update(t.measured[k]);
+      const double s = t.measured[k], acc = kf.acceleration();
+      if (++since >= window) {
+        s_v = s_a = s, v_a = kf.velocity(), since = 0;
+      } else {
+        s_v += t.dt * kf.velocity(), v_a += t.dt * acc, s_a += t.dt * v_a;
+      }
+      const double jerk = (acc - prev_acc) / t.dt;
+      prev_acc = acc;
+      sum -= p.w_jerk * jerk * jerk + p.w_acc * acc * acc + std::pow(s - kf.position(), 2) + std::pow(s - s_v, 2) +
+             std::pow(s - s_a, 2);
+    }
+  }
+  return sum;
+}
+}  // namespace
+
+TEST(KalmanObjective, SharedGainsAndLockstepLanesEqualThePlainFilter) {
+  auto track = syntheticTrack(5);
+  track.segment_starts = {0, 1500, 1501, 2600};  // restarts, one of a single sample
+  const tu::ObjectiveParams p;
+  std::vector<stylewalk::estimation::KalmanParams> xi;
+  std::mt19937_64 rng(9);
+  std::uniform_real_distribution<double> u(0, 1);
+  const tu::TuningParams bounds;
+  for (int i = 0; i < 7; ++i) {  // a batch of 4 and a remainder of 3; some gains converge slowly (tiny Q, large P0)
+    pagmo::vector_double x(5);
+    for (int k = 0; k < 5; ++k) x[k] = bounds.log10_lower[k] + u(rng) * (bounds.log10_upper[k] - bounds.log10_lower[k]);
+    xi.push_back(tu::KalmanTuningProblem::decode(x));
+  }
+  xi[2] = {1e2, 1e-16, 1e-12, 1e-8, 1e-4};
+  const auto batch = tu::objectives(xi, track, p);
+  ASSERT_EQ(batch.size(), xi.size());
+  for (std::size_t i = 0; i < xi.size(); ++i) {
+    const double plain = plainObjective(xi[i], track, p);
+    EXPECT_NEAR(tu::objective(xi[i], track, p), plain, 1e-12 * std::abs(plain)) << i;
+    EXPECT_NEAR(batch[i], plain, 1e-12 * std::abs(plain)) << i;
+  }
+}
+
 TEST(PaperGa, ImprovesThenPlateausKeepsTheBestAndIsDeterministic) {
   const auto track = syntheticTrack(2);
   const auto r = tu::tuneJoint(track, 0, smallParams(), tu::Method::PaperGa);

@@ -33,11 +33,31 @@ KalmanParams readParams(io::Config& c, const std::string& table, const KalmanPar
 }
 }  // namespace
 
+std::filesystem::path JointKalmanParams::shippedTuningPath() {
+  return std::filesystem::path(STYLEWALK_ROOT) / "config" / "kalman.toml";
+}
+
 JointKalmanParams JointKalmanParams::fromConfig(io::Config& c) {
+  const std::string key = "estimation.kalman.tuning";
+  const std::string given = c.string(key, "\x01");
+  const std::filesystem::path tuning = given == "\x01" ? shippedTuningPath()
+                                       : given.empty()  ? std::filesystem::path()
+                                                        : c.path(key, {});
   JointKalmanParams p;
   const KalmanParams defaults = readParams(c, "estimation.kalman", KalmanParams{});
+  p.joints.fill(defaults);
+  if (!tuning.empty()) {
+    if (!std::filesystem::is_regular_file(tuning)) {
+      throw io::InputError("config " + c.origin() + ": key '" + key + "': no such file " + tuning.string());
+    }
+    io::Config t = io::Config::fromFile(tuning);  // only per-joint tables, e.g. what tune-kf writes
+    for (int i = 0; i < robot::kJoints; ++i) {
+      p.joints[i] = readParams(t, "estimation.kalman.joints." + std::string(robot::kJointNames[i]), p.joints[i]);
+    }
+    t.rejectUnknown();
+  }
   for (int i = 0; i < robot::kJoints; ++i) {
-    p.joints[i] = readParams(c, "estimation.kalman.joints." + std::string(robot::kJointNames[i]), defaults);
+    p.joints[i] = readParams(c, "estimation.kalman.joints." + std::string(robot::kJointNames[i]), p.joints[i]);
   }
   return p;
 }

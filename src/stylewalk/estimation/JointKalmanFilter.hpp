@@ -3,6 +3,7 @@
 // constant-acceleration model, state [s, ds, dds], fed by the encoder positions. Fixed-size Eigen, no
 // allocation per step.
 #include <array>
+#include <filesystem>
 #include <string>
 
 #include <Eigen/Core>
@@ -12,8 +13,9 @@
 
 namespace stylewalk::estimation {
 
-// ξ = (λ, Q11, Q22, Q33, R) of one joint (paper: P0 = λ I3, v ~ N(0, diag Q), w ~ N(0, R)). Defaults: placeholders
-// of the order of the default encoder noise, to be replaced by tuned values (README "Estimation").
+// ξ = (λ, Q11, Q22, Q33, R) of one joint (paper: P0 = λ I3, v ~ N(0, diag Q), w ~ N(0, R)). These defaults are
+// placeholders of the order of the default encoder noise; the tuned values are JointKalmanParams::fromConfig's
+// (the shipped config/kalman.toml).
 struct KalmanParams {
   double lambda = 1e-4;  // rad², rad²/s², rad²/s⁴: initial state covariance P0 = λ I3
   double q_pos = 1e-10;  // rad², process noise variance of s per step
@@ -26,11 +28,16 @@ struct KalmanParams {
   static KalmanParams fromVector(const Eigen::Matrix<double, kSize, 1>& xi);
 };
 
-// One ξ per joint: [estimation.kalman] holds the defaults, [estimation.kalman.joints.<name>] overrides any
-// of them for one joint.
+// One ξ per joint, in three layers: [estimation.kalman] (λ, q_pos, q_vel, q_acc, r) for every joint, then the
+// per-joint tables of the tuning file `estimation.kalman.tuning` (default: the shipped GA tuning,
+// config/kalman.toml, written by `stylewalk tune-kf`; "" = none), then the config's own
+// [estimation.kalman.joints.<name>] tables. With the shipped file every joint is tuned, so [estimation.kalman]
+// matters only with tuning = "".
 struct JointKalmanParams {
   std::array<KalmanParams, robot::kJoints> joints;
+  // Throws io::InputError naming the key or file (missing tuning file, bad value, unknown key in it).
   static JointKalmanParams fromConfig(io::Config& c);
+  static std::filesystem::path shippedTuningPath();  // <source root>/config/kalman.toml
   // The [estimation.kalman] tables (defaults + one table per joint) that fromConfig reads back.
   std::string toToml() const;
 };

@@ -25,8 +25,12 @@ struct JointTrack {
   std::vector<std::size_t> segment_starts = {0};
 };
 
-// 𝒢(ξ) = Σ_i 𝒢_i(ξ) over every sample.
+// 𝒢(ξ) = Σ_i 𝒢_i(ξ) over every sample. The gain sequence (data-independent) is computed once per ξ and shared by
+// the segments; the estimates are JointKalmanFilter's (tests/tuning checks it against a plain filter loop).
 double objective(const estimation::KalmanParams& xi, const JointTrack& track, const ObjectiveParams& p);
+// 𝒢 of several ξ, four at a time in lockstep (the GA's batch evaluation); equal to objective() of each.
+std::vector<double> objectives(const std::vector<estimation::KalmanParams>& xi, const JointTrack& track,
+                               const ObjectiveParams& p);
 
 // Velocity estimates over the whole track: the filter's, and the windowed finite difference (y_k - y_{k-n}) / (n dt).
 std::vector<double> kalmanVelocity(const estimation::KalmanParams& xi, const JointTrack& track);

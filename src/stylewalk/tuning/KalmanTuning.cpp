@@ -6,6 +6,8 @@
 #include <mutex>
 #include <thread>
 
+#include <time.h>
+
 #include <pagmo/algorithm.hpp>
 #include <pagmo/algorithms/cmaes.hpp>
 #include <pagmo/algorithms/de.hpp>
@@ -45,11 +47,26 @@ pagmo::vector_double KalmanTuningProblem::fitness(const pagmo::vector_double& x)
   return {-objective(decode(x), *track_, p_.objective)};
 }
 
+pagmo::vector_double KalmanTuningProblem::batch_fitness(const pagmo::vector_double& dvs) const {
+  constexpr std::size_t n = estimation::KalmanParams::kSize;
+  std::vector<estimation::KalmanParams> xi;
+  for (std::size_t i = 0; i + n <= dvs.size(); i += n) xi.push_back(decode({dvs.begin() + i, dvs.begin() + i + n}));
+  auto g = objectives(xi, *track_, p_.objective);
+  for (double& v : g) v = -v;
+  return g;
+}
+
 std::pair<pagmo::vector_double, pagmo::vector_double> KalmanTuningProblem::get_bounds() const {
   return {{p_.log10_lower.begin(), p_.log10_lower.end()}, {p_.log10_upper.begin(), p_.log10_upper.end()}};
 }
 
 namespace {
+
+double threadCpuSeconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
 
 pagmo::algorithm makeAlgorithm(Method m, const TuningParams& p, unsigned seed, PaperGa ga) {
   switch (m) {
@@ -67,6 +84,7 @@ pagmo::algorithm makeAlgorithm(Method m, const TuningParams& p, unsigned seed, P
 JointResult tuneJoint(const JointTrack& track, int joint, const TuningParams& p, Method m,
                       const std::function<void(unsigned)>& on_generation) {
   const auto start = std::chrono::steady_clock::now();
+  const double cpu_start = threadCpuSeconds();
   const unsigned seed = p.seed + static_cast<unsigned>(joint);
   pagmo::problem prob(KalmanTuningProblem(std::make_shared<const JointTrack>(track), p));
   pagmo::population pop(prob, p.population, seed);
@@ -83,6 +101,7 @@ JointResult tuneJoint(const JointTrack& track, int joint, const TuningParams& p,
     for (double f : g->history()) r.history.push_back(-f);
   }
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  r.cpu_seconds = threadCpuSeconds() - cpu_start;
   if (!track.true_velocity.empty()) {
     const std::size_t skip = 500;  // the filter's start-up, 0.5 s at 1 kHz
     r.kf_velocity_rmse = velocityRmse(kalmanVelocity(r.xi, track), track, skip);

@@ -33,6 +33,9 @@ class KalmanTuningProblem {
   KalmanTuningProblem() = default;
   KalmanTuningProblem(std::shared_ptr<const JointTrack> track, const TuningParams& p);
   pagmo::vector_double fitness(const pagmo::vector_double& x) const;
+  // Fitness of several decision vectors (concatenated), the filters run four at a time (tuning::objectives).
+  pagmo::vector_double batch_fitness(const pagmo::vector_double& dvs) const;
+  bool has_batch_fitness() const { return true; }
   std::pair<pagmo::vector_double, pagmo::vector_double> get_bounds() const;
   std::string get_name() const { return "KF tuning, paper eq. kf_ga_of"; }
   static estimation::KalmanParams decode(const pagmo::vector_double& x);
@@ -49,6 +52,7 @@ struct JointResult {
   double best_g = 0;                 // 𝒢(ξ*)
   std::vector<double> history;       // best 𝒢 of the initial population and after each generation (paper GA)
   double seconds = 0;                // wall time of this joint's optimisation
+  double cpu_seconds = 0;            // CPU time of it (its thread): what it costs on a machine shared with others
   double kf_velocity_rmse = 0, fd_velocity_rmse = 0;  // rad/s against the true velocity
   int fd_window_ms = 0;              // the best finite-difference window (1, 2, 5, 10, 20 ms)
 };

@@ -68,8 +68,18 @@ pagmo::population PaperGa::evolve(pagmo::population pop) const {
     for (std::size_t c = 0; next_x.size() < n; ++c) {
       auto child = twoPointCrossover(parents[c % parents.size()], parents[(c + 1) % parents.size()], rng);
       mutate(child, lb, ub, p_.mutation_rate, p_.mutation_range, rng);
-      next_f.push_back(prob.fitness(child));
       next_x.push_back(std::move(child));
+    }
+    // the children's fitness, in one batch when the problem has one (KalmanTuningProblem: several filters in
+    // lockstep); the random draws above do not depend on it, so both ways give the same generations
+    if (prob.has_batch_fitness()) {
+      pagmo::vector_double dvs;
+      for (std::size_t i = elites; i < n; ++i) dvs.insert(dvs.end(), next_x[i].begin(), next_x[i].end());
+      const auto f = prob.batch_fitness(dvs);
+      const std::size_t nf = f.size() / (n - elites);
+      for (std::size_t i = 0; i < n - elites; ++i) next_f.emplace_back(f.begin() + i * nf, f.begin() + (i + 1) * nf);
+    } else {
+      for (std::size_t i = elites; i < n; ++i) next_f.push_back(prob.fitness(next_x[i]));
     }
     for (std::size_t i = 0; i < n; ++i) pop.set_xf(i, next_x[i], next_f[i]);
     history_.push_back(pop.champion_f()[0]);
