@@ -1,12 +1,15 @@
 // Scenario benchmark of the MANN (prints its figures; not a timed test).
-// Run: build/bench/bench_learn [samples=9600]
+// Run: build/bench/bench_learn [samples=9600] [threads=2]
 // Training throughput of the authors' network (124 inputs, 91 outputs, K = 4, 32 / 512 hidden, dropout 0.3)
-// on a synthetic dataset of that shape, for batch sizes 32 (the authors') and 256, 2 torch threads; then
-// the Eigen inference of one sample (generation::Mann::predict) with the trained weights.
+// on a synthetic dataset of that shape, for batch sizes 32 (the authors'), 128 (mann512.mann's) and 256, with
+// `threads` torch threads; then the Eigen inference of one sample (generation::Mann::predict) with the trained
+// weights. The load average is printed: the figures depend on it (the development VM is shared).
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <fstream>
+#include <string>
 #include <vector>
 
 #include "../tests/learn/SyntheticDataset.hpp"
@@ -17,12 +20,21 @@ namespace sw = stylewalk;
 
 int main(int argc, char** argv) {
   const int samples = argc > 1 ? std::atoi(argv[1]) : 9600;
+  const int threads = argc > 2 ? std::atoi(argv[2]) : 2;
+  if (samples < 256 || threads < 1) return std::fprintf(stderr, "usage: bench_learn [samples>=256] [threads>=1]\n"), 2;
+  {
+    std::ifstream f("/proc/loadavg");
+    std::string load;
+    std::getline(f, load);
+    std::printf("load average %s\n", load.c_str());
+  }
   auto d = sw::testing::syntheticDataset(samples, 124, 91);
   for (auto& c : d.clips) c.validation = false;  // time the training steps only
   sw::learn::TrainResult trained;
-  for (int batch : {32, 256}) {
+  for (int batch : {32, 128, 256}) {
     sw::learn::TrainParams p;
     p.batch_size = batch;
+    p.threads = threads;
     p.epochs = 2;  // the first one warms up (allocations, OpenMP pool)
     trained = sw::learn::train(d, p);
     const auto& e = trained.history.back();

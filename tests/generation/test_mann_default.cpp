@@ -1,6 +1,7 @@
-// The shipped model (models/mann/default.mann) driven by the joystick, as `stylewalk generate` runs it: the
-// must-show of issue 5/6. Run at eta = 1 (the network's own time: step times are the model's) and the default
-// gamma = 0.6 (distances are the scaled ones a plan would carry).
+// The shipped models driven by the joystick, as `stylewalk generate` runs them: the must-show of issue 5/6, for
+// the default (models/mann/default.mann, experts 256 wide) and the authors' width (models/mann/mann512.mann).
+// Run at eta = 1 (the network's own time: step times are the model's) and the default gamma = 0.6 (distances are
+// the scaled ones a plan would carry).
 #include <gtest/gtest.h>
 
 #include <cstdlib>
@@ -19,23 +20,27 @@ namespace {
 
 const fs::path kTmp = fs::temp_directory_path() / "stylewalk_mann_default";
 
-// Runs `stylewalk generate --joystick JOYSTICK --duration 10` with the shipped model into kTmp/NAME; returns
-// its summary.json.
-Json generate(const std::string& joystick, const std::string& name = "") {
-  const auto out = kTmp / (name.empty() ? joystick : name);  // one folder per run: ctest runs tests in parallel
+// Runs `stylewalk generate --joystick JOYSTICK --duration 10` with the shipped model MODEL (file name in
+// models/mann) into kTmp/MODEL/NAME; returns its summary.json.
+Json runGenerate(const std::string& model, const std::string& joystick, const std::string& name = "") {
+  const auto out = kTmp / model / (name.empty() ? joystick : name);  // one folder per run: ctest runs tests in parallel
   fs::create_directories(out);
   std::ofstream(out / "eta1.toml") << "[generation]\ntime_scaling = 1.0\n";
+  const auto file = fs::path(STYLEWALK_ROOT) / "models" / "mann" / model;
   const std::string cmd = std::string(STYLEWALK_BINARY) + " generate --joystick " + joystick +
-                          " --duration 10 --no-render --config " + (out / "eta1.toml").string() + " --out " +
-                          out.string() + " > " + (out / "output.txt").string() + " 2>&1";
+                          " --duration 10 --no-render --model " + file.string() + " --config " +
+                          (out / "eta1.toml").string() + " --out " + out.string() + " > " +
+                          (out / "output.txt").string() + " 2>&1";
   EXPECT_EQ(std::system(cmd.c_str()), 0) << cmd;
   return Json::parse(std::ifstream(out / "summary.json"));
 }
 
+class MannDefault : public ::testing::TestWithParam<std::string> {};
+
 }  // namespace
 
-TEST(MannDefault, ForwardWalksWithAlternatingStepsWithinTheJointLimits) {
-  const Json s = generate("forward");
+TEST_P(MannDefault, ForwardWalksWithAlternatingStepsWithinTheJointLimits) {
+  const Json s = runGenerate(GetParam(), "forward");
   EXPECT_GE(s["distance_m"].get<double>(), 2.0);
   EXPECT_LE(s["distance_m"].get<double>(), 6.0);
   EXPECT_GT(s["final_base_xy"][0].get<double>(), 2.0);  // forward, not anywhere
@@ -48,7 +53,7 @@ TEST(MannDefault, ForwardWalksWithAlternatingStepsWithinTheJointLimits) {
     EXPECT_LE(dt, 1.0) << "landing " << i;
   }
   EXPECT_EQ(s["max_joint_limit_excess_rad"].get<double>(), 0.0);  // no prediction had to be clamped
-  const auto log = stylewalk::io::readLog(kTmp / "forward" / "log.csv");
+  const auto log = stylewalk::io::readLog(kTmp / GetParam() / "forward" / "log.csv");
   stylewalk::robot::RobotModel model(stylewalk::robot::loadModel(stylewalk::robot::defaultModelPath()));
   for (int j = 0; j < stylewalk::robot::kJoints; ++j) {
     const int c = log.column("s_" + std::string(stylewalk::robot::kJointNames[j]));
@@ -59,24 +64,29 @@ TEST(MannDefault, ForwardWalksWithAlternatingStepsWithinTheJointLimits) {
   }
 }
 
-TEST(MannDefault, LeftTurnsLeftAndRightTurnsRight) {
-  EXPECT_GT(generate("left")["yaw_change_deg"].get<double>(), 20.0);
-  EXPECT_LT(generate("right")["yaw_change_deg"].get<double>(), -20.0);
+TEST_P(MannDefault, LeftTurnsLeftAndRightTurnsRight) {
+  EXPECT_GT(runGenerate(GetParam(), "left")["yaw_change_deg"].get<double>(), 20.0);
+  EXPECT_LT(runGenerate(GetParam(), "right")["yaw_change_deg"].get<double>(), -20.0);
 }
 
-TEST(MannDefault, StopStaysInDoubleSupport) {
-  const Json s = generate("stop");
+TEST_P(MannDefault, StopStaysInDoubleSupport) {
+  const Json s = runGenerate(GetParam(), "stop");
   EXPECT_TRUE(s["ends_in_double_support"].get<bool>());
   EXPECT_LT(s["distance_m"].get<double>(), 0.1);
 }
 
-TEST(MannDefault, WalkingThenStopEndsInDoubleSupport) {
-  fs::create_directories(kTmp);
-  const auto schedule = kTmp / "walk_stop.toml";
+TEST_P(MannDefault, WalkingThenStopEndsInDoubleSupport) {
+  fs::create_directories(kTmp / GetParam());
+  const auto schedule = kTmp / GetParam() / "walk_stop.toml";
   std::ofstream(schedule) << "[[command]]\nt = 0\npreset = \"forward\"\n[[command]]\nt = 4\npreset = \"stop\"\n";
-  const Json s = generate(schedule.string(), "walk_stop");
+  const Json s = runGenerate(GetParam(), schedule.string(), "walk_stop");
   EXPECT_GT(s["distance_m"].get<double>(), 0.5);
   EXPECT_TRUE(s["ends_in_double_support"].get<bool>());
   ASSERT_FALSE(s["landings"].empty());
   EXPECT_LT(s["landings"].back()["t_s"].get<double>(), 8.0);  // standing still for the last 2 s
 }
+
+INSTANTIATE_TEST_SUITE_P(Shipped, MannDefault, ::testing::Values("default.mann", "mann512.mann"),
+                         [](const ::testing::TestParamInfo<std::string>& i) {
+                           return i.param == "default.mann" ? std::string("Default256") : std::string("Mann512");
+                         });
