@@ -1,13 +1,14 @@
 // Scenario benchmark: the largest lateral chest push (0.2 s) the walking stack survives, per adjustment mode,
 // with the NMPC's step-adjustment boxes as configured and shrunk to zero, so that the gain from the NMPC and
 // from step adjustment is a number. Prints one table; not a timed test.
-// Run: build/bench/bench_push_recovery [max_force_n=70] [step_n=10]
+// Run: build/bench/bench_push_recovery [max_force_n=70] [step_n=10] [config.toml (default: every key's default)]
 // Two push timings on the scripted walk: in double support before the right swing (pushed to the right, the
 // swing foot's outward side), and early in a left swing (pushed to the left, towards the swing foot).
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 
+#include "stylewalk/io/Config.hpp"
 #include "stylewalk/walking/Walking.hpp"
 
 namespace sw = stylewalk;
@@ -43,6 +44,8 @@ Outcome pushed(const sw::robot::MjModelPtr& model, sw::walking::WalkingParams pa
 
 int main(int argc, char** argv) {
   const double max_force = argc > 1 ? std::atof(argv[1]) : 70, step = argc > 2 ? std::atof(argv[2]) : 10;
+  sw::io::Config config = argc > 3 ? sw::io::Config::fromFile(argv[3]) : sw::io::Config{};
+  const sw::walking::WalkingParams configured = sw::walking::WalkingParams::fromConfig(config);
   const auto model = sw::robot::loadModel(sw::robot::defaultModelPath());
   const Scenario scenarios[] = {{"double support, pushed right", 7.7, -90}, {"early left swing, pushed left", 8.75, 90}};
   struct Mode {
@@ -58,7 +61,7 @@ int main(int argc, char** argv) {
   std::printf("%-32s %-14s %s\n", "push (0.2 s, chest)", "adjustment", "largest survived [N] (step adjustment [m])");
   for (const auto& s : scenarios) {
     for (const auto& m : modes) {
-      sw::walking::WalkingParams p;
+      sw::walking::WalkingParams p = configured;
       p.adjust = m.adjust;
       if (m.zero_box) p.mpc.box_x = p.mpc.box_y_outward = Eigen::Vector2d::Zero();
       double largest = 0, adjustment = 0;

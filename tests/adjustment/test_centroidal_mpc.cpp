@@ -5,6 +5,7 @@
 #include <random>
 
 #include "stylewalk/adjustment/CentroidalMpc.hpp"
+#include "stylewalk/adjustment/Disturbance.hpp"
 #include "stylewalk/generation/SimplePlanner.hpp"
 #include "stylewalk/robot/Posture.hpp"
 
@@ -133,4 +134,25 @@ TEST_F(MpcTest, SolverFailureKeepsTheShiftedPreviousPlan) {
   const int dyn_rows = 15 * mpc.params().knots + 15;
   EXPECT_LT((g.head(dyn_rows) - gl.head(dyn_rows)).lpNorm<Eigen::Infinity>(), 1e-9);
   for (size_t k = 1; k + 1 < sol.com.size(); ++k) EXPECT_LT((sol.com[k] - first.com[k + 1]).norm(), 0.02);
+}
+
+// The disturbance of the first knot: the window mean of the estimate, zero below the threshold, saturated.
+TEST(Disturbance, WindowMeanThresholdAndSaturation) {
+  adj::DisturbanceWindow w({0.7, 2.0, true});
+  // a 20 ms lift-off peak of 0.9 N/kg in a 50 ms window: its mean (0.36) is below the threshold
+  for (int i = 0; i < 25; ++i) w.add(Eigen::Vector3d(0, i < 10 ? 0.9 : 0.0, 0));
+  EXPECT_EQ(w.take(), Eigen::Vector3d::Zero());
+  // a push of 1.2 N/kg over the whole window passes as it is; alternating readings average out
+  for (int i = 0; i < 25; ++i) w.add(Eigen::Vector3d(0, 1.2, 0) + Eigen::Vector3d(i % 2 ? 3.0 : -3.0, 0, 0));
+  EXPECT_TRUE(w.take().isApprox(Eigen::Vector3d(-0.12, 1.2, 0), 1e-12));
+  // beyond max the direction is kept and the norm saturated
+  for (int i = 0; i < 25; ++i) w.add(Eigen::Vector3d(3.0, 4.0, 0));
+  EXPECT_TRUE(w.take().isApprox(Eigen::Vector3d(1.2, 1.6, 0), 1e-12));
+  // an empty window is no disturbance
+  EXPECT_EQ(w.take(), Eigen::Vector3d::Zero());
+  // without the window mean: the sample of the solve tick (the reference implementation)
+  adj::DisturbanceWindow s({0.7, 2.0, false});
+  s.add(Eigen::Vector3d(0, 5.0, 0));
+  s.add(Eigen::Vector3d(0, 0.8, 0));
+  EXPECT_TRUE(s.take().isApprox(Eigen::Vector3d(0, 0.8, 0), 1e-12));
 }
