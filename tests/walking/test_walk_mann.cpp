@@ -39,6 +39,8 @@ TEST(WalkMann, MpcWalksForwardOnTheGeneratedPlanInTheNetworksPosture) {
   EXPECT_EQ(s["mann"]["regenerations"].get<int>(), static_cast<int>((20 - params.mann.start_time) / 0.3) + 1);
   // the upper body follows the network's posture, loosely: the IK's angular-momentum task moves the arms and
   // the neck away from it (README "Trajectory generation"); measured 0.06-0.36 rad per joint
+  // the joint Kalman filters (shipped tuning) beat the finite differences of the noisy encoders (paper III-D)
+  EXPECT_LT(s["joint_velocity_rmse_rad_s"]["ratio"].get<double>(), 0.7);  // measured 0.46
   ASSERT_EQ(s["postural_rmse_rad"].size(), 26u);
   for (const char* joint : {"torso_pitch", "l_elbow", "r_elbow", "l_shoulder_yaw", "r_shoulder_yaw"}) {
     EXPECT_LT(s["postural_rmse_rad"][joint].get<double>(), 0.2) << joint;

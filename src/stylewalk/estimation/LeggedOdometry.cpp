@@ -23,17 +23,19 @@ void LeggedOdometry::update(const robot::JointVector& s, int anchor, const Eigen
   anchor_ = anchor;
 }
 
-void LeggedOdometry::updateVelocity(double dt, int window, double tau, const Eigen::Vector3d& gyro) {
+void LeggedOdometry::updateVelocity(double dt, int window, double tau, const Eigen::Vector3d& gyro,
+                                    const robot::JointVector* ds) {
   window = std::clamp(window, 1, kHistory - 1);
   s_history_[samples_ % kHistory] = s_;
   const double a = dt / (tau + dt);
-  if (samples_ >= window) ds_ += a * ((s_ - s_history_[(samples_ - window) % kHistory]) / (window * dt) - ds_);
+  if (samples_ >= window) fd_ds_ += a * ((s_ - s_history_[(samples_ - window) % kHistory]) / (window * dt) - fd_ds_);
+  const robot::JointVector& joint_vel = ds ? *ds : fd_ds_;
   const Eigen::Vector3d omega = base_.linear() * gyro;
   twist_.tail<3>() += a * (omega - twist_.tail<3>());
   model_.frameJacobian(soles_[anchor_], J_);  // mixed: the first three columns are the identity
-  twist_.head<3>() = -(J_.block<3, 3>(0, 3) * twist_.tail<3>() + J_.block<3, robot::kJoints>(0, 6) * ds_);
+  twist_.head<3>() = -(J_.block<3, 3>(0, 3) * twist_.tail<3>() + J_.block<3, robot::kJoints>(0, 6) * joint_vel);
   ++samples_;
-  model_.setState(base_.translation(), Eigen::Quaterniond(base_.linear()), twist_, s_, ds_);
+  model_.setState(base_.translation(), Eigen::Quaterniond(base_.linear()), twist_, s_, joint_vel);
   const robot::Vector6d h = model_.centroidalMomentum() / model_.totalMass();
   com_vel_ = h.head<3>(), ang_mom_ = h.tail<3>();
 }

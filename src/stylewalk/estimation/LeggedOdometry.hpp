@@ -21,8 +21,11 @@ class LeggedOdometry {
   // angular velocity from the gyro (imu_gyro: root_link frame), both low-passed (first order, time constant
   // tau), and the base linear velocity from the anchor foot at rest (J_foot nu = 0, linear rows). Differencing
   // the IMU orientation instead turns its noise (2 mrad) into 0.1 m/s of CoM velocity noise.
-  // CoM velocity and angular momentum per unit mass. Until the Kalman filter exists.
-  void updateVelocity(double dt, int window, double tau, const Eigen::Vector3d& gyro);
+  // CoM velocity and angular momentum per unit mass. `ds`, if given (the Kalman filter's joint velocities), is
+  // used instead of the finite differences, which are still computed (fdJointVelocity, for comparison).
+  void updateVelocity(double dt, int window, double tau, const Eigen::Vector3d& gyro,
+                      const robot::JointVector* ds = nullptr);
+  const robot::JointVector& fdJointVelocity() const { return fd_ds_; }
   const Eigen::Vector3d& comVelocity() const { return com_vel_; }
   const Eigen::Vector3d& angularMomentum() const { return ang_mom_; }  // about the CoM, per unit mass
 
@@ -43,7 +46,7 @@ class LeggedOdometry {
   std::array<robot::JointVector, kHistory> s_history_;
   long samples_ = 0;
   robot::Vector6d twist_ = robot::Vector6d::Zero();
-  robot::JointVector ds_ = robot::JointVector::Zero();
+  robot::JointVector fd_ds_ = robot::JointVector::Zero();
   Eigen::Vector3d com_vel_ = Eigen::Vector3d::Zero(), ang_mom_ = Eigen::Vector3d::Zero();
 };
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 
 #include "stylewalk/io/Files.hpp"
 #include "stylewalk/io/TickLog.hpp"
@@ -112,10 +113,18 @@ nlohmann::json run(sim::Plant& plant, Controller& controller, const RunOptions& 
   int min_contacts[2] = {1 << 20, 1 << 20};
   const auto wall0 = std::chrono::steady_clock::now();
   const long ticks = std::lround(o.duration_s / dt);
+  double velocity_sq[2] = {0, 0};  // squared joint velocity errors of the estimates (kalman, finite differences)
+  long velocity_samples = 0;
   for (long k = 0; k < ticks; ++k) {
     {
       io::ScopedTimer timer(timing.at("control"));
       controller.step(plant.sensors(), ref, ref_vel);
+    }
+    const auto estimates = controller.jointVelocityEstimates();
+    if (estimates.kalman && estimates.finite_differences && plant.time() - t0 >= o.settle_s && !plant.fallen()) {
+      velocity_sq[0] += (*estimates.kalman - plant.truth().ds).squaredNorm();
+      velocity_sq[1] += (*estimates.finite_differences - plant.truth().ds).squaredNorm();
+      velocity_samples += robot::kJoints;
     }
     plant.step(ref, ref_vel);
     fillRow(plant, ref, row);
@@ -168,6 +177,10 @@ nlohmann::json run(sim::Plant& plant, Controller& controller, const RunOptions& 
       {"timing", io::summarize(timing)},
       {"log", "log.csv"},
   };
+  if (velocity_samples > 0) {
+    const double kf = std::sqrt(velocity_sq[0] / velocity_samples), fd = std::sqrt(velocity_sq[1] / velocity_samples);
+    s["joint_velocity_rmse_rad_s"] = {{"kalman", kf}, {"finite_differences", fd}, {"ratio", kf / fd}};
+  }
   controller.addSummary(s, end);
   s.update(o.extra);
   io::writeFileAtomically(o.out / "summary.json", s.dump(2) + "\n");

@@ -24,6 +24,12 @@ class Controller {
   virtual void logValues(double*) const {}
   // Extra summary keys, given the final true state.
   virtual void addSummary(nlohmann::json&, const sim::TrueState&) const {}
+  // Joint velocity estimates of the last step() (null: none), compared with the true ones in summary.json.
+  struct JointVelocityEstimates {
+    const robot::JointVector* kalman = nullptr;
+    const robot::JointVector* finite_differences = nullptr;
+  };
+  virtual JointVelocityEstimates jointVelocityEstimates() const { return {}; }
 };
 
 struct RunOptions {

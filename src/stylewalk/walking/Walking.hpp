@@ -4,8 +4,8 @@
 // measured centroidal state; `rhp`: fed back its own integrated state, with the measured external wrench),
 // tracked by the trajectory control layer, with legged odometry and the foot F/T ZMP as feedback.
 #include "stylewalk/adjustment/CentroidalMpc.hpp"
-#include "stylewalk/adjustment/Disturbance.hpp"
 #include "stylewalk/control/TrajectoryController.hpp"
+#include "stylewalk/estimation/JointKalmanFilter.hpp"
 #include "stylewalk/estimation/LeggedOdometry.hpp"
 #include "stylewalk/estimation/MomentumObserver.hpp"
 #include "stylewalk/generation/SimplePlanner.hpp"
@@ -17,6 +17,7 @@ namespace stylewalk::walking {
 enum class AdjustMode { None, Mpc, Rhp };
 enum class PlannerKind { Simple, Mann };
 enum class ExternalForceSource { Momentum, ArmFt };
+enum class JointVelocitySource { FiniteDifferences, Kalman };
 
 struct WalkingParams {
   PlannerKind planner_kind = PlannerKind::Simple;  // planner.source: "simple" | "mann"
@@ -33,12 +34,16 @@ struct WalkingParams {
   double min_foot_force = 20.0;          // N: a foot below this is not used for the ZMP
   double velocity_window = 0.02;         // s, span of the finite differences of the centroidal velocity (mpc mode)
   double velocity_filter_time = 0.02;    // s, low-pass after them
-  adjustment::DisturbanceParams disturbance;  // the external force given to the NMPC (threshold, max, window mean)
+  double external_force_threshold = 0.7; // N/kg: smaller arm F/T wrenches count as zero (reference implementation)
   double external_force_filter_time = 0.05;  // s, low-pass of the arm F/T external force
   // where the external force comes from: the momentum observer on the foot F/T (sees a push anywhere) or the
   // arm F/T sensors (the reference implementation; blind to a push on the chest)
   ExternalForceSource external_force_source = ExternalForceSource::Momentum;
   double momentum_observer_time = 0.05;  // s, time constant of the momentum observer
+  // joint velocities of the centroidal velocity (momentum observer, mpc feedback): finite differences of the
+  // encoders or the Kalman filters (paper III-D, `kalman`); both run, summary.json compares them with the truth
+  JointVelocitySource joint_velocity = JointVelocitySource::FiniteDifferences;
+  estimation::JointKalmanParams kalman;  // [estimation.kalman] and the shipped tuning
   // fault injection (tests): NMPC solves in [from, from + for) get an iteration limit of 1 and so fail
   double inject_failures_from = 0, inject_failures_for = 0;  // s
   static WalkingParams fromConfig(io::Config& c);
@@ -56,6 +61,9 @@ class Walking : public Controller {
   std::vector<std::string> logColumns() const override;
   void logValues(double* out) const override;
   void addSummary(nlohmann::json& summary, const sim::TrueState& end) const override;
+  JointVelocityEstimates jointVelocityEstimates() const override {
+    return {&kalman_.velocity(), &odometry_.fdJointVelocity()};
+  }
 
   const generation::SimplePlan& plan() const { return plan_; }
   const control::Plan& controlPlan() const { return control_plan_; }
@@ -80,6 +88,7 @@ class Walking : public Controller {
   control::Plan control_plan_;  // what the control layer follows: nominal, or adjusted by the NMPC
   std::vector<Eigen::Vector3d> adjustment_offsets_[2];  // control - nominal per step, kept across regenerations
   estimation::LeggedOdometry odometry_;
+  estimation::JointVelocityEstimator kalman_;
   estimation::MomentumObserver momentum_observer_;
   Eigen::Vector3d observer_bias_ = Eigen::Vector3d::Zero();  // while standing: F/T biases seen as a force
   control::TrajectoryController control_;
@@ -91,7 +100,6 @@ class Walking : public Controller {
   int bias_samples_ = 0;  // standing samples in the bias means (arm F/T, observer)
   Eigen::Vector3d observed_force_ = Eigen::Vector3d::Zero();  // momentum observer, per unit mass, world
   Eigen::Vector3d external_force_ = Eigen::Vector3d::Zero(), external_torque_ = Eigen::Vector3d::Zero();
-  adjustment::DisturbanceWindow disturbance_;  // the estimate between two solves -> external_force_
   Eigen::Vector3d arm_force_[2] = {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};  // per unit mass, filtered
   Eigen::Vector3d arm_world_[2] = {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};  // arm F/T force, world
   int anchor_ = 0;  // the odometry's anchor foot (0 = left)
