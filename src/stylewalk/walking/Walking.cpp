@@ -41,7 +41,7 @@ WalkingParams WalkingParams::fromConfig(io::Config& c) {
   p.feedback_gain[1] = c.number("adjustment.feedback_gain_velocity", p.feedback_gain[1], 0, 1);
   p.feedback_gain[2] = c.number("adjustment.feedback_gain_angular_momentum", p.feedback_gain[2], 0, 1);
   p.external_force_filter_time = c.number("estimation.external_force_filter_time", p.external_force_filter_time, 0, 1);
-  p.external_force_threshold = c.number("estimation.external_force_threshold", p.external_force_threshold, 0, 100);
+  p.disturbance = adjustment::DisturbanceParams::fromConfig(c);
   const std::string source = c.string("estimation.external_force_source", "momentum");
   if (source != "momentum" && source != "arm_ft") {
     throw io::InputError("config " + c.origin() + ": key 'estimation.external_force_source' must be momentum or arm_ft, got '" +
@@ -69,6 +69,7 @@ Walking::Walking(robot::MjModelPtr model, const WalkingParams& p, double control
       momentum_observer_(p.momentum_observer_time, static_cast<int>(std::lround(p.velocity_window / control_dt)),
                          p.velocity_filter_time),
       control_(model, p.control),
+      disturbance_(p.disturbance),
       control_timing_(control_dt * 1e3),
       adjustment_timing_(p.mpc.sampling_time * 1e3) {
   plan_ = generation::planFromStandingPosture(p.planner, model);
@@ -187,8 +188,8 @@ void Walking::estimateExternalWrench(const sim::Sensors& s) {
   if (learning && settled) ++bias_samples_;
   const bool momentum = p_.external_force_source == ExternalForceSource::Momentum;
   const Eigen::Vector3d total = momentum ? observed_force_ : Eigen::Vector3d(arm_force_[0] + arm_force_[1]);
-  const bool on = total.norm() >= p_.external_force_threshold;
-  external_force_ = on ? total : Eigen::Vector3d::Zero();
+  disturbance_.add(total);  // external_force_ is its window mean at the next solve
+  const bool on = total.norm() >= p_.disturbance.threshold;
   external_torque_.setZero();  // about the CoM, per unit mass; the observer's force is taken to act at the CoM
   for (int k = 0; k < 2 && on && !momentum; ++k)
     external_torque_ += (odometry_.frame(arm_ft_[k]).translation() - odometry_.com()).cross(arm_force_[k]);
@@ -206,7 +207,7 @@ void Walking::adjust(double t) {
   state.com = s.com + k[0] * (odometry_.com() - s.com);
   state.com_vel = s.com_vel + k[1] * (odometry_.comVelocity() - s.com_vel);
   state.ang_mom = s.ang_mom + k[2] * (odometry_.angularMomentum() - s.ang_mom);
-  state.external_force = external_force_;
+  state.external_force = external_force_ = disturbance_.take();
   state.external_torque = external_torque_;
   const bool injected = t >= p_.inject_failures_from && t < p_.inject_failures_from + p_.inject_failures_for;
   mpc_->setMaxIterations(injected ? 1 : p_.mpc.max_iterations);

@@ -4,6 +4,7 @@
 // measured centroidal state; `rhp`: fed back its own integrated state, with the measured external wrench),
 // tracked by the trajectory control layer, with legged odometry and the foot F/T ZMP as feedback.
 #include "stylewalk/adjustment/CentroidalMpc.hpp"
+#include "stylewalk/adjustment/Disturbance.hpp"
 #include "stylewalk/control/TrajectoryController.hpp"
 #include "stylewalk/estimation/JointKalmanFilter.hpp"
 #include "stylewalk/estimation/LeggedOdometry.hpp"
@@ -34,7 +35,7 @@ struct WalkingParams {
   double min_foot_force = 20.0;          // N: a foot below this is not used for the ZMP
   double velocity_window = 0.02;         // s, span of the finite differences of the centroidal velocity (mpc mode)
   double velocity_filter_time = 0.02;    // s, low-pass after them
-  double external_force_threshold = 0.7; // N/kg: smaller arm F/T wrenches count as zero (reference implementation)
+  adjustment::DisturbanceParams disturbance;  // the external force given to the NMPC (threshold, max, window mean)
   double external_force_filter_time = 0.05;  // s, low-pass of the arm F/T external force
   // where the external force comes from: the momentum observer on the foot F/T (sees a push anywhere) or the
   // arm F/T sensors (the reference implementation; blind to a push on the chest)
@@ -100,6 +101,7 @@ class Walking : public Controller {
   int bias_samples_ = 0;  // standing samples in the bias means (arm F/T, observer)
   Eigen::Vector3d observed_force_ = Eigen::Vector3d::Zero();  // momentum observer, per unit mass, world
   Eigen::Vector3d external_force_ = Eigen::Vector3d::Zero(), external_torque_ = Eigen::Vector3d::Zero();
+  adjustment::DisturbanceWindow disturbance_;  // the estimate between two solves -> external_force_
   Eigen::Vector3d arm_force_[2] = {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};  // per unit mass, filtered
   Eigen::Vector3d arm_world_[2] = {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};  // arm F/T force, world
   int anchor_ = 0;  // the odometry's anchor foot (0 = left)
