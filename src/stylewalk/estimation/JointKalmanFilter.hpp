@@ -71,7 +71,12 @@ class JointKalmanFilter {
   bool steady_ = false;
 };
 
-// The 26 joints' filters side by side (the controller's use).
+// The 26 joints' filters side by side (the controller's use):
+//   JointVelocityEstimator kf(JointKalmanParams::fromConfig(config), 0.001);  // the shipped tuning + overrides
+//   kf.reset(encoders);                       // once, at the first reading
+//   kf.update(encoders);                      // every encoder reading, at the rate it was tuned at (1 kHz: in the
+//                                             // simulation each Plant::jointSamples() entry, two per control tick)
+//   kf.velocity();                            // the 26 joint velocity estimates, rad/s
 class JointVelocityEstimator {
  public:
   JointVelocityEstimator(const JointKalmanParams& p, double dt);
