@@ -4,24 +4,11 @@
 
 #include "stylewalk/io/TickLog.hpp"
 #include "stylewalk/math/SO3.hpp"
-#include "stylewalk/walking/Walking.hpp"
+#include "walk_run.hpp"
 
 namespace sw = stylewalk;
 
 namespace {
-// Walks the whole plan in MuJoCo; the log lands in a temporary folder `name`.
-nlohmann::json walkPlan(const sw::walking::WalkingParams& params, const std::string& name) {
-  const auto model = sw::robot::loadModel(sw::robot::defaultModelPath());
-  sw::sim::Plant plant(model, sw::sim::PlantParams{});
-  sw::walking::SimpleWalking walker(model, params, plant.params().control_dt);
-  sw::walking::RunOptions o;
-  o.command = "walk";
-  o.duration_s = walker.duration();
-  o.out = std::filesystem::temp_directory_path() / name;
-  std::filesystem::remove_all(o.out);
-  return sw::walking::run(plant, walker, o);
-}
-
 // An NMPC walk of the whole plan, undisturbed: no fall, no solver failure, steps within 1 cm of the nominal.
 void expectUndisturbedAdjustedWalk(const nlohmann::json& s, const std::string& mode) {
   EXPECT_FALSE(s["fell"].get<bool>());
@@ -34,7 +21,7 @@ void expectUndisturbedAdjustedWalk(const nlohmann::json& s, const std::string& m
 
 TEST(Walk, ScriptedPlanForwardTurnLateralStop) {
   const sw::walking::WalkingParams params;
-  const auto s = walkPlan(params, "stylewalk_walk");
+  const auto s = sw::testing::walk(params, "stylewalk_walk");
 
   EXPECT_FALSE(s["fell"].get<bool>());
   EXPECT_LT(s["final_base_error_m"].get<double>(), 0.10);
@@ -70,7 +57,7 @@ TEST(Walk, ScriptedPlanForwardTurnLateralStop) {
 TEST(Walk, RecedingHorizonPlannerKeepsTheNominalStepsUndisturbed) {
   sw::walking::WalkingParams params;
   params.adjust = sw::walking::AdjustMode::Rhp;
-  const auto s = walkPlan(params, "stylewalk_walk_rhp");
+  const auto s = sw::testing::walk(params, "stylewalk_walk_rhp");
   expectUndisturbedAdjustedWalk(s, "rhp");
   EXPECT_GT(s["timing"]["adjustment"]["calls"].get<int>(), 600);
 }
@@ -79,7 +66,7 @@ TEST(Walk, RecedingHorizonPlannerKeepsTheNominalStepsUndisturbed) {
 TEST(Walk, MpcWithMeasuredComWalksThePlanUndisturbed) {
   sw::walking::WalkingParams params;
   params.adjust = sw::walking::AdjustMode::Mpc;
-  const auto s = walkPlan(params, "stylewalk_walk_mpc");
+  const auto s = sw::testing::walk(params, "stylewalk_walk_mpc");
   expectUndisturbedAdjustedWalk(s, "mpc");
 }
 
@@ -91,7 +78,7 @@ TEST(Walk, InjectedSolverFailuresKeepThePreviousPlan) {
   params.inject_failures_from = 5.0;  // mid-walk: single and double support
   params.inject_failures_for = 0.5;
   params.planner.forward_steps = 8, params.planner.lateral_steps = 0, params.planner.turn_angle = 0;
-  const auto s = walkPlan(params, "stylewalk_walk_failures");
+  const auto s = sw::testing::walk(params, "stylewalk_walk_failures");
   EXPECT_FALSE(s["fell"].get<bool>());
   EXPECT_GE(s["solver_failures"].get<int>(), 10);
   EXPECT_LE(s["solver_failures"].get<int>(), 11);

@@ -3,31 +3,17 @@
 // network's joints as the IK postural.
 #include <gtest/gtest.h>
 
-#include "stylewalk/walking/Walking.hpp"
+#include "walk_run.hpp"
 
 namespace sw = stylewalk;
 
-namespace {
-nlohmann::json walkMann(sw::walking::WalkingParams params, const std::string& name) {
-  const auto model = sw::robot::loadModel(sw::robot::defaultModelPath());
-  sw::sim::Plant plant(model, sw::sim::PlantParams{});
-  params.planner_kind = sw::walking::PlannerKind::Mann;
-  sw::walking::Walking walker(model, params, plant.params().control_dt);
-  sw::walking::RunOptions o;
-  o.command = "walk";
-  o.duration_s = walker.duration();
-  o.out = std::filesystem::temp_directory_path() / name;
-  std::filesystem::remove_all(o.out);
-  return sw::walking::run(plant, walker, o);
-}
-}  // namespace
-
 TEST(WalkMann, MpcWalksForwardOnTheGeneratedPlanInTheNetworksPosture) {
   sw::walking::WalkingParams params;
+  params.planner_kind = sw::walking::PlannerKind::Mann;
   params.adjust = sw::walking::AdjustMode::Mpc;
   params.mann.generator.spatial_scaling = 0.3;  // 0.4 and more fall within 20 s (README)
   params.mann.duration = 20;
-  const auto s = walkMann(params, "stylewalk_walk_mann_mpc");
+  const auto s = sw::testing::walk(params, "stylewalk_walk_mann_mpc");
   EXPECT_EQ(s["planner"], "mann");
   EXPECT_FALSE(s["fell"].get<bool>());
   EXPECT_GT(s["distance_m"].get<double>(), 1.0);
