@@ -13,6 +13,7 @@
 #include "stylewalk/learn/Training.hpp"
 #include "stylewalk/robot/Posture.hpp"
 #include "stylewalk/sim/Renderer.hpp"
+#include "stylewalk/walking/Report.hpp"
 #include "stylewalk/walking/Stand.hpp"
 #include "stylewalk/walking/Walking.hpp"
 
@@ -95,10 +96,11 @@ int walk(const WalkArgs& a) {
   o.pushes = s.pushes;
   o.out = a.run.out;
   const auto summary = sw::walking::run(plant, controller, o);
+  sw::walking::writeWalkReport(a.run.out);
   std::cout << "walk: " << (summary["fell"].get<bool>() ? "FELL" : "no fall") << ", " << summary["steps"]
             << " steps, " << summary["distance_m"].get<double>() << " m from the start, final base "
             << summary["final_base_error_m"].get<double>() << " m from the plan; summary in " << a.run.out
-            << "/summary.json\n";
+            << "/summary.json, report in " << a.run.out << "/report.md\n";
   return 0;
 }
 
@@ -107,6 +109,12 @@ struct RenderArgs {
   sw::sim::RenderParams p;
   bool no_frames = false, no_video = false;
 };
+
+int report(const std::string& dir) {
+  sw::walking::writeWalkReport(dir);
+  std::cout << "report: " << dir << "/report.md, topview.png, posture_torso.png, posture_arms.png\n";
+  return 0;
+}
 
 int render(RenderArgs& a) {
   const std::filesystem::path dir = a.dir;
@@ -150,6 +158,10 @@ int main(int argc, char** argv) {
                        "trajectory adjustment: none, mpc (measured feedback) or rhp (receding-horizon planner)")
       ->check(CLI::IsMember({"none", "mpc", "rhp"}));
 
+  std::string report_dir;
+  auto* report_cmd = app.add_subcommand("report", "(re)write a walk's report: DIR/report.md and its figures");
+  report_cmd->add_option("DIR", report_dir, "run folder of `walk` (summary.json, log.csv)")->required()->check(CLI::ExistingDirectory);
+
   RenderArgs render_args;
   auto* render_cmd = app.add_subcommand("render", "render a run's log into DIR/render: PNG frames, contact sheet, MP4");
   render_cmd->add_option("DIR", render_args.dir, "run folder (holds log.csv)")->required()->check(CLI::ExistingDirectory);
@@ -173,6 +185,7 @@ int main(int argc, char** argv) {
     if (stand_cmd->parsed()) return stand(stand_args);
     if (walk_cmd->parsed()) return walk(walk_args);
     if (render_cmd->parsed()) return render(render_args);
+    if (report_cmd->parsed()) return report(report_dir);
   } catch (const sw::io::InputError& e) {
     std::cerr << "stylewalk: error: " << e.what() << "\n";
     return 2;

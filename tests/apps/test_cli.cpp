@@ -128,6 +128,16 @@ TEST(Cli, WalkWritesTheSummaryOfThePlan) {
   for (const char* k : {"steps", "final_base_error_m", "max_stance_slip_m", "joint_limit_violations", "ik_failures"})
     EXPECT_TRUE(s.contains(k)) << k;
   EXPECT_GT(s["timing"]["control"]["calls"].get<int>(), 1000);
+  ASSERT_GE(s["footsteps"].size(), 2u);  // the first step of each foot, and the landings by 3 s
+  for (const char* k : {"foot", "t_on", "yaw", "nominal", "adjusted"}) EXPECT_TRUE(s["footsteps"][0].contains(k)) << k;
+  for (const char* f : {"report.md", "topview.png", "posture_torso.png", "posture_arms.png"})
+    EXPECT_TRUE(fs::exists(d / "out" / f)) << f;
+  fs::remove(d / "out" / "report.md");
+  EXPECT_EQ(runCli("report " + (d / "out").string()).status, 0);
+  EXPECT_TRUE(fs::exists(d / "out" / "report.md"));
+  ASSERT_EQ(runCli("stand --duration 0.2 --out " + (d / "stand").string()).status, 0);
+  expectRejected("report " + (d / "stand").string(), "not the summary of a walk", d / "none");
+  EXPECT_FALSE(fs::exists(d / "stand" / "report.md"));
   EXPECT_NE(runCli("walk --planner fancy --out " + (d / "out2").string()).status, 0);
 }
 

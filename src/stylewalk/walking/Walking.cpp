@@ -1,6 +1,7 @@
 #include "stylewalk/walking/Walking.hpp"
 
 #include <chrono>
+#include <cmath>
 
 
 namespace stylewalk::walking {
@@ -338,6 +339,18 @@ void Walking::addSummary(nlohmann::json& s, const sim::TrueState& end) const {
   for (int i = 0; i < robot::kJoints && postural_samples_ > 0; ++i)
     rmse[std::string(robot::kJointNames[i])] = std::sqrt(postural_sq_[i] / static_cast<double>(postural_samples_));
   s["postural_rmse_rad"] = rmse;  // measured joints vs the nominal posture (the network's, with mann), walking
+  nlohmann::json steps = nlohmann::json::array();  // every step on the ground by the end: nominal and adjusted
+  for (int f = 0; f < 2; ++f) {
+    const auto &C = control_plan_.feet[f].steps, &N = plan_.plan.feet[f].steps;
+    for (size_t i = 0; i < C.size() && C[i].t_on <= end.t; ++i) {
+      steps.push_back({{"foot", f == 0 ? "left" : "right"},
+                       {"t_on", std::isfinite(C[i].t_on) ? nlohmann::json(C[i].t_on) : nlohmann::json()},
+                       {"yaw", N[i].yaw},
+                       {"nominal", {N[i].position.x(), N[i].position.y()}},
+                       {"adjusted", {C[i].position.x(), C[i].position.y()}}});
+    }
+  }
+  s["footsteps"] = steps;
   if (mpc_) {
     s["mpc_problem"] = {{"variables", mpc_->variables()}, {"constraints", mpc_->constraints()},
                         {"jacobian_nonzeros", mpc_->jacobianNonzeros()}, {"hessian_nonzeros", mpc_->hessianNonzeros()}};

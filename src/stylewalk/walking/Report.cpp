@@ -1,0 +1,156 @@
+#include "stylewalk/walking/Report.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "stylewalk/io/Config.hpp"
+#include "stylewalk/io/Files.hpp"
+#include "stylewalk/io/Plot.hpp"
+#include "stylewalk/io/TickLog.hpp"
+
+namespace stylewalk::walking {
+
+namespace {
+using Json = nlohmann::json;
+constexpr double kGap = std::numeric_limits<double>::quiet_NaN();  // breaks a plotted line
+constexpr double kFootLength = 0.233, kFootWidth = 0.097;          // m, the NMPC's contact rectangle
+
+// Appends the outline of a foot (sole origin x, y, heading yaw) to a series.
+void addFoot(io::PlotSeries& s, double x, double y, double yaw) {
+  const double c = std::cos(yaw), n = std::sin(yaw);
+  for (const auto& [u, v] : {std::pair{1, 1}, {-1, 1}, {-1, -1}, {1, -1}, {1, 1}}) {
+    const double a = 0.5 * kFootLength * u, b = 0.5 * kFootWidth * v;
+    s.x.push_back(x + c * a - n * b);
+    s.y.push_back(y + n * a + c * b);
+  }
+  s.x.push_back(kGap), s.y.push_back(kGap);
+}
+
+io::PlotSeries series(const std::string& label, io::Rgb color) {
+  io::PlotSeries s;
+  s.label = label, s.color = color, s.auto_color = false;
+  return s;
+}
+
+// The row of the log at time t (the last one before it).
+const std::vector<double>& rowAt(const io::LogTable& log, double t) {
+  const int c = log.column("t");
+  size_t i = 0;
+  while (i + 1 < log.rows.size() && log.rows[i + 1][c] <= t) ++i;
+  return log.rows.at(i);
+}
+
+void writeTopView(const std::filesystem::path& dir, const Json& s, const io::LogTable& log) {
+  auto nominal = series("nominal footsteps", {150, 150, 150}), adjusted = series("adjusted footsteps", {30, 90, 200});
+  for (const auto& f : s.at("footsteps")) {
+    addFoot(nominal, f.at("nominal")[0], f.at("nominal")[1], f.at("yaw"));
+    addFoot(adjusted, f.at("adjusted")[0], f.at("adjusted")[1], f.at("yaw"));
+  }
+  auto ref = series("CoM reference", {230, 140, 20}), truth = series("CoM (true)", {20, 20, 20});
+  const int rx = log.column("com_ref_x"), ry = log.column("com_ref_y"), tx = log.column("com_x"), ty = log.column("com_y");
+  const int t = log.column("t");
+  const double until = s.at("fell").get<bool>() ? s.at("fall_time_s").get<double>() : 1e300;  // not the fall itself
+  for (size_t i = 0; i < log.rows.size() && log.rows[i][t] <= until; i += 10) {
+    ref.x.push_back(log.rows[i][rx]), ref.y.push_back(log.rows[i][ry]);
+    truth.x.push_back(log.rows[i][tx]), truth.y.push_back(log.rows[i][ty]);
+  }
+  // a push: an arrow from the CoM, 5 mm per newton, in the push direction (relative to the heading)
+  auto pushes = series("pushes (5 mm/N)", {210, 30, 30});
+  const int qw = log.column("base_qw");
+  for (const auto& p : s.at("pushes")) {
+    if (!p.at("applied").get<bool>()) continue;
+    const auto& r = rowAt(log, p.at("t_s"));
+    const double heading = 2 * std::atan2(r[qw + 3], r[qw]), dir = heading + p.at("dir_deg").get<double>() * M_PI / 180;
+    const double len = 0.005 * p.at("force_n").get<double>(), x0 = r[tx], y0 = r[ty];
+    const double x1 = x0 + len * std::cos(dir), y1 = y0 + len * std::sin(dir);
+    for (const double side : {0.85, -0.85}) {  // shaft, then one barb per side
+      pushes.x.insert(pushes.x.end(), {x0, x1, x1 - 0.2 * len * std::cos(dir + side), kGap});
+      pushes.y.insert(pushes.y.end(), {y0, y1, y1 - 0.2 * len * std::sin(dir + side), kGap});
+    }
+  }
+  std::vector<io::PlotSeries> all = {nominal, adjusted, ref, truth};
+  if (!pushes.x.empty()) all.push_back(pushes);
+  io::writeLinePlot(dir / "topview.png", all, {"top view: footsteps, CoM, pushes", "x (m)", "y (m)", false, 900, 700});
+}
+
+void writePosture(const std::filesystem::path& png, const io::LogTable& log, const std::vector<std::string>& joints,
+                  const std::string& title) {
+  std::vector<io::PlotSeries> all;
+  const int t = log.column("t");
+  for (size_t j = 0; j < joints.size(); ++j) {
+    auto measured = series(joints[j], io::plotColor(static_cast<int>(j)));
+    auto nominal = series("", io::plotColor(static_cast<int>(j)));
+    const int m = log.column("s_" + joints[j]), n = log.column("posture_" + joints[j]);
+    for (size_t i = 0; i < log.rows.size(); i += 10) {
+      measured.x.push_back(log.rows[i][t]), measured.y.push_back(log.rows[i][m]);
+      // the nominal dashed: every other 0.1 s
+      const bool on = static_cast<long>(log.rows[i][t] / 0.1) % 2 == 0;
+      nominal.x.push_back(log.rows[i][t]), nominal.y.push_back(on ? log.rows[i][n] : kGap);
+    }
+    all.push_back(measured), all.push_back(nominal);
+  }
+  io::writeLinePlot(png, all, {title + " (solid: measured; dashed: nominal posture)", "t (s)", "rad", false, 900, 540});
+}
+
+std::string number(const Json& j, int precision = 3) {
+  if (!j.is_number()) return "—";
+  std::ostringstream o;
+  o.precision(precision);
+  o << std::fixed << j.get<double>();
+  return o.str();
+}
+
+std::string markdown(const Json& s) {
+  std::ostringstream md;
+  md << "# Walking run: " << s.value("planner", "?") << " plan, adjustment " << s.value("adjust", "?") << "\n\n";
+  md << "| | |\n|---|---|\n";
+  md << "| fell | " << (s.at("fell").get<bool>() ? "**yes**, at " + number(s.at("fall_time_s"), 2) + " s" : "no") << " |\n";
+  md << "| simulated | " << number(s.at("sim_time_s"), 1) << " s (real-time factor " << number(s.at("realtime_factor"), 2)
+     << ") |\n";
+  md << "| distance | " << number(s.at("distance_m"), 2) << " m, " << s.at("steps") << " steps |\n";
+  md << "| largest step adjustment | " << number(s.at("max_step_adjustment_m")) << " m " << s.at("max_step_adjustment_at").dump()
+     << " |\n";
+  md << "| NMPC solver failures | " << s.at("solver_failures") << " |\n";
+  if (s.contains("joint_velocity_rmse_rad_s")) {
+    const auto& v = s.at("joint_velocity_rmse_rad_s");
+    md << "| joint velocity RMSE vs truth | Kalman " << number(v.at("kalman")) << ", finite differences "
+       << number(v.at("finite_differences")) << " rad/s (ratio " << number(v.at("ratio"), 2) << ") |\n";
+  }
+  md << "\n![top view](topview.png)\n\n## Pushes\n\n| t (s) | force (N) | duration (s) | direction (deg) | body | survived |\n"
+        "|---|---|---|---|---|---|\n";
+  for (const auto& p : s.at("pushes")) {
+    md << "| " << number(p.at("t_s"), 2) << " | " << number(p.at("force_n"), 0) << " | " << number(p.at("duration_s"), 2)
+       << " | " << number(p.at("dir_deg"), 0) << " | " << p.at("body").get<std::string>() << " | "
+       << (p.at("survived").get<bool>() ? "yes" : "**no**") << " |\n";
+  }
+  md << "\n## Timing per layer (ms)\n\n| layer | calls | median | p99 | max | deadline misses |\n|---|---|---|---|---|---|\n";
+  for (const auto& [layer, t] : s.at("timing").items()) {
+    md << "| " << layer << " | " << t.at("calls") << " | " << number(t.at("median_ms")) << " | " << number(t.at("p99_ms"))
+       << " | " << number(t.at("max_ms")) << " | " << t.at("deadline_misses") << " |\n";
+  }
+  md << "\n## Posture: measured vs nominal (RMSE while walking, rad)\n\n| joint | RMSE |\n|---|---|\n";
+  for (const auto& [joint, rmse] : s.at("postural_rmse_rad").items()) md << "| " << joint << " | " << number(rmse) << " |\n";
+  md << "\n![torso](posture_torso.png)\n\n![arms](posture_arms.png)\n";
+  return md.str();
+}
+}  // namespace
+
+void writeWalkReport(const std::filesystem::path& dir) {
+  std::ifstream in(dir / "summary.json");
+  if (!in) throw io::InputError("report: no summary.json in " + dir.string());
+  const Json s = Json::parse(in, nullptr, false);
+  if (s.is_discarded() || s.value("command", "") != "walk" || !s.contains("footsteps")) {
+    throw io::InputError("report: " + (dir / "summary.json").string() + " is not the summary of a walk");
+  }
+  const io::LogTable log = io::readLog(dir / "log.csv");
+  writeTopView(dir, s, log);
+  writePosture(dir / "posture_torso.png", log, {"torso_pitch", "torso_roll", "torso_yaw"}, "torso");
+  writePosture(dir / "posture_arms.png", log, {"l_shoulder_pitch", "r_shoulder_pitch", "l_elbow", "r_elbow"}, "arms");
+  io::writeFileAtomically(dir / "report.md", markdown(s));
+}
+
+}  // namespace stylewalk::walking

@@ -1,0 +1,15 @@
+#pragma once
+// The report of a walking run (paper Figs. 5-8 in spirit), from its folder alone (summary.json, log.csv):
+//  topview.png        nominal vs adjusted footsteps, the CoM reference and the true CoM, the pushes as arrows;
+//  posture_torso.png  torso joints, measured vs the nominal posture (the network's with --planner mann);
+//  posture_arms.png   shoulder pitch and elbow joints, the same;
+//  report.md          the numbers: falls, distance, steps, step adjustment, pushes, per-layer timing, postural
+//                     RMSE per joint, joint-velocity estimates, with the figures.
+#include <filesystem>
+
+namespace stylewalk::walking {
+
+// Throws io::InputError when the folder lacks a walk's summary.json or log.csv.
+void writeWalkReport(const std::filesystem::path& dir);
+
+}  // namespace stylewalk::walking
