@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
-# Quick start 1: set up, build, and run the main job. For now the main job is `stylewalk stand` (10 s standing with
-# a 30 N lateral push), followed by the scripted walk of the trajectory control layer; both are rendered.
-# Output: out/demo/{stand,walk}/{log.csv,summary.json,render/}.
+# Quick start 1: set up, build, and run the main job. For now: `stylewalk stand` (10 s standing with a 30 N lateral
+# push), the scripted walk of the trajectory control layer, and the walk on the network's plan (MANN -> NMPC ->
+# control, config/scenarios/mann_walk.toml); all rendered. Output: out/demo/{stand,walk,mann}/{log.csv,
+# summary.json,render/} and, for the walks, report.md with its figures.
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 "$root/scripts/setup.sh"
@@ -11,4 +12,6 @@ sw="$root/build/apps/stylewalk"
 "$sw" render "$out/stand" --no-frames
 "$sw" walk --planner simple --out "$out/walk"
 "$sw" render "$out/walk" --no-frames --fps 15
-echo "demo: see $out/stand and $out/walk (summary.json, render/contact_sheet.png, render/video.mp4)"
+"$sw" walk --config "$root/config/scenarios/mann_walk.toml" --out "$out/mann"
+"$sw" render "$out/mann" --no-frames --fps 15
+echo "demo: see $out/stand, $out/walk and $out/mann (summary.json, report.md, render/contact_sheet.png, render/video.mp4)"
