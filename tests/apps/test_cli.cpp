@@ -143,11 +143,15 @@ TEST(Cli, WalkWritesTheSummaryOfThePlan) {
 
 TEST(Cli, WalkOnTheNetworksPlan) {
   const auto d = fresh("stylewalk_cli_walk_mann");
-  const Result r = runCli("walk --planner mann --joystick forward --duration 2.5 --out " + (d / "out").string());
+  // the demo's scenario file (mann, mpc); --joystick overrides its joystick
+  const std::string scenario = std::string(STYLEWALK_ROOT_DIR) + "/config/scenarios/mann_walk.toml";
+  const Result r = runCli("walk --config " + scenario + " --joystick forward --duration 2.5 --out " + (d / "out").string());
   ASSERT_EQ(r.status, 0) << r.output;
   std::ifstream in(d / "out" / "summary.json");
   const auto s = nlohmann::json::parse(in);
   EXPECT_EQ(s["planner"], "mann");
+  EXPECT_EQ(s["adjust"], "mpc");
+  EXPECT_EQ(s["mann"]["spatial_scaling"], 0.3);
   EXPECT_EQ(s["mann"]["joystick"], "forward");
   EXPECT_EQ(s["mann"]["regenerations"], 4);  // at 1.5, 1.8, 2.1 and 2.4 s
   EXPECT_EQ(s["postural_rmse_rad"].size(), 26u);
