@@ -52,7 +52,7 @@ MannNominal::MannNominal(const MannPlannerParams& p, const robot::MjModelPtr& mo
 }
 
 bool MannNominal::update(double t, control::Plan& plan) {
-  if (t < next_t_ - 1e-9) return false;
+  if (!due(t)) return false;
   const generation::GeneratedTrajectory& traj = generator_.result();
   const generation::MannPlan resampled = generation::toPlan(traj, p_.generator.mpc_period);
   knots_ = traj.knots;

@@ -37,7 +37,7 @@ class MannNominal {
 
   // At (or after) the next regeneration time: the new trajectory replaces the future of `plan`. True if it did.
   bool update(double t, control::Plan& plan);
-  double nextRegeneration() const { return next_t_; }
+  bool due(double t) const { return t >= next_t_ - 1e-9; }  // a regeneration is due at t
   double period() const { return schedule_.period; }
   int regenerations() const { return regenerations_; }
   // The generated base position at t (from the latest trajectory; held beyond it).

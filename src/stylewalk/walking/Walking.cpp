@@ -118,6 +118,7 @@ int Walking::anchorFoot(double t, const sim::Sensors& sensors) {
 }
 
 void Walking::regenerate(double t) {
+  if (!mann_->due(t)) return;
   // the NMPC's adjustments of the steps the nominal already had survive its replacement
   for (int f = 0; f < 2; ++f) {
     const auto &C = control_plan_.feet[f].steps, &N = plan_.plan.feet[f].steps;
