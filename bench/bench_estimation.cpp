@@ -47,33 +47,6 @@ tu::JointTrack syntheticTrack(double duration) {
   return t;
 }
 
-// The objective as written before the shared gains and the lockstep lanes: one JointKalmanFilter::update per
-// sample, its covariance update until the steady state in every segment (for the before/after figure).
-double plainObjective(const sw::estimation::KalmanParams& xi, const tu::JointTrack& t, const tu::ObjectiveParams& p) {
-  const long window = std::lround(p.drift_window_s / t.dt);
-  double sum = 0;
-  for (std::size_t seg = 0; seg < t.segment_starts.size(); ++seg) {
-    const std::size_t begin = t.segment_starts[seg];
-    const std::size_t end = seg + 1 < t.segment_starts.size() ? t.segment_starts[seg + 1] : t.measured.size();
-    sw::estimation::JointKalmanFilter kf(xi, t.dt);
-    kf.reset(t.measured[begin]);
-    double s_v = t.measured[begin], s_a = s_v, v_a = 0, prev_acc = 0;
-    long since = 0;
-    for (std::size_t k = begin + 1; k < end; ++k) {
-      kf.update(t.measured[k]);
-      const double s = t.measured[k], acc = kf.acceleration();
-      if (++since >= window) {
-        s_v = s_a = s, v_a = kf.velocity(), since = 0;
-      } else {
-        s_v += t.dt * kf.velocity(), v_a += t.dt * acc, s_a += t.dt * v_a;
-      }
-      const double jerk = (acc - prev_acc) / t.dt, e = s - kf.position(), ev = s - s_v, ea = s - s_a;
-      prev_acc = acc;
-      sum -= p.w_jerk * jerk * jerk + p.w_acc * acc * acc + e * e + ev * ev + ea * ea;
-    }
-  }
-  return sum;
-}
 
 }  // namespace
 
@@ -131,7 +104,7 @@ int main(int argc, char** argv) {
     auto t0 = Clock::now();
     double g = 0;
     const int reps = 5;
-    for (int r = 0; r < reps; ++r) g += plainObjective(four[r % 4], track, p.objective);
+    for (int r = 0; r < reps; ++r) g += tu::plainObjective(four[r % 4], track, p.objective);
     const double plain = seconds(t0) / reps;
     t0 = Clock::now();
     for (int r = 0; r < reps; ++r) g += tu::objective(four[r % 4], track, p.objective);

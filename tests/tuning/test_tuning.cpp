@@ -65,36 +65,6 @@ tu::TuningParams smallParams() {
 }
 }  // namespace
 
-namespace {
-// The objective written plainly: one JointKalmanFilter run over the samples, restarted at each segment.
-double plainObjective(const stylewalk::estimation::KalmanParams& xi, const tu::JointTrack& t, const tu::ObjectiveParams& p) {
-  const long window = std::lround(p.drift_window_s / t.dt);
-  double sum = 0;
-  for (std::size_t seg = 0; seg < t.segment_starts.size(); ++seg) {
-    const std::size_t begin = t.segment_starts[seg];
-    const std::size_t end = seg + 1 < t.segment_starts.size() ? t.segment_starts[seg + 1] : t.measured.size();
-    stylewalk::estimation::JointKalmanFilter kf(xi, t.dt);
-    kf.reset(t.measured[begin]);
-    double s_v = t.measured[begin], s_a = s_v, v_a = 0, prev_acc = 0;
-    long since = 0;
-    for (std::size_t k = begin + 1; k < end; ++k) {
-      kf.update(t.measured[k]);
-      const double s = t.measured[k], acc = kf.acceleration();
-      if (++since >= window) {
-        s_v = s_a = s, v_a = kf.velocity(), since = 0;
-      } else {
-        s_v += t.dt * kf.velocity(), v_a += t.dt * acc, s_a += t.dt * v_a;
-      }
-      const double jerk = (acc - prev_acc) / t.dt;
-      prev_acc = acc;
-      sum -= p.w_jerk * jerk * jerk + p.w_acc * acc * acc + std::pow(s - kf.position(), 2) + std::pow(s - s_v, 2) +
-             std::pow(s - s_a, 2);
-    }
-  }
-  return sum;
-}
-}  // namespace
-
 TEST(KalmanObjective, SharedGainsAndLockstepLanesEqualThePlainFilter) {
   auto track = syntheticTrack(5);
   track.segment_starts = {0, 1500, 1501, 2600};  // restarts, one of a single sample
@@ -112,7 +82,7 @@ TEST(KalmanObjective, SharedGainsAndLockstepLanesEqualThePlainFilter) {
   const auto batch = tu::objectives(xi, track, p);
   ASSERT_EQ(batch.size(), xi.size());
   for (std::size_t i = 0; i < xi.size(); ++i) {
-    const double plain = plainObjective(xi[i], track, p);
+    const double plain = tu::plainObjective(xi[i], track, p);
     EXPECT_NEAR(tu::objective(xi[i], track, p), plain, 1e-12 * std::abs(plain)) << i;
     EXPECT_NEAR(batch[i], plain, 1e-12 * std::abs(plain)) << i;
   }

@@ -185,4 +185,30 @@ double velocityRmse(const std::vector<double>& estimate, const JointTrack& t, st
   return count ? std::sqrt(sum / count) : 0.0;
 }
 
+double plainObjective(const estimation::KalmanParams& xi, const JointTrack& t, const ObjectiveParams& p) {
+  const long window = std::lround(p.drift_window_s / t.dt);
+  double sum = 0;
+  for (std::size_t seg = 0; seg < t.segment_starts.size(); ++seg) {
+    const std::size_t begin = t.segment_starts[seg];
+    const std::size_t end = seg + 1 < t.segment_starts.size() ? t.segment_starts[seg + 1] : t.measured.size();
+    estimation::JointKalmanFilter kf(xi, t.dt);
+    kf.reset(t.measured[begin]);
+    double s_v = t.measured[begin], s_a = s_v, v_a = 0, prev_acc = 0;
+    long since = 0;
+    for (std::size_t k = begin + 1; k < end; ++k) {
+      kf.update(t.measured[k]);
+      const double s = t.measured[k], acc = kf.acceleration();
+      if (++since >= window) {
+        s_v = s_a = s, v_a = kf.velocity(), since = 0;
+      } else {
+        s_v += t.dt * kf.velocity(), v_a += t.dt * acc, s_a += t.dt * v_a;
+      }
+      const double jerk = (acc - prev_acc) / t.dt, e = s - kf.position(), ev = s - s_v, ea = s - s_a;
+      prev_acc = acc;
+      sum -= p.w_jerk * jerk * jerk + p.w_acc * acc * acc + e * e + ev * ev + ea * ea;
+    }
+  }
+  return sum;
+}
+
 }  // namespace stylewalk::tuning

@@ -31,6 +31,9 @@ double objective(const estimation::KalmanParams& xi, const JointTrack& track, co
 // 𝒢 of several ξ, four at a time in lockstep (the GA's batch evaluation); equal to objective() of each.
 std::vector<double> objectives(const std::vector<estimation::KalmanParams>& xi, const JointTrack& track,
                                const ObjectiveParams& p);
+// 𝒢 written plainly: one JointKalmanFilter::update per sample, covariances updated in every segment. The reference
+// the two above are tested against, and the benchmark's "before".
+double plainObjective(const estimation::KalmanParams& xi, const JointTrack& track, const ObjectiveParams& p);
 
 // Velocity estimates over the whole track: the filter's, and the windowed finite difference (y_k - y_{k-n}) / (n dt).
 std::vector<double> kalmanVelocity(const estimation::KalmanParams& xi, const JointTrack& track);
