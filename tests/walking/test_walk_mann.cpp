@@ -13,6 +13,7 @@ TEST(WalkMann, MpcWalksForwardOnTheGeneratedPlanInTheNetworksPosture) {
   params.adjust = sw::walking::AdjustMode::Mpc;
   params.mann.generator.spatial_scaling = 0.3;  // 0.4 and more fall within 20 s (README)
   params.mann.duration = 20;
+  params.control.ik.joint_weight = params.control.ik.arm_joint_weight = 10;  // config/scenarios/mann_walk.toml
   const auto s = sw::testing::walk(params, "stylewalk_walk_mann_mpc");
   EXPECT_EQ(s["planner"], "mann");
   EXPECT_FALSE(s["fell"].get<bool>());
@@ -23,12 +24,13 @@ TEST(WalkMann, MpcWalksForwardOnTheGeneratedPlanInTheNetworksPosture) {
   EXPECT_LT(s["final_base_error_m"].get<double>(), 0.25);  // where the network's base ended
   // regenerated every delta_DNN = 0.3 s from the start of walking
   EXPECT_EQ(s["mann"]["regenerations"].get<int>(), static_cast<int>((20 - params.mann.start_time) / 0.3) + 1);
-  // the upper body follows the network's posture, loosely: the IK's angular-momentum task moves the arms and
-  // the neck away from it (README "Trajectory generation"); measured 0.06-0.36 rad per joint
   // the joint Kalman filters (shipped tuning) beat the finite differences of the noisy encoders (paper III-D)
-  EXPECT_LT(s["joint_velocity_rmse_rad_s"]["ratio"].get<double>(), 0.7);  // measured 0.46
+  EXPECT_LT(s["joint_velocity_rmse_rad_s"]["ratio"].get<double>(), 0.7);  // measured 0.54
+  // the upper body follows the network's posture (measured 0.01-0.08 rad; 0.03-0.36 with the default weights).
+  // Not torso roll (0.15): the IK's chest-tilt task keeps the chest upright.
   ASSERT_EQ(s["postural_rmse_rad"].size(), 26u);
-  for (const char* joint : {"torso_pitch", "l_elbow", "r_elbow", "l_shoulder_yaw", "r_shoulder_yaw"}) {
-    EXPECT_LT(s["postural_rmse_rad"][joint].get<double>(), 0.2) << joint;
+  for (const char* joint : {"torso_pitch", "torso_yaw", "neck_pitch", "neck_roll", "l_shoulder_pitch",
+                            "r_shoulder_pitch", "l_shoulder_roll", "r_shoulder_roll", "l_elbow", "r_elbow"}) {
+    EXPECT_LT(s["postural_rmse_rad"][joint].get<double>(), 0.15) << joint;
   }
 }
