@@ -1,5 +1,6 @@
 #include "stylewalk/walking/Report.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <limits>
@@ -44,6 +45,25 @@ const std::vector<double>& rowAt(const io::LogTable& log, double t) {
   return log.rows.at(i);
 }
 
+// Two isolated white points that widen the shorter axis so that a metre is as long on both: the plot scales
+// its axes to the data, and feet drawn on unequal axes look sheared.
+io::PlotSeries equalAspect(const std::vector<io::PlotSeries>& all, double width_over_height) {
+  double lo[2] = {1e300, 1e300}, hi[2] = {-1e300, -1e300};
+  for (const auto& s : all)
+    for (size_t i = 0; i < s.x.size(); ++i) {
+      if (!std::isfinite(s.x[i]) || !std::isfinite(s.y[i])) continue;
+      lo[0] = std::min(lo[0], s.x[i]), hi[0] = std::max(hi[0], s.x[i]);
+      lo[1] = std::min(lo[1], s.y[i]), hi[1] = std::max(hi[1], s.y[i]);
+    }
+  auto frame = series("", {255, 255, 255});
+  if (lo[0] > hi[0]) return frame;
+  const double w = std::max({hi[0] - lo[0], (hi[1] - lo[1]) * width_over_height, 0.1});
+  const double h = w / width_over_height, cx = 0.5 * (lo[0] + hi[0]), cy = 0.5 * (lo[1] + hi[1]);
+  frame.x = {cx - 0.5 * w, kGap, cx + 0.5 * w};
+  frame.y = {cy - 0.5 * h, kGap, cy + 0.5 * h};
+  return frame;
+}
+
 void writeTopView(const std::filesystem::path& dir, const Json& s, const io::LogTable& log) {
   auto nominal = series("nominal footsteps", {150, 150, 150}), adjusted = series("adjusted footsteps", {30, 90, 200});
   for (const auto& f : s.at("footsteps")) {
@@ -74,6 +94,7 @@ void writeTopView(const std::filesystem::path& dir, const Json& s, const io::Log
   }
   std::vector<io::PlotSeries> all = {nominal, adjusted, ref, truth};
   if (!pushes.x.empty()) all.push_back(pushes);
+  all.push_back(equalAspect(all, 1.35));  // the plot area of 900 x 700 px, axes and margins off
   io::writeLinePlot(dir / "topview.png", all, {"top view: footsteps, CoM, pushes", "x (m)", "y (m)", false, 900, 700});
 }
 
