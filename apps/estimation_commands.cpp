@@ -71,7 +71,7 @@ int recordJoints(const std::string& config_file, const fs::path& out, double dur
     sw::sim::Plant plant(model, plant_params);
     plant.reset(sw::robot::initialPosture());
     plant.recordJointSamples(true);
-    sw::walking::SimpleWalking controller(model, walking, plant_params.control_dt);
+    sw::walking::Walking controller(model, walking, plant_params.control_dt);
     sw::robot::JointVector ref = plant.truth().s, ref_vel = sw::robot::JointVector::Zero();
     const double end = controller.duration();
     while (plant.time() < end - 1e-9 && d.samples() < target && !plant.fallen()) {

@@ -25,7 +25,7 @@ const Recorded& recorded() {
     Recorded out;
     const auto model = sw::robot::loadModel(sw::robot::defaultModelPath());
     sw::sim::Plant plant(model, sw::sim::PlantParams{});
-    sw::walking::SimpleWalking walker(model, sw::walking::WalkingParams{}, plant.params().control_dt);
+    sw::walking::Walking walker(model, sw::walking::WalkingParams{}, plant.params().control_dt);
     sw::robot::JointVector s = plant.truth().s, ds = sw::robot::JointVector::Zero();
     for (int k = 0; k < 4000; ++k) {
       const auto t0 = std::chrono::steady_clock::now();

@@ -30,7 +30,7 @@ struct Outcome {
 
 Outcome pushed(const sw::robot::MjModelPtr& model, sw::walking::WalkingParams params, const Scenario& s, double f) {
   sw::sim::Plant plant(model, sw::sim::PlantParams{});
-  sw::walking::SimpleWalking walker(model, params, plant.params().control_dt);
+  sw::walking::Walking walker(model, params, plant.params().control_dt);
   sw::walking::RunOptions o;
   o.command = "walk";
   o.duration_s = s.t_s + kObserve;

@@ -16,7 +16,7 @@ constexpr double kPushTime = 8.75, kPushForce = 68, kPushDuration = 0.2;  // s, 
 double outwardLandingShift(sw::walking::WalkingParams params, const std::string& name) {
   const auto model = sw::robot::loadModel(sw::robot::defaultModelPath());
   sw::sim::Plant plant(model, sw::sim::PlantParams{});
-  sw::walking::SimpleWalking walker(model, params, plant.params().control_dt);
+  sw::walking::Walking walker(model, params, plant.params().control_dt);
   const auto& steps = walker.plan().plan.feet[sw::control::kLeft].steps;
   const int next = walker.plan().plan.feet[sw::control::kLeft].nextAfter(kPushTime);
   EXPECT_GE(next, 0);

@@ -2,39 +2,61 @@
 
 #include <chrono>
 #include <cmath>
-
+#include <initializer_list>
+#include <string_view>
+#include <utility>
 
 namespace stylewalk::walking {
 
+namespace {
+// The value of `s` among the named choices; throws io::InputError listing them.
+template <class E>
+E choose(const std::string& s, std::initializer_list<std::pair<std::string_view, E>> choices) {
+  std::string names;
+  for (const auto& [name, value] : choices) {
+    if (s == name) return value;
+    names += (names.empty() ? "" : " or ") + std::string(name);
+  }
+  throw io::InputError("must be " + names + ", got '" + s + "'");
+}
+
+// A config key read by `parse`; its error names the file and the key.
+template <class Parse>
+auto parseKey(io::Config& c, const std::string& key, const std::string& def, Parse parse) {
+  try {
+    return parse(c.string(key, def));
+  } catch (const io::InputError& e) {
+    throw io::InputError("config " + c.origin() + ": key '" + key + "': " + e.what());
+  }
+}
+
+ExternalForceSource parseExternalForceSource(const std::string& s) {
+  return choose<ExternalForceSource>(s, {{"momentum", ExternalForceSource::Momentum},
+                                         {"arm_ft", ExternalForceSource::ArmFt}});
+}
+
+JointVelocitySource parseJointVelocitySource(const std::string& s) {
+  return choose<JointVelocitySource>(s, {{"finite_differences", JointVelocitySource::FiniteDifferences},
+                                         {"kalman", JointVelocitySource::Kalman}});
+}
+}  // namespace
+
 AdjustMode parseAdjustMode(const std::string& s) {
-  if (s == "none") return AdjustMode::None;
-  if (s == "mpc") return AdjustMode::Mpc;
-  if (s == "rhp") return AdjustMode::Rhp;
-  throw io::InputError("adjustment mode must be none, mpc or rhp, got '" + s + "'");
+  return choose<AdjustMode>(s, {{"none", AdjustMode::None}, {"mpc", AdjustMode::Mpc}, {"rhp", AdjustMode::Rhp}});
 }
 
 PlannerKind parsePlannerKind(const std::string& s) {
-  if (s == "simple") return PlannerKind::Simple;
-  if (s == "mann") return PlannerKind::Mann;
-  throw io::InputError("planner must be simple or mann, got '" + s + "'");
+  return choose<PlannerKind>(s, {{"simple", PlannerKind::Simple}, {"mann", PlannerKind::Mann}});
 }
 
 WalkingParams WalkingParams::fromConfig(io::Config& c) {
   WalkingParams p;
-  try {
-    p.planner_kind = parsePlannerKind(c.string("planner.source", "simple"));
-  } catch (const io::InputError& e) {
-    throw io::InputError("config " + c.origin() + ": key 'planner.source': " + e.what());
-  }
+  p.planner_kind = parseKey(c, "planner.source", "simple", parsePlannerKind);
   p.planner = generation::SimplePlannerParams::fromConfig(c);
   p.mann = MannPlannerParams::fromConfig(c);
   p.control = control::TrajectoryControlParams::fromConfig(c);
   p.mpc = adjustment::CentroidalMpcParams::fromConfig(c);
-  try {
-    p.adjust = parseAdjustMode(c.string("adjustment.mode", "none"));
-  } catch (const io::InputError& e) {
-    throw io::InputError("config " + c.origin() + ": key 'adjustment.mode': " + e.what());
-  }
+  p.adjust = parseKey(c, "adjustment.mode", "none", parseAdjustMode);
   p.min_foot_force = c.number("control.min_foot_force", p.min_foot_force, 0, 500);
   p.velocity_window = c.number("estimation.velocity_window", p.velocity_window, 0.002, 0.12);
   p.velocity_filter_time = c.number("estimation.velocity_filter_time", p.velocity_filter_time, 0, 1);
@@ -43,21 +65,11 @@ WalkingParams WalkingParams::fromConfig(io::Config& c) {
   p.feedback_gain[2] = c.number("adjustment.feedback_gain_angular_momentum", p.feedback_gain[2], 0, 1);
   p.external_force_filter_time = c.number("estimation.external_force_filter_time", p.external_force_filter_time, 0, 1);
   p.disturbance = adjustment::DisturbanceParams::fromConfig(c);
-  const std::string source = c.string("estimation.external_force_source", "momentum");
-  if (source != "momentum" && source != "arm_ft") {
-    throw io::InputError("config " + c.origin() + ": key 'estimation.external_force_source' must be momentum or arm_ft, got '" +
-                         source + "'");
-  }
-  p.external_force_source = source == "momentum" ? ExternalForceSource::Momentum : ExternalForceSource::ArmFt;
+  p.external_force_source = parseKey(c, "estimation.external_force_source", "momentum", parseExternalForceSource);
   p.inject_failures_from = c.number("adjustment.inject_failures_from", p.inject_failures_from, 0, 1e6);
   p.inject_failures_for = c.number("adjustment.inject_failures_for", p.inject_failures_for, 0, 1e6);
   p.momentum_observer_time = c.number("estimation.momentum_observer_time", p.momentum_observer_time, 0.004, 1);
-  const std::string velocity = c.string("estimation.joint_velocity", "finite_differences");
-  if (velocity != "finite_differences" && velocity != "kalman") {
-    throw io::InputError("config " + c.origin() +
-                         ": key 'estimation.joint_velocity' must be finite_differences or kalman, got '" + velocity + "'");
-  }
-  p.joint_velocity = velocity == "kalman" ? JointVelocitySource::Kalman : JointVelocitySource::FiniteDifferences;
+  p.joint_velocity = parseKey(c, "estimation.joint_velocity", "finite_differences", parseJointVelocitySource);
   p.kalman = estimation::JointKalmanParams::fromConfig(c);
   return p;
 }
@@ -244,10 +256,11 @@ void Walking::adjust(double t) {
 
 void Walking::step(const sim::Sensors& sensors, robot::JointVector& s_ref, robot::JointVector& ds_ref) {
   const auto t_start = std::chrono::steady_clock::now();
-  const double t = last_t_ = sensors.t;
+  const double t = sensors.t;
   if (mann_) regenerate(t);
+  posture_ = control_plan_.postureAt(t);
   if (t >= walk_start_) {
-    postural_sq_ += (sensors.s - control_plan_.postureAt(t)).cwiseAbs2();
+    postural_sq_ += (sensors.s - posture_).cwiseAbs2();
     ++postural_samples_;
   }
   const int anchor = anchorFoot(t, sensors);
@@ -312,8 +325,7 @@ void Walking::logValues(double* v) const {
                            external_force_.z(), observed_force_.x(), observed_force_.y(), arm_world_[0].x(), arm_world_[0].y(), arm_world_[0].z(),
                            arm_world_[1].x(), arm_world_[1].y(), arm_world_[1].z()};
   v = std::copy(std::begin(values), std::end(values), v);
-  const robot::JointVector posture = control_plan_.postureAt(last_t_);
-  std::copy(posture.data(), posture.data() + robot::kJoints, v);
+  std::copy(posture_.data(), posture_.data() + robot::kJoints, v);
 }
 
 void Walking::addSummary(nlohmann::json& s, const sim::TrueState& end) const {

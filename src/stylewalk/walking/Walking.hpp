@@ -67,7 +67,6 @@ class Walking : public Controller {
   }
 
   const generation::SimplePlan& plan() const { return plan_; }
-  const control::Plan& controlPlan() const { return control_plan_; }
   double duration() const { return mann_ ? p_.mann.duration : plan_.end_time; }
   const math::QpProblem& lastIkProblem() const { return control_.ik().lastProblem(); }
 
@@ -106,7 +105,7 @@ class Walking : public Controller {
   Eigen::Vector3d arm_world_[2] = {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};  // arm F/T force, world
   int anchor_ = 0;  // the odometry's anchor foot (0 = left)
   long tick_ = 0;
-  double last_t_ = 0;  // s, of the last step()
+  robot::JointVector posture_ = robot::JointVector::Zero();  // the nominal posture of the last step()
   int ticks_per_mpc_ = 25;
   io::TimingStats control_timing_, adjustment_timing_;
   // measured joints vs the nominal posture (the IK postural) from walk_start_ on: sums of squares, samples
@@ -115,6 +114,5 @@ class Walking : public Controller {
   double max_adjustment_ = 0;
   nlohmann::json max_adjustment_at_ = nullptr;
 };
-using SimpleWalking = Walking;  // the name before the MANN planner
 
 }  // namespace stylewalk::walking
