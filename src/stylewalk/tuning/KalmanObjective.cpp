@@ -17,13 +17,17 @@ ObjectiveParams ObjectiveParams::fromConfig(io::Config& c) {
 
 namespace {
 
-// Calls f(k, filter) for every sample k after its segment's first, the filter updated with sample k.
+// One past the last sample of segment s.
+std::size_t segmentEnd(const JointTrack& t, std::size_t s) {
+  return s + 1 < t.segment_starts.size() ? t.segment_starts[s + 1] : t.measured.size();
+}
+
+// Calls f(k, filter, first) for every sample k, the filter reset at its segment's first and updated with the others.
 template <class F>
 void runFilter(const estimation::KalmanParams& xi, const JointTrack& t, F&& f) {
   estimation::JointKalmanFilter kf(xi, t.dt);
-  const std::size_t n = t.measured.size();
   for (std::size_t s = 0; s < t.segment_starts.size(); ++s) {
-    const std::size_t begin = t.segment_starts[s], end = s + 1 < t.segment_starts.size() ? t.segment_starts[s + 1] : n;
+    const std::size_t begin = t.segment_starts[s], end = segmentEnd(t, s);
     kf.reset(t.measured[begin]);
     f(begin, kf, true);
     for (std::size_t k = begin + 1; k < end; ++k) {
@@ -60,10 +64,9 @@ template <int kLanes>
 void objectiveLanes(const estimation::KalmanParams* xi, const JointTrack& t, const ObjectiveParams& p, double* out) {
   const double dt = t.dt;
   const auto window = static_cast<long>(std::lround(p.drift_window_s / dt));
-  const std::size_t n = t.measured.size();
   std::size_t longest = 0;
   for (std::size_t s = 0; s < t.segment_starts.size(); ++s) {
-    const std::size_t end = s + 1 < t.segment_starts.size() ? t.segment_starts[s + 1] : n;
+    const std::size_t end = segmentEnd(t, s);
     longest = std::max(longest, end - t.segment_starts[s]);
   }
   std::array<std::vector<Eigen::Vector3d>, kLanes> gains;
@@ -79,7 +82,7 @@ void objectiveLanes(const estimation::KalmanParams* xi, const JointTrack& t, con
   const double wj = p.w_jerk, wa = p.w_acc;
   const double* y = t.measured.data();
   for (std::size_t s = 0; s < t.segment_starts.size(); ++s) {
-    const std::size_t begin = t.segment_starts[s], end = s + 1 < t.segment_starts.size() ? t.segment_starts[s + 1] : n;
+    const std::size_t begin = t.segment_starts[s], end = segmentEnd(t, s);
     if (begin >= end) continue;
     // the segment's first sample: the prior (s0, 0, 0); every integral starts there; contributes 0
     for (int l = 0; l < kLanes; ++l) {
@@ -160,9 +163,8 @@ std::vector<double> kalmanVelocity(const estimation::KalmanParams& xi, const Joi
 
 std::vector<double> finiteDifferenceVelocity(const JointTrack& t, int window) {
   std::vector<double> v(t.measured.size(), 0.0);
-  const std::size_t n = t.measured.size();
   for (std::size_t s = 0; s < t.segment_starts.size(); ++s) {
-    const std::size_t begin = t.segment_starts[s], end = s + 1 < t.segment_starts.size() ? t.segment_starts[s + 1] : n;
+    const std::size_t begin = t.segment_starts[s], end = segmentEnd(t, s);
     for (std::size_t k = begin + 1; k < end; ++k) {
       const std::size_t back = std::min<std::size_t>(window, k - begin);
       v[k] = (t.measured[k] - t.measured[k - back]) / (back * t.dt);
@@ -179,35 +181,35 @@ double velocityRmse(const std::vector<double>& estimate, const JointTrack& t, st
   std::size_t count = 0;
   for (std::size_t s = 0; s < t.segment_starts.size(); ++s) {
     const std::size_t begin = t.segment_starts[s] + skip;
-    const std::size_t end = s + 1 < t.segment_starts.size() ? t.segment_starts[s + 1] : t.measured.size();
+    const std::size_t end = segmentEnd(t, s);
     for (std::size_t k = begin; k < end; ++k, ++count) sum += std::pow(estimate[k] - t.true_velocity[k], 2);
   }
   return count ? std::sqrt(sum / count) : 0.0;
 }
 
 double plainObjective(const estimation::KalmanParams& xi, const JointTrack& t, const ObjectiveParams& p) {
-  const long window = std::lround(p.drift_window_s / t.dt);
-  double sum = 0;
-  for (std::size_t seg = 0; seg < t.segment_starts.size(); ++seg) {
-    const std::size_t begin = t.segment_starts[seg];
-    const std::size_t end = seg + 1 < t.segment_starts.size() ? t.segment_starts[seg + 1] : t.measured.size();
-    estimation::JointKalmanFilter kf(xi, t.dt);
-    kf.reset(t.measured[begin]);
-    double s_v = t.measured[begin], s_a = s_v, v_a = 0, prev_acc = 0;
-    long since = 0;
-    for (std::size_t k = begin + 1; k < end; ++k) {
-      kf.update(t.measured[k]);
-      const double s = t.measured[k], acc = kf.acceleration();
-      if (++since >= window) {
-        s_v = s_a = s, v_a = kf.velocity(), since = 0;
-      } else {
-        s_v += t.dt * kf.velocity(), v_a += t.dt * acc, s_a += t.dt * v_a;
-      }
-      const double jerk = (acc - prev_acc) / t.dt, e = s - kf.position(), ev = s - s_v, ea = s - s_a;
-      prev_acc = acc;
-      sum -= p.w_jerk * jerk * jerk + p.w_acc * acc * acc + e * e + ev * ev + ea * ea;
+  const double dt = t.dt;
+  const auto window = static_cast<long>(std::lround(p.drift_window_s / dt));
+  double sum = 0, prev_acc = 0, s_v = 0, s_a = 0, v_a = 0;
+  long since_restart = 0;
+  runFilter(xi, t, [&](std::size_t k, const estimation::JointKalmanFilter& kf, bool first) {
+    const double s = t.measured[k], acc = kf.acceleration();
+    if (first || ++since_restart >= window) {  // the integrals restart from the measurement
+      s_v = s_a = s;
+      v_a = kf.velocity();
+      since_restart = 0;
+      if (first) prev_acc = acc;
+    } else {
+      s_v += dt * kf.velocity();  // ŝ^v: position integrated from the estimated velocity
+      v_a += dt * acc;            // ŝ^a: integrated twice from the estimated acceleration
+      s_a += dt * v_a;
     }
-  }
+    const double jerk = (acc - prev_acc) / dt;
+    prev_acc = acc;
+    const double e = s - kf.position(), ev = s - s_v, ea = s - s_a;
+    // paper eq. kf_ga_of: G_i = -(w_j jerk² + w_a acc² + (s - ŝ)² + (s - ŝ^v)² + (s - ŝ^a)²)
+    sum -= p.w_jerk * jerk * jerk + p.w_acc * acc * acc + e * e + ev * ev + ea * ea;
+  });
   return sum;
 }
 
