@@ -239,16 +239,18 @@ TEST(MannGenerator, PlanIsResampledAtTheMpcPeriod) {
   gen::GeneratedTrajectory t;
   g.generate(g.initialState(robot::initialPosture(), standingBase(), 1.5), gen::joystickPreset("forward"), t);
   const auto p = gen::toPlan(t, 0.05);
-  EXPECT_EQ(p.plan.centroidal.t0, 1.5);
-  EXPECT_EQ(p.plan.centroidal.dt, 0.05);
-  ASSERT_EQ(p.plan.centroidal.samples.size(), 49u);  // 2.4 s / 50 ms + 1
-  ASSERT_EQ(p.joints.size(), 49u);
-  EXPECT_NEAR((p.plan.centroidal.samples[0].com - t.knots[0].com).norm(), 0, 1e-12);
+  EXPECT_EQ(p.centroidal.t0, 1.5);
+  EXPECT_EQ(p.centroidal.dt, 0.05);
+  ASSERT_EQ(p.centroidal.samples.size(), 49u);  // 2.4 s / 50 ms + 1
+  ASSERT_EQ(p.postures.samples.size(), 49u);
+  EXPECT_EQ(p.postures.t0, 1.5);
+  EXPECT_EQ(p.postures.dt, 0.05);
+  EXPECT_NEAR((p.centroidal.samples[0].com - t.knots[0].com).norm(), 0, 1e-12);
   // 0.15 s = knot 2.5: the mean of knots 2 and 3 (first order)
-  EXPECT_NEAR((p.plan.centroidal.samples[3].com - 0.5 * (t.knots[2].com + t.knots[3].com)).norm(), 0, 1e-12);
-  EXPECT_NEAR((p.plan.centroidal.samples.back().com - t.knots.back().com).norm(), 0, 1e-12);
-  for (int f = 0; f < 2; ++f) EXPECT_EQ(p.plan.feet[f].steps.size(), t.feet[f].steps.size());
-  EXPECT_EQ(p.plan.posture, t.knots[0].s);
+  EXPECT_NEAR((p.centroidal.samples[3].com - 0.5 * (t.knots[2].com + t.knots[3].com)).norm(), 0, 1e-12);
+  EXPECT_NEAR((p.centroidal.samples.back().com - t.knots.back().com).norm(), 0, 1e-12);
+  for (int f = 0; f < 2; ++f) EXPECT_EQ(p.feet[f].steps.size(), t.feet[f].steps.size());
+  EXPECT_EQ(p.posture, t.knots[0].s);
 }
 
 TEST(MannGenerator, PlanCarriesTheGeneratedContactsInRobotTime) {
@@ -258,14 +260,14 @@ TEST(MannGenerator, PlanCarriesTheGeneratedContactsInRobotTime) {
   const auto p = gen::toPlan(t, 0.05);
   int swings = 0;
   for (int f = 0; f < 2; ++f) {
-    const auto& steps = p.plan.feet[f].steps;
+    const auto& steps = p.feet[f].steps;
     ASSERT_GE(steps.size(), 2u);
     EXPECT_EQ(steps.front().t_on, -std::numeric_limits<double>::infinity());  // standing at the start
     for (size_t i = 1; i < steps.size(); ++i, ++swings) {
       const double swing = steps[i].t_on - steps[i - 1].t_off;  // robot time: eta x the network's
       EXPECT_GT(swing, 3 * 0.04 - 1e-9);                         // at least the two trigger delays
-      EXPECT_EQ(p.plan.feet[f].activeAt(0.5 * (steps[i].t_on + steps[i - 1].t_off)), -1);
-      EXPECT_EQ(p.plan.feet[f].nextAfter(steps[i - 1].t_off + 1e-6), int(i));
+      EXPECT_EQ(p.feet[f].activeAt(0.5 * (steps[i].t_on + steps[i - 1].t_off)), -1);
+      EXPECT_EQ(p.feet[f].nextAfter(steps[i - 1].t_off + 1e-6), int(i));
     }
   }
   EXPECT_GE(swings, 2);

@@ -47,7 +47,7 @@ const ControlOutput& TrajectoryController::step(const Plan& plan, double t, cons
   targets_.root = math::rotZ(yaw) * root_tilt_;
   targets_.angular_momentum = ik_.model().totalMass() * ref.ang_mom;
   targets_.posture = plan.postureAt(t);
-  targets_.posture_velocity = plan.postures.samples.empty() ? robot::JointVector::Zero() : plan.postures.velocity(t);
+  targets_.posture_velocity = plan.postures.velocity(t);  // zero without samples
   if (p_.measured_tilt && fb.base_orientation_valid) ik_.setBaseTilt(fb.base_orientation);
   out_.ik_status = ik_.step(targets_, dt);
   out_.s_ref = ik_.joints();

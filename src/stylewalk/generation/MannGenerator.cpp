@@ -130,7 +130,7 @@ void MannTrajectoryGenerator::generate(const GenerationState& x0, const Joystick
   }
 }
 
-MannPlan toPlan(const GeneratedTrajectory& traj, double mpc_period) {
+control::Plan toPlan(const GeneratedTrajectory& traj, double mpc_period) {
   const auto& K = traj.knots;
   const double dt = K.size() > 1 ? K[1].t - K[0].t : mpc_period;
   std::vector<Eigen::VectorXd> knots;
@@ -141,22 +141,22 @@ MannPlan toPlan(const GeneratedTrajectory& traj, double mpc_period) {
     knots.push_back(v);
   }
   const auto samples = resampleLinear(knots, dt, mpc_period, K.back().t - K.front().t);
-  MannPlan out;
-  out.plan.feet[0] = traj.feet[0];
-  out.plan.feet[1] = traj.feet[1];
-  out.plan.posture = K.front().s;
-  out.plan.centroidal.t0 = K.front().t;
-  out.plan.centroidal.dt = mpc_period;
+  control::Plan out;
+  out.feet[0] = traj.feet[0];
+  out.feet[1] = traj.feet[1];
+  out.posture = K.front().s;
+  out.centroidal.t0 = out.postures.t0 = K.front().t;
+  out.centroidal.dt = out.postures.dt = mpc_period;
   for (const auto& v : samples) {
     control::CentroidalSample c;
     c.com = v.segment<3>(0);
     c.com_vel = v.segment<3>(3);
     c.ang_mom = v.segment<3>(6);
-    out.plan.centroidal.samples.push_back(c);
-    out.joints.push_back(v.tail<robot::kJoints>());
+    out.centroidal.samples.push_back(c);
+    out.postures.samples.push_back(v.tail<robot::kJoints>());
   }
   // not generated: the ZMP of the linear inverted pendulum, zmp = c - c_z / g * cddot (central differences)
-  auto& S = out.plan.centroidal.samples;
+  auto& S = out.centroidal.samples;
   for (size_t k = 0; k < S.size(); ++k) {
     const size_t a = k > 0 ? k - 1 : k, b = std::min(k + 1, S.size() - 1);
     const double span = std::max<double>(static_cast<double>(b - a), 1.0) * mpc_period;

@@ -84,13 +84,9 @@ class MannTrajectoryGenerator {
   MannAutoregression net_;
 };
 
-// C3: the trajectory resampled every T_MPC over its horizon, with the ZMP of the linear inverted pendulum.
-// The plan's posture is the joints of the first knot; `joints` holds them at every sample.
-struct MannPlan {
-  control::Plan plan;
-  std::vector<robot::JointVector> joints;
-};
-MannPlan toPlan(const GeneratedTrajectory& traj, double mpc_period);
+// C3: the trajectory resampled every T_MPC over its horizon, with the ZMP of the linear inverted pendulum; the
+// joints at every sample in `postures` (`posture`: those of the first knot).
+control::Plan toPlan(const GeneratedTrajectory& traj, double mpc_period);
 
 // C2 in lockstep: the first trajectory from the initial state, then each next one from the state at the
 // merge index of the previous, every delta_DNN.

@@ -41,7 +41,6 @@ MannNominal::MannNominal(const MannPlannerParams& p, const robot::MjModelPtr& mo
     plan.feet[f].steps.reserve(kStepCapacity);
     plan.feet[f].steps.push_back(x0.contact[f]);  // on the ground from -inf
   }
-  com_shift_ = p.com_height - x0.com.z();
   planStanding(x0.com, plan);
   plan.posture = standing;
   knots_.emplace_back();
@@ -54,7 +53,7 @@ MannNominal::MannNominal(const MannPlannerParams& p, const robot::MjModelPtr& mo
 bool MannNominal::update(double t, control::Plan& plan) {
   if (!due(t)) return false;
   const generation::GeneratedTrajectory& traj = generator_.result();
-  const generation::MannPlan resampled = generation::toPlan(traj, p_.generator.mpc_period);
+  const control::Plan resampled = generation::toPlan(traj, p_.generator.mpc_period);
   knots_ = traj.knots;
   merge(resampled, plan);
   // the next one starts at the merge index, with the joystick as the user holds it now; `traj` is the worker's
@@ -68,24 +67,24 @@ bool MannNominal::update(double t, control::Plan& plan) {
 
 void MannNominal::planStanding(const Eigen::Vector3d& com0, control::Plan& plan) const {
   // the CoM lowers to com_height along half a cosine in the first 80 % of the standing time
-  const double dt = p_.generator.mpc_period, t_settle = 0.8 * p_.start_time;
+  const double dt = p_.generator.mpc_period, t_settle = 0.8 * p_.start_time, shift = p_.com_height - com0.z();
   plan.centroidal.t0 = 0;
   plan.centroidal.dt = dt;
   plan.centroidal.samples.clear();
   for (int k = 0; k * dt <= p_.start_time + 1e-9; ++k) {
     const double a = std::min(k * dt / t_settle, 1.0);
     control::CentroidalSample s;
-    s.com = com0 + Eigen::Vector3d(0, 0, com_shift_ * 0.5 * (1 - std::cos(M_PI * a)));
-    s.com_vel.z() = a < 1 ? com_shift_ * 0.5 * M_PI / t_settle * std::sin(M_PI * a) : 0.0;
+    s.com = com0 + Eigen::Vector3d(0, 0, shift * 0.5 * (1 - std::cos(M_PI * a)));
+    s.com_vel.z() = a < 1 ? shift * 0.5 * M_PI / t_settle * std::sin(M_PI * a) : 0.0;
     s.zmp = com0.head<2>();
     plan.centroidal.samples.push_back(s);
   }
 }
 
-void MannNominal::merge(const generation::MannPlan& traj, control::Plan& plan) const {
+void MannNominal::merge(const control::Plan& traj, control::Plan& plan) const {
   for (int f = 0; f < 2; ++f) {
     auto& steps = plan.feet[f].steps;
-    const auto& fresh = traj.plan.feet[f].steps;
+    const auto& fresh = traj.feet[f].steps;
     // fresh[0] is the contact the trajectory starts from: the plan's step with the same touchdown
     size_t j = steps.size();
     while (j > 0 && steps[j - 1].t_on != fresh.front().t_on) --j;
@@ -93,15 +92,13 @@ void MannNominal::merge(const generation::MannPlan& traj, control::Plan& plan) c
     steps.resize(j - 1);
     steps.insert(steps.end(), fresh.begin(), fresh.end());
   }
-  plan.centroidal = traj.plan.centroidal;
+  plan.centroidal = traj.centroidal;
   for (auto& sample : plan.centroidal.samples) {  // the authors' constant CoM height (the network's bobs)
     sample.com.z() = p_.com_height;
     sample.com_vel.z() = 0;
   }
-  plan.posture = traj.plan.posture;
-  plan.postures.t0 = traj.plan.centroidal.t0;
-  plan.postures.dt = traj.plan.centroidal.dt;
-  plan.postures.samples = traj.joints;
+  plan.posture = traj.posture;
+  plan.postures = traj.postures;
 }
 
 Eigen::Vector3d MannNominal::baseAt(double t) const {

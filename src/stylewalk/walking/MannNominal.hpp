@@ -44,7 +44,7 @@ class MannNominal {
   Eigen::Vector3d baseAt(double t) const;
 
  private:
-  void merge(const generation::MannPlan& traj, control::Plan& plan) const;
+  void merge(const control::Plan& traj, control::Plan& plan) const;
   void planStanding(const Eigen::Vector3d& com0, control::Plan& plan) const;
 
   MannPlannerParams p_;
@@ -53,7 +53,6 @@ class MannNominal {
   generation::RegenerationSchedule schedule_;
   std::vector<generation::GeneratedKnot> knots_;  // the latest trajectory's
   double next_t_ = 0;
-  double com_shift_ = 0;  // m, com_height - the network's standing CoM height
   int regenerations_ = 0;
 };
 
