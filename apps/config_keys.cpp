@@ -5,6 +5,7 @@
 #include "stylewalk/learn/Training.hpp"
 #include "stylewalk/mocap/DatasetBuilder.hpp"
 #include "stylewalk/robot/MujocoModel.hpp"
+#include "stylewalk/sim/Push.hpp"
 #include "stylewalk/tuning/KalmanTuning.hpp"
 #include "stylewalk/walking/Walking.hpp"
 
@@ -13,6 +14,7 @@ namespace sw = stylewalk;
 void acceptEveryKey(sw::io::Config& c) {
   c.path("model.path", sw::robot::defaultModelPath());
   sw::sim::PlantParams::fromConfig(c);
+  sw::sim::pushesFromConfig(c);
   sw::walking::WalkingParams::fromConfig(c);
   sw::learn::TrainParams::fromConfig(c);
   sw::generation::MannGeneratorParams::fromConfig(c);

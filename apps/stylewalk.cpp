@@ -48,14 +48,16 @@ struct Setup {
 
 Setup loadSetup(const RunArgs& a) {
   Setup s;
-  for (const auto& p : a.pushes) s.pushes.push_back(sw::sim::parsePush(p));
   if (!a.config.empty()) s.config = sw::io::Config::fromFile(a.config);
+  s.pushes = sw::sim::pushesFromConfig(s.config);  // the scenario's [[pushes]], then --push adds to them
+  for (const auto& p : a.pushes) s.pushes.push_back(sw::sim::parsePush(p));
   const auto model_path = s.config.path("model.path", sw::robot::defaultModelPath());
   s.plant = sw::sim::PlantParams::fromConfig(s.config);
   s.walking = sw::walking::WalkingParams::fromConfig(s.config);
   acceptEveryKey(s.config);  // one config file serves every subcommand
   s.config.rejectUnknown();
   s.model = sw::robot::loadModel(model_path);
+  sw::sim::checkPushBodies(s.pushes, s.model.get());
   return s;
 }
 
@@ -80,27 +82,65 @@ struct WalkArgs {
   std::string adjust;    // empty: adjustment.mode of the config (default none)
   std::string joystick;  // empty: planner.mann.joystick of the config
   std::string model;     // empty: planner.mann.model of the config
+  bool realtime = false; // pace to the wall clock, the NMPC in its own thread
 };
 
-int walk(const WalkArgs& a) {
+// `walk` and `demo`: the run, its summary (command, extra keys merged in) and its report.
+nlohmann::json walkAndReport(const WalkArgs& a, const std::string& command, const nlohmann::json& extra) {
   Setup s = loadSetup(a.run);
   if (!a.adjust.empty()) s.walking.adjust = sw::walking::parseAdjustMode(a.adjust);
   if (!a.planner.empty()) s.walking.planner_kind = sw::walking::parsePlannerKind(a.planner);
   if (!a.joystick.empty()) s.walking.mann.joystick = a.joystick;
   if (!a.model.empty()) s.walking.mann.model = a.model;
+  s.walking.threaded = a.realtime;
   sw::sim::Plant plant(s.model, s.plant);
   sw::walking::Walking controller(s.model, s.walking, s.plant.control_dt);
   sw::walking::RunOptions o;
-  o.command = "walk";
+  o.command = command;
   o.duration_s = a.run.duration > 0 ? a.run.duration : controller.duration();
   o.pushes = s.pushes;
   o.out = a.run.out;
+  o.realtime = a.realtime;
+  o.extra = extra;
+  o.extra["config"] = a.run.config.empty() ? nlohmann::json(nullptr)
+                                           : nlohmann::json(std::filesystem::absolute(a.run.config).string());
   const auto summary = sw::walking::run(plant, controller, o);
   sw::walking::writeWalkReport(a.run.out);
+  return summary;
+}
+
+int walk(const WalkArgs& a) {
+  const auto summary = walkAndReport(a, "walk", nlohmann::json::object());
   std::cout << "walk: " << (summary["fell"].get<bool>() ? "FELL" : "no fall") << ", " << summary["steps"]
             << " steps, " << summary["distance_m"].get<double>() << " m from the start, final base "
             << summary["final_base_error_m"].get<double>() << " m from the plan; summary in " << a.run.out
             << "/summary.json, report in " << a.run.out << "/report.md\n";
+  return 0;
+}
+
+struct DemoArgs {
+  WalkArgs walk;
+  std::string experiment = "mpc";
+};
+
+// `demo`: one of the paper's experiments (config/experiments/<name>.toml unless --config) end to end.
+int demo(DemoArgs a) {
+  const std::filesystem::path scenario =
+      std::filesystem::path(STYLEWALK_ROOT) / "config" / "experiments" / (a.experiment + ".toml");
+  if (a.walk.run.config.empty()) a.walk.run.config = scenario.string();
+  const auto summary = walkAndReport(a.walk, "demo", {{"experiment", a.experiment}});
+  std::cout << "demo (" << a.experiment << "): " << summary["sim_time_s"].get<double>() << " s simulated, ";
+  if (summary["fell"].get<bool>()) {
+    std::cout << "the robot FELL at " << summary["fall_time_s"].get<double>() << " s";
+  } else {
+    std::cout << "no fall";
+  }
+  for (const auto& p : summary["pushes"]) {
+    const std::string label = p["label"].get<std::string>();
+    std::cout << "; push " << (label.empty() ? "" : label + " ") << "at " << p["t_s"].get<double>() << " s: "
+              << (!p["applied"].get<bool>() ? "not reached" : p["survived"].get<bool>() ? "survived" : "not survived");
+  }
+  std::cout << "\nreport in " << a.walk.run.out << "/report.md, summary in " << a.walk.run.out << "/summary.json\n";
   return 0;
 }
 
@@ -158,9 +198,23 @@ int main(int argc, char** argv) {
                        "trajectory adjustment: none, mpc (measured feedback) or rhp (receding-horizon planner)")
       ->check(CLI::IsMember({"none", "mpc", "rhp"}));
 
+  walk_cmd->add_flag("--realtime", walk_args.realtime,
+                     "pace the simulation to the wall clock (real-time factor 1), the NMPC in its own thread");
+
+  DemoArgs demo_args;
+  auto* demo_cmd = app.add_subcommand(
+      "demo", "one of the paper's experiments end to end (MANN -> NMPC -> control, pushes), with its report");
+  addRunOptions(demo_cmd, demo_args.walk.run, 0.0);
+  demo_cmd->get_option("--config")->description("scenario file instead of config/experiments/<experiment>.toml");
+  demo_cmd->get_option("--duration")->description("simulated time, s (0 = the scenario's planner.mann.duration)");
+  demo_cmd->add_option("--experiment", demo_args.experiment, "mpc (T_MPC 50 ms, gamma 0.6) or rhp (60 ms, gamma 0.7)")
+      ->check(CLI::IsMember({"mpc", "rhp"}));
+  demo_cmd->add_flag("--realtime", demo_args.walk.realtime,
+                     "pace the simulation to the wall clock (real-time factor 1), the NMPC in its own thread");
+
   std::string report_dir;
   auto* report_cmd = app.add_subcommand("report", "(re)write a walk's report: DIR/report.md and its figures");
-  report_cmd->add_option("DIR", report_dir, "run folder of `walk` (summary.json, log.csv)")->required()->check(CLI::ExistingDirectory);
+  report_cmd->add_option("DIR", report_dir, "run folder of `walk` or `demo` (summary.json, log.csv)")->required()->check(CLI::ExistingDirectory);
 
   RenderArgs render_args;
   auto* render_cmd = app.add_subcommand("render", "render a run's log into DIR/render: PNG frames, contact sheet, MP4");
@@ -184,6 +238,7 @@ int main(int argc, char** argv) {
     if (const auto rc = learn_commands.run()) return *rc;
     if (stand_cmd->parsed()) return stand(stand_args);
     if (walk_cmd->parsed()) return walk(walk_args);
+    if (demo_cmd->parsed()) return demo(demo_args);
     if (render_cmd->parsed()) return render(render_args);
     if (report_cmd->parsed()) return report(report_dir);
   } catch (const sw::io::InputError& e) {

@@ -1,8 +1,12 @@
 // The command line as a user meets it: bad input fails early, names the culprit, writes nothing.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <map>
+#include <sstream>
 
 #include <nlohmann/json.hpp>
 
@@ -167,4 +171,138 @@ TEST(Cli, BadAdjustmentModeIsNamed) {
   expectRejected("walk --config " + (d / "c.toml").string() + " --out " + (d / "out").string(), "adjustment.mode",
                  d / "out");
   expectRejected("walk --adjust fast --out " + (d / "out").string(), "--adjust", d / "out");
+}
+
+namespace {
+nlohmann::json summaryOf(const fs::path& dir) {
+  std::ifstream in(dir / "summary.json");
+  return nlohmann::json::parse(in);
+}
+}  // namespace
+
+TEST(Cli, ConfigPushesAreValidatedByKey) {
+  const auto d = fresh("stylewalk_cli_config_push");
+  auto rejected = [&](const std::string& push, const std::string& needle) {
+    std::ofstream(d / "c.toml") << "[[pushes]]\n" << push;
+    expectRejected("stand --duration 0.1 --config " + (d / "c.toml").string() + " --out " + (d / "out").string(), needle,
+                   d / "out");
+  };
+  rejected("t = 1.0\nforce = -5.0\n", "key 'pushes[0].force'");
+  rejected("t = 1.0\nforce = 5.0\nbody = \"nose\"\n", "key 'pushes[0].body': the model has no body 'nose'");
+  rejected("force = 5.0\n", "key 'pushes[0].t'");
+  rejected("t = 1.0\nforce = 5.0\ndir = \"up\"\n", "key 'pushes[0].dir'");
+  rejected("t = 1.0\nforce = 5.0\nstrength = 2\n", "unknown key 'pushes[0].strength'");
+  rejected("t = 1.0\nforce = 5.0\n[[pushes]]\nt = 2.0\nforce = 5.0\nduration = 0\n", "key 'pushes[1].duration'");
+}
+
+TEST(Cli, ConfigPushesAndCommandLinePushesAreApplied) {
+  const auto d = fresh("stylewalk_cli_config_push_run");
+  std::ofstream(d / "c.toml") << "[[pushes]]\nlabel = \"A\"\nt = 0.2\nforce = 20.0\nduration = 0.1\ndir = 45\n"
+                                 "body = \"r_upper_arm\"\n";
+  const Result r = runCli("stand --duration 0.6 --config " + (d / "c.toml").string() +
+                          " --push t=0.4,f=10,dir=right --out " + (d / "out").string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  const auto s = summaryOf(d / "out");
+  ASSERT_EQ(s["pushes"].size(), 2u);
+  EXPECT_EQ(s["pushes"][0]["label"], "A");
+  EXPECT_EQ(s["pushes"][0]["body"], "r_upper_arm");
+  EXPECT_DOUBLE_EQ(s["pushes"][0]["dir_deg"].get<double>(), 45.0);
+  EXPECT_DOUBLE_EQ(s["pushes"][1]["t_s"].get<double>(), 0.4);
+  EXPECT_EQ(s["pushes"][1]["body"], "chest");
+  EXPECT_TRUE(s["pushes"][0]["applied"].get<bool>());
+  // the log shows each push while it acts: 20 N at 0.25 s (the config's), 10 N at 0.45 s (--push), none at 0.35 s
+  std::ifstream log(d / "out" / "log.csv");
+  std::string line;
+  std::getline(log, line);
+  std::vector<std::string> columns;
+  for (std::stringstream ss(line); std::getline(ss, line, ',');) columns.push_back(line);
+  const auto fx = std::find(columns.begin(), columns.end(), "push_fx") - columns.begin();
+  std::map<int, double> force;  // ms -> |push force|
+  while (std::getline(log, line)) {
+    std::vector<double> v;
+    for (std::stringstream ss(line); std::getline(ss, line, ',');) v.push_back(std::stod(line));
+    const int ms = static_cast<int>(std::lround(v[0] * 1000));
+    if (ms == 250 || ms == 350 || ms == 450) force[ms] = std::hypot(v[fx], v[fx + 1]);
+  }
+  EXPECT_NEAR(force[250], 20.0, 1e-6);
+  EXPECT_NEAR(force[350], 0.0, 1e-6);
+  EXPECT_NEAR(force[450], 10.0, 1e-6);
+}
+
+TEST(Cli, ExperimentFilesAreValid) {
+  // both scenario files load (every key known, pushes on existing bodies); 0.01 s of walking each
+  const auto d = fresh("stylewalk_cli_experiments");
+  for (const char* e : {"mpc", "rhp"}) {
+    const std::string file = std::string(STYLEWALK_ROOT_DIR) + "/config/experiments/" + e + ".toml";
+    const Result r = runCli("walk --config " + file + " --duration 0.01 --out " + (d / e).string());
+    ASSERT_EQ(r.status, 0) << e << ": " << r.output;
+    const auto s = summaryOf(d / e);
+    EXPECT_EQ(s["adjust"], e);
+    EXPECT_EQ(s["mann"]["spatial_scaling"], std::string(e) == "mpc" ? 0.6 : 0.7);
+    EXPECT_EQ(s["mann"]["regeneration_period_s"], std::string(e) == "mpc" ? 0.3 : 0.06);
+    EXPECT_EQ(s["pushes"].size(), std::string(e) == "mpc" ? 3u : 2u);
+    EXPECT_EQ(s["plan_end_time_s"], 40.0);
+  }
+}
+
+TEST(Cli, DemoWritesSummaryReportAndFigures) {
+  const auto d = fresh("stylewalk_cli_demo");
+  const Result r = runCli("demo --duration 3 --out " + (d / "out").string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  const auto s = summaryOf(d / "out");
+  EXPECT_EQ(s["command"], "demo");
+  EXPECT_EQ(s["experiment"], "mpc");
+  EXPECT_EQ(s["adjust"], "mpc");
+  EXPECT_EQ(s["joint_velocity_source"], "kalman");
+  EXPECT_TRUE(s["kalman_tuning"]["history"].is_string());
+  EXPECT_FALSE(s["realtime"].get<bool>());
+  for (const char* k : {"fell", "fall_time_s", "distance_m", "max_step_adjustment_m", "postural_rmse_rad", "pushes"})
+    EXPECT_TRUE(s.contains(k)) << k;
+  ASSERT_EQ(s["pushes"].size(), 3u);
+  for (const char* layer : {"control", "adjustment", "generation"}) {
+    EXPECT_TRUE(s["deadline_misses"][layer].is_number_integer()) << layer;
+    EXPECT_GT(s["timing"][layer]["calls"].get<int>(), 0) << layer;
+  }
+  EXPECT_EQ(s["pushes"][0]["label"], "A");
+  EXPECT_FALSE(s["pushes"][0]["applied"].get<bool>());  // at 10 s, after these 3 s
+  for (const char* f : {"report.md", "topview.png", "posture_torso.png", "posture_arms.png", "kf_ga.png", "log.csv"})
+    EXPECT_TRUE(fs::exists(d / "out" / f)) << f;
+  std::ifstream in(d / "out" / "report.md");
+  const std::string md((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(md.find(s["fell"].get<bool>() ? "The robot fell at" : "The robot did not fall"), std::string::npos) << md;
+  EXPECT_NE(md.find("push A (50 N on r_shoulder_2 at 10.00 s) was never applied"), std::string::npos) << md;
+  EXPECT_NE(md.find("kf_ga.png"), std::string::npos);
+  EXPECT_NE(md.find("deadline misses"), std::string::npos);
+  expectRejected("demo --experiment walk --out " + (d / "bad").string(), "--experiment", d / "bad");
+}
+
+TEST(Cli, RealtimeWalkReportsItsPacingAndDeadlines) {
+  // paced to the wall clock, the NMPC in its own thread: runs, and says so; no assertion on the timing itself
+  const auto d = fresh("stylewalk_cli_realtime");
+  const std::string scenario = std::string(STYLEWALK_ROOT_DIR) + "/config/scenarios/mann_walk.toml";
+  const Result r = runCli("walk --config " + scenario + " --duration 2 --realtime --out " + (d / "out").string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  const auto s = summaryOf(d / "out");
+  EXPECT_TRUE(s["realtime"].get<bool>());
+  EXPECT_TRUE(s["realtime_factor"].is_number());
+  EXPECT_TRUE(s["realtime_lag"].contains("late_ticks"));
+  for (const char* layer : {"control", "adjustment", "generation"})
+    EXPECT_TRUE(s["deadline_misses"][layer].is_number_integer()) << layer;
+  EXPECT_GT(s["timing"]["adjustment"]["calls"].get<int>(), 0);  // solves came back from the NMPC's thread
+  EXPECT_NEAR(s["sim_time_s"].get<double>(), 2.0, 1e-6);
+}
+
+TEST(Cli, LockstepRunsAreDeterministic) {
+  // the MANN's thread and the NMPC do not make a lockstep run depend on timing: two runs, the same numbers
+  const auto d = fresh("stylewalk_cli_determinism");
+  const std::string scenario = std::string(STYLEWALK_ROOT_DIR) + "/config/scenarios/mann_walk.toml";
+  nlohmann::json s[2];
+  for (int k = 0; k < 2; ++k) {
+    const fs::path out = d / ("run" + std::to_string(k));
+    ASSERT_EQ(runCli("walk --config " + scenario + " --duration 2.5 --out " + out.string()).status, 0);
+    s[k] = summaryOf(out);
+    for (const char* wall : {"wall_time_s", "realtime_factor", "timing", "deadline_misses"}) s[k].erase(wall);
+  }
+  EXPECT_GT(s[0]["mann"]["regenerations"].get<int>(), 1);
+  EXPECT_EQ(s[0].dump(), s[1].dump());
 }

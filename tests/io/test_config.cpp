@@ -63,3 +63,21 @@ TEST(Config, RelativePathsAreRelativeToTheConfigFile) {
   Config c = Config::fromFile(dir / "c.toml");
   EXPECT_EQ(c.path("model.path", "x"), std::filesystem::absolute(dir) / "m/robot.xml");
 }
+
+TEST(Config, ArraysOfTablesAreReadByIndex) {
+  Config c = Config::fromString("[[pushes]]\nt = 1.0\n[[pushes]]\nt = 2.0\nbody = \"chest\"\n[x]\nv = [1, 2]\n");
+  ASSERT_EQ(c.tables("pushes"), 2);
+  EXPECT_DOUBLE_EQ(c.number("pushes[0].t", 0, 0, 10), 1.0);
+  EXPECT_DOUBLE_EQ(c.number("pushes[1].t", 0, 0, 10), 2.0);
+  EXPECT_TRUE(c.contains("pushes[1].body"));
+  EXPECT_FALSE(c.contains("pushes[0].body"));
+  EXPECT_TRUE(c.isNumber("pushes[0].t"));
+  EXPECT_FALSE(c.isNumber("pushes[1].body"));
+  EXPECT_EQ(c.tables("absent"), 0);
+  // a table's key that nobody read is unknown, by its index
+  EXPECT_NE(messageOf([&] { c.rejectUnknown(); }).find("unknown key 'pushes[1].body'"), std::string::npos);
+  c.string("pushes[1].body", "");
+  EXPECT_NE(messageOf([&] { c.rejectUnknown(); }).find("unknown key 'x.v'"), std::string::npos);
+  EXPECT_NE(messageOf([&] { c.tables("x.v"); }).find("key 'x.v': expected an array of tables"), std::string::npos);
+  EXPECT_NE(messageOf([&] { c.tables("x"); }).find("key 'x'"), std::string::npos);
+}

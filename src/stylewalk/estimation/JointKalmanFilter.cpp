@@ -37,6 +37,10 @@ std::filesystem::path JointKalmanParams::shippedTuningPath() {
   return std::filesystem::path(STYLEWALK_ROOT) / "config" / "kalman.toml";
 }
 
+std::filesystem::path JointKalmanParams::shippedHistoryPath() {
+  return std::filesystem::path(STYLEWALK_ROOT) / "config" / "kalman_history.csv";
+}
+
 JointKalmanParams JointKalmanParams::fromConfig(io::Config& c) {
   const std::string key = "estimation.kalman.tuning";
   const std::string given = c.string(key, "\x01");
@@ -55,6 +59,20 @@ JointKalmanParams JointKalmanParams::fromConfig(io::Config& c) {
       p.joints[i] = readParams(t, "estimation.kalman.joints." + std::string(robot::kJointNames[i]), p.joints[i]);
     }
     t.rejectUnknown();
+  }
+  p.tuning = tuning;
+  // the history: given, or beside the tuning file as tune-kf writes them (the shipped one has its own name)
+  const std::string history_key = "estimation.kalman.tuning_history";
+  if (!c.string(history_key, "").empty()) {
+    p.tuning_history = c.path(history_key, {});
+    if (!std::filesystem::is_regular_file(p.tuning_history)) {
+      throw io::InputError("config " + c.origin() + ": key '" + history_key + "': no such file " +
+                           p.tuning_history.string());
+    }
+  } else if (!tuning.empty()) {
+    const bool shipped = std::filesystem::exists(shippedTuningPath()) && std::filesystem::equivalent(tuning, shippedTuningPath());
+    const auto beside = shipped ? shippedHistoryPath() : tuning.parent_path() / "history.csv";
+    if (std::filesystem::is_regular_file(beside)) p.tuning_history = beside;
   }
   for (int i = 0; i < robot::kJoints; ++i) {
     p.joints[i] = readParams(c, "estimation.kalman.joints." + std::string(robot::kJointNames[i]), p.joints[i]);

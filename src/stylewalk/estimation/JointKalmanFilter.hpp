@@ -35,9 +35,13 @@ struct KalmanParams {
 // matters only with tuning = "".
 struct JointKalmanParams {
   std::array<KalmanParams, robot::kJoints> joints;
+  std::filesystem::path tuning;  // the tuning file applied (empty: none)
+  // the GA convergence history of that tuning (tune-kf's history.csv; empty: none known), for reports only
+  std::filesystem::path tuning_history;
   // Throws io::InputError naming the key or file (missing tuning file, bad value, unknown key in it).
   static JointKalmanParams fromConfig(io::Config& c);
   static std::filesystem::path shippedTuningPath();  // <source root>/config/kalman.toml
+  static std::filesystem::path shippedHistoryPath();  // <source root>/config/kalman_history.csv (its GA history)
   // The [estimation.kalman] tables (defaults + one table per joint) that fromConfig reads back.
   std::string toToml() const;
 };

@@ -1,5 +1,6 @@
 #include "stylewalk/generation/MannGenerator.hpp"
 
+#include <chrono>
 #include <cmath>
 #include <limits>
 
@@ -210,14 +211,22 @@ const GeneratedTrajectory& AsyncMannGenerator::result() {
   return out_;
 }
 
+bool AsyncMannGenerator::ready() {
+  std::lock_guard lock(mutex_);
+  return done_;
+}
+
 void AsyncMannGenerator::work() {
   std::unique_lock lock(mutex_);
   while (true) {
     cv_.wait(lock, [this] { return pending_ || stop_; });
     if (stop_) return;
     lock.unlock();
+    const auto t0 = std::chrono::steady_clock::now();
     gen_.generate(x0_, joystick_, out_);  // x0_, joystick_ and out_ are the worker's while pending
+    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     lock.lock();
+    last_ms_ = ms;
     pending_ = false;
     done_ = true;
     cv_.notify_all();

@@ -115,7 +115,9 @@ class AsyncMannGenerator {
   AsyncMannGenerator& operator=(const AsyncMannGenerator&) = delete;
   void start();  // launches the thread
   void request(const GenerationState& x0, const JoystickInput& joystick);
-  const GeneratedTrajectory& result();  // valid until the next request
+  const GeneratedTrajectory& result();  // valid until the next request (waits for it)
+  bool ready();                          // the requested trajectory is done (result() would not wait)
+  double lastMs() const { return last_ms_; }  // computation time of the trajectory result() returned, ms
   MannTrajectoryGenerator& generator() { return gen_; }
 
  private:
@@ -129,6 +131,7 @@ class AsyncMannGenerator {
   JoystickInput joystick_;
   GeneratedTrajectory out_;
   bool pending_ = false, done_ = false, stop_ = false;
+  double last_ms_ = 0;  // written by the worker before done_, read after result()
 };
 
 }  // namespace stylewalk::generation

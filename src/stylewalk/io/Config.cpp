@@ -93,12 +93,29 @@ std::filesystem::path Config::path(const std::string& key, const std::filesystem
   return p.is_absolute() ? p : dir_ / p;
 }
 
+int Config::tables(const std::string& key) {
+  const toml::node* n = find(key);
+  if (!n) return 0;
+  const toml::array* a = n->as_array();
+  if (!a || !a->is_array_of_tables()) fail(key, "expected an array of tables ([[" + key + "]])");
+  return static_cast<int>(a->size());
+}
+
+bool Config::contains(const std::string& key) const { return table_.at_path(key).node() != nullptr; }
+
+bool Config::isNumber(const std::string& key) const {
+  const toml::node* n = table_.at_path(key).node();
+  return n && (n->is_integer() || n->is_floating_point());
+}
+
 namespace {
 void collectLeaves(const toml::table& t, const std::string& prefix, std::vector<std::string>& out) {
   for (const auto& [k, v] : t) {
     std::string key = prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
     if (const auto* sub = v.as_table()) {
       collectLeaves(*sub, key, out);
+    } else if (const auto* a = v.as_array(); a && !a->empty() && a->is_array_of_tables()) {
+      for (size_t i = 0; i < a->size(); ++i) collectLeaves(*a->get(i)->as_table(), key + "[" + std::to_string(i) + "]", out);
     } else {
       out.push_back(key);
     }

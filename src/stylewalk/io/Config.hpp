@@ -23,7 +23,8 @@ class Config {
   static Config fromFile(const std::filesystem::path& file);
   static Config fromString(std::string_view toml_text, std::string origin = "<string>");
 
-  // Dotted keys, e.g. "plant.noise.encoder_std". Values outside [lo, hi] are rejected.
+  // Dotted keys, e.g. "plant.noise.encoder_std"; a table of an array of tables by its index, e.g.
+  // "pushes[1].t" (see tables()). Values outside [lo, hi] are rejected.
   double number(const std::string& key, double def, double lo, double hi);
   int integer(const std::string& key, int def, int lo, int hi);
   bool boolean(const std::string& key, bool def);
@@ -31,6 +32,11 @@ class Config {
   // A path; relative values are taken relative to the config file's folder.
   std::filesystem::path path(const std::string& key, const std::filesystem::path& def);
 
+  // Number of tables in the array of tables at `key` ([[key]] in the file; 0 if absent); each is then read
+  // as key[i].name. Throws InputError naming the key if it is something else.
+  int tables(const std::string& key);
+  bool contains(const std::string& key) const;  // the key is set (marks nothing as read)
+  bool isNumber(const std::string& key) const;  // the key is set to an integer or a floating-point number
   // Throws InputError naming the first key that no getter read.
   void rejectUnknown() const;
   const std::string& origin() const { return origin_; }

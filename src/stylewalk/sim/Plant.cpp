@@ -134,6 +134,7 @@ void Plant::reset(const robot::JointVector& s0) {
 }
 
 void Plant::addPush(const Push& p) {
+  checkPushBodies({p}, model_.get());  // the error names where the push came from
   pushes_.push_back({p, bodyId(model_.get(), p.body)});
 }
 

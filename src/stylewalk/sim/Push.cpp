@@ -8,6 +8,12 @@
 namespace stylewalk::sim {
 
 namespace {
+const std::map<std::string, double>& directions() {
+  static const std::map<std::string, double> kDirections = {
+      {"forward", 0}, {"left", 90}, {"backward", 180}, {"right", 270}};
+  return kDirections;
+}
+
 double number(std::string_view spec, const std::string& field, std::string_view text) {
   double v = 0;
   auto res = std::from_chars(text.data(), text.data() + text.size(), v);
@@ -20,9 +26,9 @@ double number(std::string_view spec, const std::string& field, std::string_view 
 }  // namespace
 
 Push parsePush(std::string_view spec) {
-  static const std::map<std::string, double> kDirections = {
-      {"forward", 0}, {"left", 90}, {"backward", 180}, {"right", 270}};
+  const auto& kDirections = directions();
   Push p;
+  p.source = "--push '" + std::string(spec) + "'";
   bool has_t = false, has_f = false;
   for (size_t start = 0; start <= spec.size();) {
     size_t end = spec.find(',', start);
@@ -57,6 +63,47 @@ Push parsePush(std::string_view spec) {
     throw io::InputError("--push '" + std::string(spec) + "': t and f must be >= 0 and dur > 0");
   }
   return p;
+}
+
+std::vector<Push> pushesFromConfig(io::Config& c) {
+  std::vector<Push> pushes;
+  const int n = c.tables("pushes");
+  for (int i = 0; i < n; ++i) {
+    const std::string k = "pushes[" + std::to_string(i) + "]";
+    auto fail = [&](const std::string& key, const std::string& what) {
+      throw io::InputError("config " + c.origin() + ": key '" + k + "." + key + "': " + what);
+    };
+    Push p;
+    for (const char* required : {"t", "force"})
+      if (!c.contains(k + "." + required)) fail(required, "required (t and force are)");
+    p.t_s = c.number(k + ".t", 0, 0, 1e6);
+    p.force_n = c.number(k + ".force", 0, 0, 1e5);
+    p.duration_s = c.number(k + ".duration", p.duration_s, 1e-3, 1e3);
+    if (c.isNumber(k + ".dir")) {
+      p.dir_deg = c.number(k + ".dir", p.dir_deg, -360, 360);
+    } else {
+      const std::string dir = c.string(k + ".dir", "left");
+      const auto it = directions().find(dir);
+      if (it == directions().end()) fail("dir", "must be forward, backward, left, right or degrees, got '" + dir + "'");
+      p.dir_deg = it->second;
+    }
+    p.body = c.string(k + ".body", p.body);
+    if (p.body.empty()) fail("body", "empty");
+    p.label = c.string(k + ".label", "");
+    p.source = "config " + c.origin() + ": key '" + k + ".body'";
+    pushes.push_back(std::move(p));
+  }
+  return pushes;
+}
+
+void checkPushBodies(const std::vector<Push>& pushes, const mjModel* model) {
+  for (const auto& p : pushes) {
+    if (mj_name2id(model, mjOBJ_BODY, p.body.c_str()) >= 0) continue;
+    std::string bodies;
+    for (int b = 1; b < model->nbody; ++b) bodies += std::string(b > 1 ? ", " : "") + mj_id2name(model, mjOBJ_BODY, b);
+    throw io::InputError((p.source.empty() ? std::string("push") : p.source) + ": the model has no body '" + p.body +
+                         "' (bodies: " + bodies + ")");
+  }
 }
 
 }  // namespace stylewalk::sim

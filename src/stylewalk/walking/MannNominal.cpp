@@ -19,6 +19,9 @@ MannPlannerParams MannPlannerParams::fromConfig(io::Config& c) {
   MannPlannerParams p;
   if (!c.string("planner.mann.model", "").empty()) p.model = c.path("planner.mann.model", {});  // empty: shipped
   p.joystick = c.string("planner.mann.joystick", p.joystick);
+  const bool preset = p.joystick == "forward" || p.joystick == "backward" || p.joystick == "left" ||
+                      p.joystick == "right" || p.joystick == "stop";
+  if (!preset) p.joystick = c.path("planner.mann.joystick", {}).string();  // a schedule file, relative to the config
   p.start_time = c.number("planner.mann.start_time", p.start_time, 0.5, 60);
   p.duration = c.number("planner.mann.duration", p.duration, 0.1, 3600);
   p.com_height = c.number("planner.mann.com_height", p.com_height, 0.5, 0.8);
@@ -33,7 +36,8 @@ MannNominal::MannNominal(const MannPlannerParams& p, const robot::MjModelPtr& mo
       generator_(generation::readMann(p.model), model, p.generator),
       schedule_(generation::regenerationSchedule(p.generator.mpc_period, generation::kNetworkPeriod,
                                                  p.generator.time_scaling)),
-      next_t_(p.start_time) {
+      next_t_(p.start_time),
+      timing_(schedule_.period * 1e3) {
   const generation::GenerationState x0 = generator_.generator().initialState(posture, base, p.start_time);
   const robot::JointVector standing = posture;  // `posture` may be plan.posture
   plan = {};
@@ -53,6 +57,7 @@ MannNominal::MannNominal(const MannPlannerParams& p, const robot::MjModelPtr& mo
 bool MannNominal::update(double t, control::Plan& plan) {
   if (!due(t)) return false;
   const generation::GeneratedTrajectory& traj = generator_.result();
+  timing_.add(generator_.lastMs());
   const control::Plan resampled = generation::toPlan(traj, p_.generator.mpc_period);
   knots_ = traj.knots;
   merge(resampled, plan);

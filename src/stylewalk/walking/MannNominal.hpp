@@ -10,6 +10,7 @@
 #include <string>
 
 #include "stylewalk/generation/MannGenerator.hpp"
+#include "stylewalk/io/Timing.hpp"
 
 namespace stylewalk::walking {
 
@@ -38,6 +39,12 @@ class MannNominal {
   // At (or after) the next regeneration time: the new trajectory replaces the future of `plan`. True if it did.
   bool update(double t, control::Plan& plan);
   bool due(double t) const { return t >= next_t_ - 1e-9; }  // a regeneration is due at t
+  // The due trajectory can be merged now: always when waiting (lockstep: update() waits for the thread, so a run
+  // is deterministic); otherwise only once the thread has it (threaded: a late trajectory arrives late).
+  bool ready() { return waiting_ || generator_.ready(); }
+  void setWaiting(bool wait) { waiting_ = wait; }
+  // computation time of each generated trajectory (the thread's), deadline delta_DNN
+  const io::TimingStats& timing() const { return timing_; }
   double period() const { return schedule_.period; }
   int regenerations() const { return regenerations_; }
   // The generated base position at t (from the latest trajectory; held beyond it).
@@ -54,6 +61,8 @@ class MannNominal {
   std::vector<generation::GeneratedKnot> knots_;  // the latest trajectory's
   double next_t_ = 0;
   int regenerations_ = 0;
+  bool waiting_ = true;
+  io::TimingStats timing_;
 };
 
 }  // namespace stylewalk::walking

@@ -117,6 +117,35 @@ void writePosture(const std::filesystem::path& png, const io::LogTable& log, con
   io::writeLinePlot(png, all, {title + " (solid: measured; dashed: nominal posture)", "t (s)", "rad", false, 900, 540});
 }
 
+// The GA convergence of the Kalman filter tuning the run used (tune-kf's history.csv: best objective G per
+// generation per joint): the left-leg joints, as the paper's figure. False if the summary names no history or
+// the file is gone or not tune-kf's.
+bool writeKalmanHistory(const std::filesystem::path& png, const Json& s) {
+  if (!s.contains("kalman_tuning") || !s["kalman_tuning"].value("history", Json()).is_string()) return false;
+  const std::filesystem::path csv = s["kalman_tuning"]["history"].get<std::string>();
+  if (!std::filesystem::is_regular_file(csv)) return false;
+  io::LogTable h;
+  try {
+    h = io::readLog(csv);
+    h.column("generation");
+  } catch (const std::exception&) {
+    return false;
+  }
+  std::vector<io::PlotSeries> all;
+  for (const char* joint : {"l_hip_pitch", "l_hip_roll", "l_hip_yaw", "l_knee", "l_ankle_pitch", "l_ankle_roll"}) {
+    const auto it = std::find(h.columns.begin(), h.columns.end(), joint);
+    if (it == h.columns.end()) continue;
+    auto line = series(joint, io::plotColor(static_cast<int>(all.size())));
+    const int g = h.column("generation"), j = static_cast<int>(it - h.columns.begin());
+    for (const auto& row : h.rows) line.x.push_back(row[g]), line.y.push_back(-row[j]);
+    all.push_back(line);
+  }
+  if (all.empty()) return false;
+  io::writeLinePlot(png, all, {"KF tuning (GA): best objective per generation, left leg", "generation",
+                               "-G (lower is better)", true, 900, 540});
+  return true;
+}
+
 std::string number(const Json& j, int precision = 3) {
   if (!j.is_number()) return "—";
   std::ostringstream o;
@@ -125,13 +154,51 @@ std::string number(const Json& j, int precision = 3) {
   return o.str();
 }
 
-std::string markdown(const Json& s) {
+std::string pushName(const Json& p) {
+  const std::string label = p.value("label", "");
+  return "push " + (label.empty() ? "" : label + " ") + "(" + number(p.at("force_n"), 0) + " N on " +
+         p.at("body").get<std::string>() + " at " + number(p.at("t_s"), 2) + " s)";
+}
+
+// The outcome in words: whether and when the robot fell, and each push.
+std::string outcome(const Json& s) {
   std::ostringstream md;
-  md << "# Walking run: " << s.value("planner", "?") << " plan, adjustment " << s.value("adjust", "?") << "\n\n";
+  const bool fell = s.at("fell").get<bool>();
+  if (fell) {
+    md << "**The robot fell at " << number(s.at("fall_time_s"), 2) << " s** (of " << number(s.value("plan_end_time_s", Json()), 1)
+       << " s planned; the run stops 1 s after a fall).";
+  } else {
+    md << "**The robot did not fall** in " << number(s.at("sim_time_s"), 1) << " s.";
+  }
+  for (const auto& p : s.at("pushes")) {
+    md << " The " << pushName(p) << " ";
+    if (!p.at("applied").get<bool>()) {
+      md << "was never applied (the run ended before it).";
+    } else if (fell && s.at("fall_time_s").get<double>() < p.at("t_s").get<double>()) {
+      md << "came after the fall.";
+    } else if (p.at("survived").get<bool>()) {
+      md << "was survived.";
+    } else {
+      md << "was **not survived**: the fall came " << number(Json(s.at("fall_time_s").get<double>() - p.at("t_s").get<double>()), 2)
+         << " s after it began.";
+    }
+  }
+  return md.str() + "\n\n";
+}
+
+std::string markdown(const Json& s, bool kalman_figure) {
+  std::ostringstream md;
+  if (s.value("command", "") == "demo") {
+    md << "# Experiment `" << s.value("experiment", "?") << "`: " << s.value("planner", "?") << " plan, adjustment "
+       << s.value("adjust", "?") << "\n\n";
+  } else {
+    md << "# Walking run: " << s.value("planner", "?") << " plan, adjustment " << s.value("adjust", "?") << "\n\n";
+  }
+  md << outcome(s);
   md << "| | |\n|---|---|\n";
   md << "| fell | " << (s.at("fell").get<bool>() ? "**yes**, at " + number(s.at("fall_time_s"), 2) + " s" : "no") << " |\n";
   md << "| simulated | " << number(s.at("sim_time_s"), 1) << " s (real-time factor " << number(s.at("realtime_factor"), 2)
-     << ") |\n";
+     << (s.value("realtime", false) ? ", paced to the wall clock, NMPC in its own thread" : ", lockstep") << ") |\n";
   md << "| distance | " << number(s.at("distance_m"), 2) << " m, " << s.at("steps") << " steps |\n";
   md << "| largest step adjustment | " << number(s.at("max_step_adjustment_m")) << " m " << s.at("max_step_adjustment_at").dump()
      << " |\n";
@@ -141,21 +208,38 @@ std::string markdown(const Json& s) {
     md << "| joint velocity RMSE vs truth | Kalman " << number(v.at("kalman")) << ", finite differences "
        << number(v.at("finite_differences")) << " rad/s (ratio " << number(v.at("ratio"), 2) << ") |\n";
   }
-  md << "\n![top view](topview.png)\n\n## Pushes\n\n| t (s) | force (N) | duration (s) | direction (deg) | body | survived |\n"
-        "|---|---|---|---|---|---|\n";
+  md << "\n![top view](topview.png)\n\n## Pushes\n\n| push | t (s) | force (N) | duration (s) | direction (deg) | body | survived |\n"
+        "|---|---|---|---|---|---|---|\n";
   for (const auto& p : s.at("pushes")) {
-    md << "| " << number(p.at("t_s"), 2) << " | " << number(p.at("force_n"), 0) << " | " << number(p.at("duration_s"), 2)
+    md << "| " << p.value("label", "") << " | " << number(p.at("t_s"), 2) << " | " << number(p.at("force_n"), 0) << " | " << number(p.at("duration_s"), 2)
        << " | " << number(p.at("dir_deg"), 0) << " | " << p.at("body").get<std::string>() << " | "
-       << (p.at("survived").get<bool>() ? "yes" : "**no**") << " |\n";
+       << (!p.at("applied").get<bool>() ? "not applied" : p.at("survived").get<bool>() ? "yes" : "**no**") << " |\n";
   }
   md << "\n## Timing per layer (ms)\n\n| layer | calls | median | p99 | max | deadline misses |\n|---|---|---|---|---|---|\n";
   for (const auto& [layer, t] : s.at("timing").items()) {
     md << "| " << layer << " | " << t.at("calls") << " | " << number(t.at("median_ms")) << " | " << number(t.at("p99_ms"))
        << " | " << number(t.at("max_ms")) << " | " << t.at("deadline_misses") << " |\n";
   }
+  md << "\nDeadlines: control 2 ms per tick, adjustment T_MPC per solve, generation delta_DNN per trajectory"
+     << (s.value("realtime", false) ? " (paced run: a late NMPC plan or MANN trajectory was used late)"
+                                    : " (lockstep run: a miss means the computation took longer than the period)")
+     << ".";
+  if (s.contains("realtime_lag")) {
+    md << " Ticks that ended after their wall-clock slot: " << s["realtime_lag"].at("late_ticks") << " (at most "
+       << number(s["realtime_lag"].at("max_ms"), 2) << " ms late).";
+  }
+  md << "\n";
   md << "\n## Posture: measured vs nominal (RMSE while walking, rad)\n\n| joint | RMSE |\n|---|---|\n";
   for (const auto& [joint, rmse] : s.at("postural_rmse_rad").items()) md << "| " << joint << " | " << number(rmse) << " |\n";
   md << "\n![torso](posture_torso.png)\n\n![arms](posture_arms.png)\n";
+  if (s.contains("kalman_tuning")) {
+    md << "\n## Joint velocity Kalman filters\n\nThe walk's joint velocities for the centroidal estimate: "
+       << s.value("joint_velocity_source", "?") << ". Tuning: "
+       << (s["kalman_tuning"].value("file", Json()).is_string() ? "`" + s["kalman_tuning"]["file"].get<std::string>() + "`"
+                                                                : std::string("none (the [estimation.kalman] keys)"))
+       << ".\n";
+    if (kalman_figure) md << "\n![GA convergence of the KF tuning](kf_ga.png)\n";
+  }
   return md.str();
 }
 }  // namespace
@@ -164,14 +248,16 @@ void writeWalkReport(const std::filesystem::path& dir) {
   std::ifstream in(dir / "summary.json");
   if (!in) throw io::InputError("report: no summary.json in " + dir.string());
   const Json s = Json::parse(in, nullptr, false);
-  if (s.is_discarded() || s.value("command", "") != "walk" || !s.contains("footsteps")) {
+  const std::string command = s.is_discarded() ? "" : s.value("command", "");
+  if ((command != "walk" && command != "demo") || !s.contains("footsteps")) {
     throw io::InputError("report: " + (dir / "summary.json").string() + " is not the summary of a walk");
   }
   const io::LogTable log = io::readLog(dir / "log.csv");
   writeTopView(dir, s, log);
   writePosture(dir / "posture_torso.png", log, {"torso_pitch", "torso_roll", "torso_yaw"}, "torso");
   writePosture(dir / "posture_arms.png", log, {"l_shoulder_pitch", "r_shoulder_pitch", "l_elbow", "r_elbow"}, "arms");
-  io::writeFileAtomically(dir / "report.md", markdown(s));
+  const bool kalman_figure = writeKalmanHistory(dir / "kf_ga.png", s);
+  io::writeFileAtomically(dir / "report.md", markdown(s, kalman_figure));
 }
 
 }  // namespace stylewalk::walking

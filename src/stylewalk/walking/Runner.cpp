@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <thread>
 
 #include "stylewalk/io/Files.hpp"
 #include "stylewalk/io/TickLog.hpp"
@@ -115,6 +116,8 @@ nlohmann::json run(sim::Plant& plant, Controller& controller, const RunOptions& 
   const long ticks = std::lround(o.duration_s / dt);
   double velocity_sq[2] = {0, 0};  // squared joint velocity errors of the estimates (kalman, finite differences)
   long velocity_samples = 0;
+  double max_lag_ms = 0;  // realtime: how far a tick ended after its wall-clock slot
+  long late_ticks = 0;
   for (long k = 0; k < ticks; ++k) {
     {
       io::ScopedTimer timer(timing.at("control"));
@@ -140,10 +143,22 @@ nlohmann::json run(sim::Plant& plant, Controller& controller, const RunOptions& 
       min_contacts[1] = std::min(min_contacts[1], t.r_contacts);
     }
     if (plant.fallen() && plant.time() - plant.fallTime() >= o.stop_after_fall_s) break;
+    if (o.realtime) {  // the next tick starts at its wall-clock time
+      const auto slot_end = wall0 + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                        std::chrono::duration<double>((k + 1) * dt));
+      const double lag = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - slot_end).count();
+      if (lag > 0) ++late_ticks, max_lag_ms = std::max(max_lag_ms, lag);
+      std::this_thread::sleep_until(slot_end);
+    }
   }
+  controller.finish();
   log.commit();
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   controller.addTimings(timing);
+  const nlohmann::json timings = io::summarize(timing);
+  nlohmann::json misses = nlohmann::json::object();  // per layer (null: the layer did not run)
+  for (const char* layer : {"control", "adjustment", "generation"})
+    misses[layer] = timings.contains(layer) ? timings[layer]["deadline_misses"] : nlohmann::json(nullptr);
 
   const sim::TrueState& end = plant.truth();
   const double sim_time = plant.time() - t0;
@@ -155,6 +170,7 @@ nlohmann::json run(sim::Plant& plant, Controller& controller, const RunOptions& 
                       {"duration_s", p.duration_s},
                       {"dir_deg", p.dir_deg},
                       {"body", p.body},
+                      {"label", p.label},
                       {"applied", t0 + sim_time > p.t_s},
                       {"survived", !(plant.fallen() && plant.fallTime() <= t_end + 3.0) && t0 + sim_time > p.t_s},
                       {"observed_after_s", std::clamp(t0 + sim_time - t_end, 0.0, 3.0)}});
@@ -174,9 +190,12 @@ nlohmann::json run(sim::Plant& plant, Controller& controller, const RunOptions& 
       {"max_stance_slip_m", slip.maxSlip()},
       {"joint_limit_violations", limit_violations},
       {"pushes", pushes},
-      {"timing", io::summarize(timing)},
+      {"timing", timings},
+      {"deadline_misses", misses},
+      {"realtime", o.realtime},
       {"log", "log.csv"},
   };
+  if (o.realtime) s["realtime_lag"] = {{"late_ticks", late_ticks}, {"max_ms", max_lag_ms}};
   if (velocity_samples > 0) {
     const double kf = std::sqrt(velocity_sq[0] / velocity_samples), fd = std::sqrt(velocity_sq[1] / velocity_samples);
     s["joint_velocity_rmse_rad_s"] = {{"kalman", kf}, {"finite_differences", fd}, {"ratio", kf / fd}};

@@ -1,6 +1,6 @@
 #pragma once
-// The closed-loop runner: plant + controller + scripted pushes, in lockstep, writing the tick log and
-// summary.json of a run (schema in the README).
+// The closed-loop runner: plant + controller + scripted pushes, in lockstep (or paced to the wall clock),
+// writing the tick log and summary.json of a run (schema in the README).
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -30,6 +30,8 @@ class Controller {
     const robot::JointVector* finite_differences = nullptr;
   };
   virtual JointVelocityEstimates jointVelocityEstimates() const { return {}; }
+  // After the last tick, before timings and summary are read: stop or wait for work in other threads.
+  virtual void finish() {}
 };
 
 struct RunOptions {
@@ -39,6 +41,9 @@ struct RunOptions {
   std::filesystem::path out;      // created if missing
   double stop_after_fall_s = 1.0; // the run ends this long after a fall
   double settle_s = 0.5;          // contact statistics ignore the first seconds
+  // false (default): lockstep, as fast as it computes; true: each tick starts at its wall-clock time (real-time
+  // factor 1; a late tick is followed by the next one at once, so the run catches up)
+  bool realtime = false;
   nlohmann::json extra = nlohmann::json::object();  // merged into summary.json
 };
 

@@ -92,6 +92,7 @@ Walking::Walking(robot::MjModelPtr model, const WalkingParams& p, double control
       throw io::InputError("generation.mpc_period must equal adjustment.sampling_time (T_MPC)");
     }
     mann_ = std::make_unique<MannNominal>(p.mann, model, plan_.plan.posture, plan_.start_base, plan_.plan);
+    mann_->setWaiting(!p.threaded);
     const double covered = p.mann.generator.horizon - mann_->period() - p.mpc.knots * p.mpc.sampling_time;
     if (p.adjust != AdjustMode::None && covered < -1e-9) {
       throw io::InputError("generation.horizon must cover the regeneration period plus the NMPC horizon (" +
@@ -110,6 +111,7 @@ Walking::Walking(robot::MjModelPtr model, const WalkingParams& p, double control
   arm_ft_[1] = odometry_.frameId("r_arm_ft");
   if (p.adjust != AdjustMode::None) {
     mpc_ = std::make_unique<adjustment::CentroidalMpc>(p.mpc);
+    if (p.threaded) async_ = std::make_unique<AsyncAdjustment>(*mpc_, plan_.plan);
     ticks_per_mpc_ = static_cast<int>(std::lround(p.mpc.sampling_time / control_dt));
     if (ticks_per_mpc_ < 1 || std::abs(ticks_per_mpc_ * control_dt - p.mpc.sampling_time) > 1e-9) {
       throw io::InputError("adjustment.sampling_time must be a multiple of plant.control_dt");
@@ -130,7 +132,7 @@ int Walking::anchorFoot(double t, const sim::Sensors& sensors) {
 }
 
 void Walking::regenerate(double t) {
-  if (!mann_->due(t)) return;
+  if (!mann_->due(t) || !mann_->ready()) return;  // threaded: a late trajectory is merged when it arrives
   // the NMPC's adjustments of the steps the nominal already had survive its replacement
   for (int f = 0; f < 2; ++f) {
     const auto &C = control_plan_.feet[f].steps, &N = plan_.plan.feet[f].steps;
@@ -209,8 +211,7 @@ void Walking::estimateExternalWrench(const sim::Sensors& s) {
     external_torque_ += (odometry_.frame(arm_ft_[k]).translation() - odometry_.com()).cross(arm_force_[k]);
 }
 
-void Walking::adjust(double t) {
-  const auto t0 = std::chrono::steady_clock::now();
+adjustment::MpcState Walking::adjustmentState(double t) {
   // rhp: the state the previous solution predicted for now (the nominal plan's before the first solve);
   // mpc: the measured state, blended with that prediction per quantity (1 = measured alone, 0 = predicted)
   const control::CentroidalSample s = control_plan_.centroidal.at(t);
@@ -223,35 +224,62 @@ void Walking::adjust(double t) {
   state.ang_mom = s.ang_mom + k[2] * (odometry_.angularMomentum() - s.ang_mom);
   state.external_force = external_force_ = disturbance_.take();
   state.external_torque = external_torque_;
+  return state;
+}
+
+int Walking::adjustmentIterations(double t) const {
   const bool injected = t >= p_.inject_failures_from && t < p_.inject_failures_from + p_.inject_failures_for;
-  mpc_->setMaxIterations(injected ? 1 : p_.mpc.max_iterations);
-  const auto& sol = mpc_->solve(t, state, plan_.plan, control_plan_.feet);
+  return injected ? 1 : p_.mpc.max_iterations;
+}
+
+void Walking::adjust(double t) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const adjustment::MpcState state = adjustmentState(t);
+  mpc_->setMaxIterations(adjustmentIterations(t));
+  applySolution(mpc_->solve(t, state, plan_.plan, control_plan_.feet), t, t, plan_.plan);
+  adjustment_timing_.add(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+}
+
+void Walking::adjustThreaded(double t) {
+  if (const adjustment::MpcSolution* sol = async_->ready()) {  // late or not: it applies from now on
+    applySolution(*sol, async_->time(), t, async_->nominal());
+    adjustment_timing_.add(async_->solveMs());
+  }
+  if (tick_ % ticks_per_mpc_ == 0) adjust_due_ = true;
+  if (adjust_due_ && !async_->busy()) {  // a solve that overran its period is followed by the next at once
+    async_->request(t, adjustmentState(t), adjustmentIterations(t), plan_.plan, control_plan_.feet);
+    adjust_due_ = false;
+  }
+}
+
+void Walking::applySolution(const adjustment::MpcSolution& sol, double t_solve, double t_now,
+                            const control::Plan& nominal) {
   // adjusted landings of the steps that have not landed yet (a failed solve changes none)
   for (int i = 0; i < 2 && sol.ok; ++i) {
     const int idx = sol.landing_step[i];
-    if (idx < 0 || control_plan_.feet[i].steps[idx].t_on <= t) continue;
-    control_plan_.feet[i].steps[idx].position = sol.landing[i];
-    const double d = (sol.landing[i] - plan_.plan.feet[i].steps[idx].position).head<2>().norm();
+    auto& steps = control_plan_.feet[i].steps;
+    if (idx < 0 || idx >= static_cast<int>(steps.size()) || steps[idx].t_on <= t_now) continue;
+    steps[idx].position = sol.landing[i];
+    const double d = (sol.landing[i] - nominal.feet[i].steps[idx].position).head<2>().norm();
     if (d > max_adjustment_) {
       max_adjustment_ = d;
-      max_adjustment_at_ = {{"t_s", t}, {"foot", i == 0 ? "left" : "right"}, {"step", idx}};
+      max_adjustment_at_ = {{"t_s", t_solve}, {"foot", i == 0 ? "left" : "right"}, {"step", idx}};
     }
   }
   // centroidal references for the control layer: the NMPC's predicted (mpc) or integrated (rhp) trajectory
   auto& ref = control_plan_.centroidal;
   const int N = static_cast<int>(sol.com.size()) - 1;
-  ref.t0 = t, ref.dt = p_.mpc.sampling_time;
+  ref.t0 = t_solve, ref.dt = p_.mpc.sampling_time;
   ref.samples.resize(N + 1);
   for (int k = 0; k <= N; ++k) {
     // the height stays the nominal one: the IK's root-height task is hard, and a few millimetres of NMPC height
     // drift straighten the knees into an infeasible IK
-    const control::CentroidalSample nominal = plan_.plan.centroidal.at(t + k * ref.dt);
-    ref.samples[k].com << sol.com[k].head<2>(), nominal.com.z();
-    ref.samples[k].com_vel << sol.com_vel[k].head<2>(), nominal.com_vel.z();
+    const control::CentroidalSample nominal_k = nominal.centroidal.at(t_solve + k * ref.dt);
+    ref.samples[k].com << sol.com[k].head<2>(), nominal_k.com.z();
+    ref.samples[k].com_vel << sol.com_vel[k].head<2>(), nominal_k.com_vel.z();
     ref.samples[k].ang_mom = sol.ang_mom[k];
     ref.samples[k].zmp = sol.zmps[std::min(k, N - 1)];
   }
-  adjustment_timing_.add(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
 }
 
 void Walking::step(const sim::Sensors& sensors, robot::JointVector& s_ref, robot::JointVector& ds_ref) {
@@ -274,7 +302,9 @@ void Walking::step(const sim::Sensors& sensors, robot::JointVector& s_ref, robot
                            sensors.gyro, kalman ? &kalman_.velocity() : nullptr);
   estimateExternalWrench(sensors);
   double adjustment_ms = 0;
-  if (mpc_ && tick_ % ticks_per_mpc_ == 0) {
+  if (async_) {
+    adjustThreaded(t);
+  } else if (mpc_ && tick_ % ticks_per_mpc_ == 0) {
     const auto a0 = std::chrono::steady_clock::now();
     adjust(t);
     adjustment_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - a0).count();
@@ -298,9 +328,14 @@ void Walking::step(const sim::Sensors& sensors, robot::JointVector& s_ref, robot
                       adjustment_ms);
 }
 
+void Walking::finish() {
+  if (async_) async_->wait();
+}
+
 void Walking::addTimings(io::TimingTable& t) const {
   t.insert_or_assign("control", control_timing_);
   if (mpc_) t.insert_or_assign("adjustment", adjustment_timing_);
+  if (mann_) t.insert_or_assign("generation", mann_->timing());
 }
 
 std::vector<std::string> Walking::logColumns() const {
@@ -364,6 +399,9 @@ void Walking::addSummary(nlohmann::json& s, const sim::TrueState& end) const {
     }
   }
   s["footsteps"] = steps;
+  s["joint_velocity_source"] = p_.joint_velocity == JointVelocitySource::Kalman ? "kalman" : "finite_differences";
+  auto pathOrNull = [](const std::filesystem::path& f) { return f.empty() ? nlohmann::json() : nlohmann::json(f.string()); };
+  s["kalman_tuning"] = {{"file", pathOrNull(p_.kalman.tuning)}, {"history", pathOrNull(p_.kalman.tuning_history)}};
   if (mpc_) {
     s["mpc_problem"] = {{"variables", mpc_->variables()}, {"constraints", mpc_->constraints()},
                         {"jacobian_nonzeros", mpc_->jacobianNonzeros()}, {"hessian_nonzeros", mpc_->hessianNonzeros()}};

@@ -10,6 +10,7 @@
 #include "stylewalk/estimation/LeggedOdometry.hpp"
 #include "stylewalk/estimation/MomentumObserver.hpp"
 #include "stylewalk/generation/SimplePlanner.hpp"
+#include "stylewalk/walking/AsyncAdjustment.hpp"
 #include "stylewalk/walking/MannNominal.hpp"
 #include "stylewalk/walking/Runner.hpp"
 
@@ -47,6 +48,9 @@ struct WalkingParams {
   estimation::JointKalmanParams kalman;  // [estimation.kalman] and the shipped tuning
   // fault injection (tests): NMPC solves in [from, from + for) get an iteration limit of 1 and so fail
   double inject_failures_from = 0, inject_failures_for = 0;  // s
+  // `--realtime` (not a config key): the NMPC solves in its own thread (AsyncAdjustment) and the MANN's late
+  // trajectory is merged when it arrives; false (lockstep): both in the control tick, deterministic
+  bool threaded = false;
   static WalkingParams fromConfig(io::Config& c);
 };
 AdjustMode parseAdjustMode(const std::string& s);    // "none" | "mpc" | "rhp"; throws io::InputError
@@ -62,6 +66,7 @@ class Walking : public Controller {
   std::vector<std::string> logColumns() const override;
   void logValues(double* out) const override;
   void addSummary(nlohmann::json& summary, const sim::TrueState& end) const override;
+  void finish() override;  // waits for a running NMPC solve (threaded)
   JointVelocityEstimates jointVelocityEstimates() const override {
     return {&kalman_.velocity(), &odometry_.fdJointVelocity()};
   }
@@ -74,7 +79,12 @@ class Walking : public Controller {
   int anchorFoot(double t, const sim::Sensors& sensors);
   void regenerate(double t);  // MANN: the next generated trajectory into the nominal and the control plan
   int landings(double t) const;  // touchdowns of the control plan up to t
-  void adjust(double t);
+  void adjust(double t);          // lockstep: one NMPC solve in this tick
+  void adjustThreaded(double t);  // threaded: take a finished solve, hand the next one over when due
+  adjustment::MpcState adjustmentState(double t);  // the initial state of a solve at t (takes the disturbance)
+  int adjustmentIterations(double t) const;        // the iteration limit of that solve (fault injection)
+  // the solution of the solve at t_solve, on `nominal`, into the control plan at t_now (>= t_solve)
+  void applySolution(const adjustment::MpcSolution& sol, double t_solve, double t_now, const control::Plan& nominal);
   void estimateExternalWrench(const sim::Sensors& sensors);
   Eigen::Vector3d observedExternalForce(const sim::Sensors& sensors, bool learning);
   // the running mean of the standing biases with one more sample
@@ -93,6 +103,8 @@ class Walking : public Controller {
   Eigen::Vector3d observer_bias_ = Eigen::Vector3d::Zero();  // while standing: F/T biases seen as a force
   control::TrajectoryController control_;
   std::unique_ptr<adjustment::CentroidalMpc> mpc_;
+  std::unique_ptr<AsyncAdjustment> async_;  // threaded: the NMPC's thread (declared after mpc_: stops first)
+  bool adjust_due_ = false;                 // threaded: a solve is due and waits for the previous one
   control::ControlFeedback feedback_;
   const control::ControlOutput* out_ = nullptr;
   robot::Frame arm_ft_[2];
