@@ -137,12 +137,14 @@ bool writeKalmanHistory(const std::filesystem::path& png, const Json& s) {
     if (it == h.columns.end()) continue;
     auto line = series(joint, io::plotColor(static_cast<int>(all.size())));
     const int g = h.column("generation"), j = static_cast<int>(it - h.columns.begin());
-    for (const auto& row : h.rows) line.x.push_back(row[g]), line.y.push_back(-row[j]);
+    // G is negative and improves by a few per cent: its gain over the first generation, in % of |G_0|
+    const double g0 = h.rows.empty() ? 0.0 : h.rows.front()[j];
+    for (const auto& row : h.rows) line.x.push_back(row[g]), line.y.push_back(100 * (row[j] - g0) / std::abs(g0));
     all.push_back(line);
   }
   if (all.empty()) return false;
-  io::writeLinePlot(png, all, {"KF tuning (GA): best objective per generation, left leg", "generation",
-                               "-G (lower is better)", true, 900, 540});
+  io::writeLinePlot(png, all, {"KF tuning (GA): best objective G per generation, left leg", "generation",
+                               "G - G(generation 0), % of |G(0)|", false, 900, 540});
   return true;
 }
 
