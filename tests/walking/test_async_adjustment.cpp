@@ -1,0 +1,58 @@
+// The NMPC in its own thread (`--realtime`): the hand-over gives exactly the solutions of the same solves made
+// in the calling thread, the caller never waits, and the worker reads its own copies of the inputs (changing
+// the caller's plan during a solve changes nothing).
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <thread>
+
+#include "stylewalk/generation/SimplePlanner.hpp"
+#include "stylewalk/walking/AsyncAdjustment.hpp"
+
+namespace sw = stylewalk;
+
+namespace {
+sw::adjustment::MpcState referenceState(const sw::control::Plan& plan, double t) {
+  sw::adjustment::MpcState s;
+  const auto r = plan.centroidal.at(t);
+  s.com = r.com, s.com_vel = r.com_vel;
+  return s;
+}
+}  // namespace
+
+TEST(AsyncAdjustment, SolvesInItsThreadAsInTheCaller) {
+  const auto simple = sw::generation::planFromStandingPosture({}, sw::robot::loadModel(sw::robot::defaultModelPath()));
+  sw::control::Plan plan = simple.plan;
+  sw::control::ContactSequence adjusted[2] = {plan.feet[0], plan.feet[1]};
+  sw::adjustment::CentroidalMpc inline_mpc, threaded_mpc;  // same parameters, same warm-start history
+  sw::walking::AsyncAdjustment async(threaded_mpc, plan);
+  EXPECT_FALSE(async.busy());
+  EXPECT_EQ(async.ready(), nullptr);
+  for (const double t : {1.6, 1.65, 1.7, 1.75}) {
+    const sw::adjustment::MpcSolution expected = inline_mpc.solve(t, referenceState(plan, t), plan, adjusted);
+    async.request(t, referenceState(plan, t), inline_mpc.params().max_iterations, plan, adjusted);
+    EXPECT_TRUE(async.busy());
+    // the caller's plan may change while the worker solves: it has its own copy
+    const sw::control::Plan saved = plan;
+    for (auto& s : plan.feet[0].steps) s.position.x() += 1.0;
+    const sw::adjustment::MpcSolution* sol = nullptr;
+    for (int k = 0; k < 100000 && !(sol = async.ready()); ++k) std::this_thread::sleep_for(std::chrono::microseconds(50));
+    ASSERT_NE(sol, nullptr) << t;
+    plan = saved;
+    EXPECT_FALSE(async.busy());
+    EXPECT_EQ(sol->ok, expected.ok) << t;
+    EXPECT_EQ(sol->iterations, expected.iterations) << t;
+    EXPECT_DOUBLE_EQ(async.time(), t);
+    EXPECT_GT(async.solveMs(), 0.0);
+    ASSERT_EQ(sol->com.size(), expected.com.size());
+    for (size_t k = 0; k < expected.com.size(); ++k) EXPECT_EQ(sol->com[k], expected.com[k]) << t << " knot " << k;
+    for (int i = 0; i < 2; ++i) {
+      EXPECT_EQ(sol->landing_step[i], expected.landing_step[i]);
+      EXPECT_EQ(sol->landing[i], expected.landing[i]);
+    }
+  }
+  // wait() returns with a solve in flight finished (the end of a run)
+  async.request(1.8, referenceState(plan, 1.8), 30, plan, adjusted);
+  async.wait();
+  EXPECT_NE(async.ready(), nullptr);
+}
