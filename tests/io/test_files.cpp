@@ -71,5 +71,6 @@ TEST(TimingStats, QuantilesAndDeadlineMisses) {
   EXPECT_NEAR(j["median_ms"].get<double>(), 5.0, 1e-9);
   EXPECT_NEAR(j["p99_ms"].get<double>(), 9.9, 1e-9);
   EXPECT_NEAR(j["max_ms"].get<double>(), 10.0, 1e-9);
+  EXPECT_NEAR(j["total_ms"].get<double>(), 505.0, 1e-9);  // 0.1 (1 + ... + 100)
   EXPECT_EQ(j["deadline_misses"], 80);
 }

@@ -17,7 +17,10 @@ nlohmann::json TimingStats::summary() const {
     if (s.empty()) return 0.0;
     return s[std::min(s.size() - 1, static_cast<size_t>(std::ceil(q * static_cast<double>(s.size()))) - (q > 0))];
   };
+  double total = 0;
+  for (double v : s) total += v;
   return {{"calls", s.size()},
+          {"total_ms", total},
           {"median_ms", quantile(0.5)},
           {"p99_ms", quantile(0.99)},
           {"max_ms", s.empty() ? 0.0 : s.back()},

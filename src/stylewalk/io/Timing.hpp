@@ -13,7 +13,7 @@ class TimingStats {
  public:
   explicit TimingStats(double deadline_ms = 0.0) : deadline_ms_(deadline_ms) { samples_.reserve(1 << 16); }
   void add(double ms);
-  // {calls, median_ms, p99_ms, max_ms, deadline_misses}
+  // {calls, total_ms, median_ms, p99_ms, max_ms, deadline_misses}
   nlohmann::json summary() const;
 
  private:

@@ -217,9 +217,12 @@ std::string markdown(const Json& s, bool kalman_figure) {
        << " | " << number(p.at("dir_deg"), 0) << " | " << p.at("body").get<std::string>() << " | "
        << (!p.at("applied").get<bool>() ? "not applied" : p.at("survived").get<bool>() ? "yes" : "**no**") << " |\n";
   }
-  md << "\n## Timing per layer (ms)\n\n| layer | calls | median | p99 | max | deadline misses |\n|---|---|---|---|---|---|\n";
+  md << "\n## Timing per layer (ms)\n\n| layer | calls | total (s) | median | p99 | max | deadline misses |\n"
+        "|---|---|---|---|---|---|---|\n";
   for (const auto& [layer, t] : s.at("timing").items()) {
-    md << "| " << layer << " | " << t.at("calls") << " | " << number(t.at("median_ms")) << " | " << number(t.at("p99_ms"))
+    md << "| " << layer << " | " << t.at("calls") << " | "
+       << (t.contains("total_ms") ? number(Json(t.at("total_ms").get<double>() / 1e3), 2) : "—") << " | "
+       << number(t.at("median_ms")) << " | " << number(t.at("p99_ms"))
        << " | " << number(t.at("max_ms")) << " | " << t.at("deadline_misses") << " |\n";
   }
   md << "\nDeadlines: control 2 ms per tick, adjustment T_MPC per solve, generation delta_DNN per trajectory"
