@@ -152,7 +152,8 @@ struct RenderArgs {
 
 int report(const std::string& dir) {
   sw::walking::writeWalkReport(dir);
-  std::cout << "report: " << dir << "/report.md, topview.png, posture_torso.png, posture_arms.png\n";
+  std::cout << "report: " << dir << "/report.md, topview.png, posture_torso.png, posture_arms.png"
+            << (std::filesystem::exists(std::filesystem::path(dir) / "kf_ga.png") ? ", kf_ga.png" : "") << "\n";
   return 0;
 }
 
