@@ -216,3 +216,40 @@ TEST(JointKalmanParams, BadKeysAndValuesAreNamed) {
     EXPECT_NE(std::string(e.what()).find("estimation.kalman.joints.neck_yaw.r"), std::string::npos) << e.what();
   }
 }
+
+TEST(JointKalmanParams, TheTuningsGaHistoryIsFoundBesideIt) {
+  namespace fs = std::filesystem;
+  // the shipped tuning: its history is shipped too
+  stylewalk::io::Config none;
+  const auto shipped = est::JointKalmanParams::fromConfig(none);
+  EXPECT_TRUE(fs::equivalent(shipped.tuning, est::JointKalmanParams::shippedTuningPath()));
+  ASSERT_FALSE(shipped.tuning_history.empty());
+  EXPECT_TRUE(fs::equivalent(shipped.tuning_history, est::JointKalmanParams::shippedHistoryPath()));
+  // another tuning file: tune-kf's history.csv beside it, if there is one
+  const auto dir = fs::temp_directory_path() / "stylewalk_test_kalman_history";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  std::ofstream(dir / "kalman.toml") << "[estimation.kalman.joints.neck_yaw]\nq_vel = 1e-3\n";
+  const std::string tuning = "estimation.kalman.tuning = \"" + (dir / "kalman.toml").string() + "\"\n";
+  auto without = stylewalk::io::Config::fromString(tuning);
+  EXPECT_TRUE(est::JointKalmanParams::fromConfig(without).tuning_history.empty());
+  std::ofstream(dir / "history.csv") << "generation,neck_yaw\n0,-1.0\n1,-0.9\n";
+  auto with = stylewalk::io::Config::fromString(tuning);
+  EXPECT_EQ(est::JointKalmanParams::fromConfig(with).tuning_history, dir / "history.csv");
+  // a config with its own joint tables (tune-kf's kalman.toml as --config): the history beside the config
+  auto own = stylewalk::io::Config::fromFile(dir / "kalman.toml");
+  EXPECT_EQ(est::JointKalmanParams::fromConfig(own).tuning_history, dir / "history.csv");
+  // no tuning: no history; a given history that is missing is an error naming the key
+  auto off = stylewalk::io::Config::fromString("estimation.kalman.tuning = \"\"\n");
+  const auto untuned = est::JointKalmanParams::fromConfig(off);
+  EXPECT_TRUE(untuned.tuning.empty());
+  EXPECT_TRUE(untuned.tuning_history.empty());
+  auto missing = stylewalk::io::Config::fromString("estimation.kalman.tuning_history = \"/nonexistent/h.csv\"\n");
+  try {
+    est::JointKalmanParams::fromConfig(missing);
+    FAIL() << "missing history accepted";
+  } catch (const stylewalk::io::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("estimation.kalman.tuning_history"), std::string::npos) << e.what();
+  }
+  fs::remove_all(dir);
+}

@@ -69,6 +69,11 @@ JointKalmanParams JointKalmanParams::fromConfig(io::Config& c) {
       throw io::InputError("config " + c.origin() + ": key '" + history_key + "': no such file " +
                            p.tuning_history.string());
     }
+  } else if (c.contains("estimation.kalman.joints")) {
+    // the config's own tables win over the tuning file: their history is the one beside the config (tune-kf's
+    // output folder passed as --config OUT/kalman.toml), if any
+    const auto beside = std::filesystem::path(c.origin()).parent_path() / "history.csv";
+    if (std::filesystem::is_regular_file(beside)) p.tuning_history = beside;
   } else if (!tuning.empty()) {
     const bool shipped = std::filesystem::exists(shippedTuningPath()) && std::filesystem::equivalent(tuning, shippedTuningPath());
     const auto beside = shipped ? shippedHistoryPath() : tuning.parent_path() / "history.csv";
