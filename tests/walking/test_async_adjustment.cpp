@@ -1,6 +1,6 @@
-// The NMPC in its own thread (`--realtime`): the hand-over gives exactly the solutions of the same solves made
-// in the calling thread, the caller never waits, and the worker reads its own copies of the inputs (changing
-// the caller's plan during a solve changes nothing).
+// The layers in their threads (`--realtime`). The NMPC's thread: the hand-over gives exactly the solutions of the
+// same solves made in the calling thread, the caller never waits, and the worker reads its own copies of the
+// inputs (changing the caller's plan during a solve changes nothing). Then a paced run of the whole stack.
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -8,6 +8,7 @@
 
 #include "stylewalk/generation/SimplePlanner.hpp"
 #include "stylewalk/walking/AsyncAdjustment.hpp"
+#include "stylewalk/walking/Walking.hpp"
 
 namespace sw = stylewalk;
 
@@ -55,4 +56,31 @@ TEST(AsyncAdjustment, SolvesInItsThreadAsInTheCaller) {
   async.request(1.8, referenceState(plan, 1.8), 30, plan, adjusted);
   async.wait();
   EXPECT_NE(async.ready(), nullptr);
+}
+
+TEST(RealtimeWalk, TheLayersRunInTheirThreadsPacedToTheWallClock) {
+  // the whole stack paced (RunOptions::realtime) with the NMPC in its thread (WalkingParams::threaded) and the
+  // MANN merged when its thread has it: solves and trajectories come back and are counted. Whether it walks
+  // depends on the machine's speed, so nothing here asserts the outcome (lockstep tests do that).
+  sw::walking::WalkingParams params;
+  params.planner_kind = sw::walking::PlannerKind::Mann;
+  params.adjust = sw::walking::AdjustMode::Mpc;
+  params.mann.generator.spatial_scaling = 0.3;
+  params.threaded = true;
+  const auto model = sw::robot::loadModel(sw::robot::defaultModelPath());
+  sw::sim::Plant plant(model, sw::sim::PlantParams{});
+  sw::walking::Walking walker(model, params, plant.params().control_dt);
+  sw::walking::RunOptions o;
+  o.command = "walk";
+  o.duration_s = 2.5;
+  o.realtime = true;
+  o.out = std::filesystem::temp_directory_path() / "stylewalk_realtime_walk";
+  std::filesystem::remove_all(o.out);
+  const auto s = sw::walking::run(plant, walker, o);
+  EXPECT_TRUE(s["realtime"].get<bool>());
+  EXPECT_GT(s["timing"]["adjustment"]["calls"].get<int>(), 0);
+  EXPECT_GE(s["mann"]["regenerations"].get<int>(), 2);  // due at 1.5, 1.8, 2.1 and 2.4 s
+  EXPECT_EQ(s["timing"]["generation"]["calls"], s["mann"]["regenerations"]);
+  for (const char* layer : {"control", "adjustment", "generation"})
+    EXPECT_TRUE(s["deadline_misses"][layer].is_number_integer()) << layer;
 }
