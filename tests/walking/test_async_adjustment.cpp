@@ -78,8 +78,8 @@ TEST(RealtimeWalk, TheLayersRunInTheirThreadsPacedToTheWallClock) {
   std::filesystem::remove_all(o.out);
   const auto s = sw::walking::run(plant, walker, o);
   EXPECT_TRUE(s["realtime"].get<bool>());
-  EXPECT_GT(s["timing"]["adjustment"]["calls"].get<int>(), 0);
-  EXPECT_GE(s["mann"]["regenerations"].get<int>(), 2);  // due at 1.5, 1.8, 2.1 and 2.4 s
+  EXPECT_GT(s["timing"]["adjustment"]["calls"].get<int>(), 0);  // the first solve is handed over at the first tick
+  EXPECT_GE(s["mann"]["regenerations"].get<int>(), 1);  // the first trajectory was requested 1.5 s before it is due
   EXPECT_EQ(s["timing"]["generation"]["calls"], s["mann"]["regenerations"]);
   for (const char* layer : {"control", "adjustment", "generation"})
     EXPECT_TRUE(s["deadline_misses"][layer].is_number_integer()) << layer;

@@ -329,7 +329,9 @@ void Walking::step(const sim::Sensors& sensors, robot::JointVector& s_ref, robot
 }
 
 void Walking::finish() {
-  if (async_) async_->wait();
+  if (!async_) return;
+  async_->wait();  // the solve in flight at the end counts in the timing (it is not applied)
+  if (async_->ready()) adjustment_timing_.add(async_->solveMs());
 }
 
 void Walking::addTimings(io::TimingTable& t) const {

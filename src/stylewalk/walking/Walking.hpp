@@ -66,7 +66,7 @@ class Walking : public Controller {
   std::vector<std::string> logColumns() const override;
   void logValues(double* out) const override;
   void addSummary(nlohmann::json& summary, const sim::TrueState& end) const override;
-  void finish() override;  // waits for a running NMPC solve (threaded)
+  void finish() override;  // waits for a running NMPC solve and counts its time (threaded)
   JointVelocityEstimates jointVelocityEstimates() const override {
     return {&kalman_.velocity(), &odometry_.fdJointVelocity()};
   }
