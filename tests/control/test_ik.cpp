@@ -75,3 +75,20 @@ TEST_F(IkFixture, AnUnreachableTargetFallsBackWithoutNaN) {
   EXPECT_TRUE(ik.velocity().allFinite());
   EXPECT_LE(ik.velocity().tail<robot::kJoints>().cwiseAbs().maxCoeff(), control::IkParams{}.max_joint_velocity + 1e-9);
 }
+
+// control.estimated_base: the IK's model jumps to the estimator's pose, and its hard tasks then correct the feet
+// and CoM from where the robot is, not from where the IK had integrated itself.
+TEST_F(IkFixture, AnEstimatedBaseIsWhereTheHardTasksCorrectFrom) {
+  Eigen::Isometry3d estimated = ik.base();
+  estimated.translation() += Eigen::Vector3d(0.01, 0.02, 0);
+  estimated.linear() = Eigen::AngleAxisd(0.05, Eigen::Vector3d::UnitZ()).toRotationMatrix() * estimated.linear();
+  ik.setBase(estimated);
+  EXPECT_LT((ik.base().translation() - estimated.translation()).norm(), 1e-12);
+  EXPECT_LT((ik.base().linear() - estimated.linear()).norm(), 1e-12);
+  const double foot0 = (pose("l_sole").translation() - targets.feet[0].pose.translation()).norm();
+  EXPECT_GT(foot0, 0.015);  // the feet moved with the base
+  for (int i = 0; i < 100; ++i) ASSERT_EQ(ik.step(targets, 0.002), stylewalk::math::QpStatus::Optimal);
+  // foot_kp_linear 10 /s over 0.2 s: the error decays to e^-2 of its start
+  EXPECT_LT((pose("l_sole").translation() - targets.feet[0].pose.translation()).norm(), 0.2 * foot0);
+  EXPECT_LT((pose("r_sole").translation() - targets.feet[1].pose.translation()).norm(), 0.2 * foot0);
+}

@@ -46,6 +46,8 @@ class QpInverseKinematics {
   // Closes the loop on the body tilt: the integrated base keeps its yaw and takes the measured roll and pitch,
   // so the feet tasks see the feet where the tilted robot really has them.
   void setBaseTilt(const Eigen::Matrix3d& measured);
+  // Replaces the integrated base pose by an estimated one.
+  void setBase(const Eigen::Isometry3d& estimated) { base_ = estimated; }
   // One tick of dt: solves the QP at the current integrated state and integrates its velocity.
   math::QpStatus step(const IkTargets& targets, double dt);
 

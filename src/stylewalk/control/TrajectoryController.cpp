@@ -9,6 +9,7 @@ TrajectoryControlParams TrajectoryControlParams::fromConfig(io::Config& c) {
   p.ik = IkParams::fromConfig(c);
   p.admittance = FootAdmittanceParams::fromConfig(c);
   p.measured_tilt = c.boolean("control.measured_tilt", p.measured_tilt);
+  p.estimated_base = c.boolean("control.estimated_base", p.estimated_base);
   return p;
 }
 
@@ -48,7 +49,10 @@ const ControlOutput& TrajectoryController::step(const Plan& plan, double t, cons
   targets_.angular_momentum = ik_.model().totalMass() * ref.ang_mom;
   targets_.posture = plan.postureAt(t);
   targets_.posture_velocity = plan.postures.velocity(t);  // zero without samples
-  if (p_.measured_tilt && fb.base_orientation_valid) ik_.setBaseTilt(fb.base_orientation);
+  if (p_.estimated_base && fb.base_valid)
+    ik_.setBase(fb.base);
+  else if (p_.measured_tilt && fb.base_valid)
+    ik_.setBaseTilt(fb.base.linear());
   out_.ik_status = ik_.step(targets_, dt);
   out_.s_ref = ik_.joints();
   out_.reference = ref;

@@ -15,6 +15,11 @@ struct TrajectoryControlParams {
   IkParams ik;
   FootAdmittanceParams admittance;
   bool measured_tilt = true;   // run the IK at the measured base roll/pitch (else its own integrated ones)
+  // run the IK at the estimated base pose (position, yaw and tilt; overrides measured_tilt) instead of its own
+  // integrated one. The IK's model is then where the robot is: its CoM task corrects the measured CoM, and a base
+  // motion the IK integrated but the robot did not make (the feet pin the base) is not kept. With its own
+  // position the IK's CoM drifts 1-2 cm from the real one within a step (README "Trajectory control").
+  bool estimated_base = false;
   static TrajectoryControlParams fromConfig(io::Config& c);
 };
 
@@ -25,8 +30,8 @@ struct ControlFeedback {
   bool zmp_valid = false;                            // false: no foot loaded, the ZMP term is dropped
   FootWrench feet[2];                                // measured foot F/T (ground on foot, sole frame)
   bool feet_valid = false;                           // false: no foot admittance this tick
-  Eigen::Matrix3d base_orientation = Eigen::Matrix3d::Identity();  // estimated world_R_base
-  bool base_orientation_valid = false;
+  Eigen::Isometry3d base = Eigen::Isometry3d::Identity();  // estimated world pose of the base
+  bool base_valid = false;
 };
 
 // What the layer decided this tick (for logs and tests).

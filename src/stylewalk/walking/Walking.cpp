@@ -318,8 +318,8 @@ void Walking::step(const sim::Sensors& sensors, robot::JointVector& s_ref, robot
   feedback_.feet[0] = {sensors.l_foot.force, sensors.l_foot.torque};
   feedback_.feet[1] = {sensors.r_foot.force, sensors.r_foot.torque};
   feedback_.feet_valid = true;
-  feedback_.base_orientation = odometry_.base().linear();
-  feedback_.base_orientation_valid = true;
+  feedback_.base = odometry_.base();
+  feedback_.base_valid = true;
   out_ = &control_.step(control_plan_, t, feedback_, dt_);
   s_ref = out_->s_ref;
   ds_ref = control_.ik().velocity().tail<robot::kJoints>();
