@@ -22,6 +22,12 @@ JoystickParams JoystickParams::fromConfig(io::Config& c) {
   return p;
 }
 
+bool isJoystickPreset(const std::string& name) {
+  for (const char* preset : {"forward", "backward", "left", "right", "stop"})
+    if (name == preset) return true;
+  return false;
+}
+
 JoystickInput joystickPreset(const std::string& name) {
   JoystickInput in;
   if (name == "forward") in.motion = {1, 0};
@@ -140,9 +146,7 @@ JoystickSchedule JoystickSchedule::fromFile(const std::filesystem::path& file) {
 }
 
 JoystickSchedule JoystickSchedule::parse(const std::string& preset_or_file) {
-  for (const char* name : {"forward", "backward", "left", "right", "stop"}) {
-    if (preset_or_file == name) return JoystickSchedule(joystickPreset(name));
-  }
+  if (isJoystickPreset(preset_or_file)) return JoystickSchedule(joystickPreset(preset_or_file));
   if (!std::filesystem::exists(preset_or_file)) {
     throw io::InputError("--joystick: '" + preset_or_file + "' is neither a preset (forward, backward, left, right, stop) nor a file");
   }

@@ -40,6 +40,7 @@ struct JoystickInput {
 
 // The named inputs of `generate --joystick`: forward, backward, left (walk forward turning left), right, stop.
 JoystickInput joystickPreset(const std::string& name);  // throws io::InputError for another name
+bool isJoystickPreset(const std::string& name);          // one of those names
 
 // The 6 future points of the network's window (0.2 s apart), desired by the user.
 struct DesiredTrajectory {
