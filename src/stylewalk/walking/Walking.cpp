@@ -232,12 +232,14 @@ int Walking::adjustmentIterations(double t) const {
   return injected ? 1 : p_.mpc.max_iterations;
 }
 
-void Walking::adjust(double t) {
+double Walking::adjust(double t) {
   const auto t0 = std::chrono::steady_clock::now();
   const adjustment::MpcState state = adjustmentState(t);
   mpc_->setMaxIterations(adjustmentIterations(t));
   applySolution(mpc_->solve(t, state, plan_.plan, control_plan_.feet), t, t, plan_.plan);
-  adjustment_timing_.add(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+  const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  adjustment_timing_.add(ms);
+  return ms;
 }
 
 void Walking::adjustThreaded(double t) {
@@ -305,9 +307,7 @@ void Walking::step(const sim::Sensors& sensors, robot::JointVector& s_ref, robot
   if (async_) {
     adjustThreaded(t);
   } else if (mpc_ && tick_ % ticks_per_mpc_ == 0) {
-    const auto a0 = std::chrono::steady_clock::now();
-    adjust(t);
-    adjustment_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - a0).count();
+    adjustment_ms = adjust(t);
   }
   ++tick_;
   const Eigen::Vector3d force[2] = {sensors.l_foot.force, sensors.r_foot.force};

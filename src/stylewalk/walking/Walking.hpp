@@ -79,7 +79,7 @@ class Walking : public Controller {
   int anchorFoot(double t, const sim::Sensors& sensors);
   void regenerate(double t);  // MANN: the next generated trajectory into the nominal and the control plan
   int landings(double t) const;  // touchdowns of the control plan up to t
-  void adjust(double t);          // lockstep: one NMPC solve in this tick
+  double adjust(double t);        // lockstep: one NMPC solve in this tick; returns its time, ms
   void adjustThreaded(double t);  // threaded: take a finished solve, hand the next one over when due
   adjustment::MpcState adjustmentState(double t);  // the initial state of a solve at t (takes the disturbance)
   int adjustmentIterations(double t) const;        // the iteration limit of that solve (fault injection)
