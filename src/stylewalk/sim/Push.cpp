@@ -14,12 +14,12 @@ const std::map<std::string, double>& directions() {
   return kDirections;
 }
 
-double number(std::string_view spec, const std::string& field, std::string_view text) {
+// `where`: the spec as errors name it ("--push 'SPEC'")
+double number(const std::string& where, const std::string& field, std::string_view text) {
   double v = 0;
   auto res = std::from_chars(text.data(), text.data() + text.size(), v);
   if (res.ec != std::errc() || res.ptr != text.data() + text.size()) {
-    throw io::InputError("--push '" + std::string(spec) + "': " + field + " must be a number, got '" +
-                         std::string(text) + "'");
+    throw io::InputError(where + ": " + field + " must be a number, got '" + std::string(text) + "'");
   }
   return v;
 }
@@ -29,6 +29,7 @@ Push parsePush(std::string_view spec) {
   const auto& kDirections = directions();
   Push p;
   p.source = "--push '" + std::string(spec) + "'";
+  const std::string& where = p.source;
   bool has_t = false, has_f = false;
   for (size_t start = 0; start <= spec.size();) {
     size_t end = spec.find(',', start);
@@ -37,30 +38,29 @@ Push parsePush(std::string_view spec) {
     start = end + 1;
     size_t eq = item.find('=');
     if (eq == std::string_view::npos) {
-      throw io::InputError("--push '" + std::string(spec) + "': expected key=value, got '" + std::string(item) + "'");
+      throw io::InputError(where + ": expected key=value, got '" + std::string(item) + "'");
     }
     std::string key(item.substr(0, eq));
     std::string_view val = item.substr(eq + 1);
     if (key == "t") {
-      p.t_s = number(spec, key, val), has_t = true;
+      p.t_s = number(where, key, val), has_t = true;
     } else if (key == "f") {
-      p.force_n = number(spec, key, val), has_f = true;
+      p.force_n = number(where, key, val), has_f = true;
     } else if (key == "dur") {
-      p.duration_s = number(spec, key, val);
+      p.duration_s = number(where, key, val);
     } else if (key == "dir") {
       auto it = kDirections.find(std::string(val));
-      p.dir_deg = it != kDirections.end() ? it->second : number(spec, key, val);
+      p.dir_deg = it != kDirections.end() ? it->second : number(where, key, val);
     } else if (key == "body") {
-      if (val.empty()) throw io::InputError("--push '" + std::string(spec) + "': empty body");
+      if (val.empty()) throw io::InputError(where + ": empty body");
       p.body = std::string(val);
     } else {
-      throw io::InputError("--push '" + std::string(spec) + "': unknown field '" + key +
-                           "' (expected t, f, dur, dir, body)");
+      throw io::InputError(where + ": unknown field '" + key + "' (expected t, f, dur, dir, body)");
     }
   }
-  if (!has_t || !has_f) throw io::InputError("--push '" + std::string(spec) + "': t and f are required");
+  if (!has_t || !has_f) throw io::InputError(where + ": t and f are required");
   if (p.t_s < 0 || p.force_n < 0 || p.duration_s <= 0) {
-    throw io::InputError("--push '" + std::string(spec) + "': t and f must be >= 0 and dur > 0");
+    throw io::InputError(where + ": t and f must be >= 0 and dur > 0");
   }
   return p;
 }
