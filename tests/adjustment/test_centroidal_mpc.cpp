@@ -31,9 +31,12 @@ struct MpcTest : ::testing::Test {
 
 }  // namespace
 
-TEST_F(MpcTest, DerivativesMatchFiniteDifferences) {
+struct MpcDerivatives : MpcTest, ::testing::WithParamInterface<bool> {};
+
+TEST_P(MpcDerivatives, MatchFiniteDifferences) {
   adj::CentroidalMpcParams p;
   p.knots = 6, p.sampling_time = 0.1, p.cbf_horizon = 3;  // small enough for dense finite differences
+  p.normal_force_per_foot = GetParam();
   adj::CentroidalMpc mpc(p);
   mpc.solve(1.9, referenceState(plan.plan, 1.9), plan.plan, adjusted);  // right foot in the air, lands at 2.1
   const auto& ev = mpc.evaluator();
@@ -60,6 +63,9 @@ TEST_F(MpcTest, DerivativesMatchFiniteDifferences) {
   EXPECT_LT(hess_err, 1e-5);
   EXPECT_LT((H - H.transpose()).lpNorm<Eigen::Infinity>(), 1e-12);
 }
+
+INSTANTIATE_TEST_SUITE_P(NormalForce, MpcDerivatives, ::testing::Values(false, true),
+                         [](const auto& info) { return info.param ? "PerFoot" : "PerCorner"; });
 
 namespace {
 void expectFeasible(const adj::CentroidalMpc& mpc) {

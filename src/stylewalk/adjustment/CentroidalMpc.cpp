@@ -1,3 +1,4 @@
+#include <cstdlib>
 #include "stylewalk/adjustment/CentroidalMpc.hpp"
 
 #include <chrono>
@@ -59,6 +60,7 @@ CentroidalMpcParams CentroidalMpcParams::fromConfig(io::Config& c) {
   p.contact_position_weight = c.number(k + "contact_position_weight", p.contact_position_weight, 0, 1e6);
   p.force_symmetry_weight = c.number(k + "force_symmetry_weight", p.force_symmetry_weight, 0, 1e6);
   p.force_weight = c.number(k + "force_weight", p.force_weight, 0, 1e6);
+  p.normal_force_per_foot = c.boolean(k + "normal_force_per_foot", p.normal_force_per_foot);
   p.cbf = c.boolean(k + "cbf", p.cbf);
   p.com_z_min = c.number(k + "com_z_min", p.com_z_min, 0.2, 1.5);
   p.com_z_max = c.number(k + "com_z_max", p.com_z_max, 0.2, 1.5);
@@ -337,7 +339,16 @@ void CentroidalMpc::Impl::buildResidualSkeleton() {
   for (int k = 0; k < N; ++k)
     for (int i = 0; i < 2; ++i) {
       for (int a = 0; a < 3; ++a) one(vi(k, i) + a);  // velocity regularisation
-      for (int j = 0; j < 4; ++j) one(fi(k, i, j) + 2);  // nominal normal force
+      for (int j = 0; j < 4; ++j) {
+        if (p.normal_force_per_foot && j == 0) {  // the mean of the foot's corners
+          Residual r;
+          r.n = 4;
+          for (int q = 0; q < 4; ++q) r.idx[q] = fi(k, i, q) + 2, r.coef[q] = 0.25;
+          residuals.push_back(r);
+        } else {
+          one(fi(k, i, j) + 2);  // nominal normal force
+        }
+      }
       for (int j = 0; j < 4; ++j)
         for (int a = 0; a < 3; ++a) {  // symmetry: f_j - mean_j f
           Residual r;
@@ -672,7 +683,7 @@ const MpcSolution& CentroidalMpc::solve(double t, const MpcState& s, const contr
     for (int i = 0; i < 2; ++i) {
       const double e = P.en[k][i] ? 1.0 : 0.0;
       for (int a = 0; a < 3; ++a) set(0.0, p_.velocity_regularisation);
-      for (int j = 0; j < 4; ++j) set(kG * P.share[k][i] / 4.0, e * p_.force_weight);
+      for (int j = 0; j < 4; ++j) set(kG * P.share[k][i] / 4.0, (p_.normal_force_per_foot && j > 0) ? 0.0 : e * p_.force_weight);
       for (int j = 0; j < 4; ++j)
         for (int a = 0; a < 3; ++a) set(0.0, e * p_.force_symmetry_weight);
       for (int j = 0; j < 4; ++j)

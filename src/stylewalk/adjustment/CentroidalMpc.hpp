@@ -41,6 +41,10 @@ struct CentroidalMpcParams {
   Eigen::Vector3d force_rate_weight = {10, 10, 10};
   double force_symmetry_weight = 10;
   double force_weight = 100;
+  // false (the authors'): the nominal normal force per corner, which also pins the centre of pressure to the foot
+  // centre; true: on the mean of the foot's corners, the centre of pressure is then free (README "Trajectory
+  // adjustment": the push tally goes from 4/6, 3/6, 0/6 to 6/6, 4/6, 4/6 with config/scenarios/per_foot_force.toml)
+  bool normal_force_per_foot = false;
   double velocity_regularisation = 1e-3;
   bool cbf = true;
   double com_z_min = 0.68, com_z_max = 0.71;  // m (the robot configuration; the simulation one has 0.72)
