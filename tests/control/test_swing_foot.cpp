@@ -63,6 +63,28 @@ TEST(SwingFootPlanner, MidSwingReplanKeepsPositionAndVelocityContinuous) {
   EXPECT_LT(end.linear_velocity.norm(), 1e-3);
 }
 
+// The network re-times a slow last step: a touchdown postponed after the apex must not lift the foot again
+// (a foot that already touched the ground would be pulled off it).
+TEST(SwingFootPlanner, APostponedLandingAfterTheApexOnlyDescends) {
+  control::SwingFootPlanner planner;
+  auto seq = oneStep(0.3, 0.0);
+  double z = 0;
+  for (double t = 1.0; t < 1.45; t += 0.002) z = planner.step(seq, t).pose.translation().z();  // apex at 1.3
+  seq.steps[1].t_on = 2.4;  // the landing comes 0.8 s later
+  double z_max = 0;
+  for (double t = 1.45; t < 2.4 - 1e-9; t += 0.002) z_max = std::max(z_max, planner.step(seq, t).pose.translation().z());
+  EXPECT_LE(z_max, z + 1e-6);
+  EXPECT_LT(planner.step(seq, 2.4 - 1e-6).pose.translation().z(), 1e-5);
+  // before the apex a postponed landing still lifts to the full height
+  control::SwingFootPlanner early;
+  auto seq2 = oneStep(0.3, 0.0);
+  for (double t = 1.0; t < 1.1; t += 0.002) early.step(seq2, t);
+  seq2.steps[1].t_on = 2.4;
+  z_max = 0;
+  for (double t = 1.1; t < 2.4; t += 0.002) z_max = std::max(z_max, early.step(seq2, t).pose.translation().z());
+  EXPECT_NEAR(z_max, control::SwingFootParams{}.step_height, 0.01);
+}
+
 TEST(SwingFootParams, RejectsAnUnknownInterpolation) {
   auto c = stylewalk::io::Config::fromString("[control.swing_foot]\ninterpolation = \"bezier\"\n");
   EXPECT_THROW(control::SwingFootParams::fromConfig(c), stylewalk::io::InputError);

@@ -29,7 +29,10 @@ void SwingFootPlanner::plan(const Footstep& lift, const Footstep& land, double t
     const double times[2] = {t0, t1}, pos[2] = {p0[k], land.position[k]};
     axis_[k].build(p_.order, times, pos, 2, {v0[k], a0[k]}, {0, 0});
   }
-  const double t_apex = lift.t_off + p_.apex_fraction * (land.t_on - lift.t_off);
+  // Past the apex a later landing (a postponed touchdown) must not lift the foot again: it keeps descending.
+  const bool descending = !fresh && t >= t_apex_;
+  const double t_apex = descending ? t0 : lift.t_off + p_.apex_fraction * (land.t_on - lift.t_off);
+  t_apex_ = t_apex;
   const double z_apex = std::max(lift.position.z(), land.position.z()) + p_.step_height;
   if (t_apex > t0 + 1e-3 && t_apex < t1 - 1e-3) {
     const double times[3] = {t0, t_apex, t1}, pos[3] = {p0.z(), z_apex, land.position.z()};

@@ -3,7 +3,8 @@
 // touchdown with an apex of `step_height` above the higher of the two contacts at `apex_fraction` of the swing,
 // SO(3) geodesic interpolation of the orientation, zero velocity at lift-off and touchdown. When the landing
 // pose or time of the current swing changes, it replans from the current position, velocity (and, for
-// min-jerk, acceleration), so the trajectory has no jump.
+// min-jerk, acceleration), so the trajectory has no jump; after the apex it only descends, whatever the new
+// landing time.
 #include <Eigen/Geometry>
 
 #include "stylewalk/control/Plan.hpp"
@@ -42,6 +43,7 @@ class SwingFootPlanner {
   Eigen::Matrix3d R0_ = Eigen::Matrix3d::Identity();
   Eigen::Vector3d phi_ = Eigen::Vector3d::Zero();  // rotation from R0_ to the landing orientation (in R0_)
   Footstep target_;
+  double t_apex_ = 0;  // apex time of the current plan
   int replans_ = 0;
   bool planned_ = false;
 };
