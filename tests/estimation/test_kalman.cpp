@@ -199,22 +199,26 @@ TEST(JointKalmanParams, TheShippedTuningUnderTheConfigsOwnTables) {
   std::filesystem::remove_all(dir);
 }
 
+namespace {
+// `f` throws an InputError whose message names `key`.
+template <typename F>
+void expectInputErrorNaming(F&& f, const std::string& key, const char* what_was_accepted) {
+  try {
+    f();
+    ADD_FAILURE() << what_was_accepted << " accepted";
+  } catch (const stylewalk::io::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
+  }
+}
+}  // namespace
+
 TEST(JointKalmanParams, BadKeysAndValuesAreNamed) {
   auto unknown = stylewalk::io::Config::fromString("[estimation.kalman.joints.l_kne]\nr = 1e-6\n");
   est::JointKalmanParams::fromConfig(unknown);
-  try {
-    unknown.rejectUnknown();
-    FAIL() << "unknown joint accepted";
-  } catch (const stylewalk::io::InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("estimation.kalman.joints.l_kne.r"), std::string::npos) << e.what();
-  }
+  expectInputErrorNaming([&] { unknown.rejectUnknown(); }, "estimation.kalman.joints.l_kne.r", "unknown joint");
   auto zero_r = stylewalk::io::Config::fromString("[estimation.kalman.joints.neck_yaw]\nr = 0.0\n");
-  try {
-    est::JointKalmanParams::fromConfig(zero_r);
-    FAIL() << "r = 0 accepted";
-  } catch (const stylewalk::io::InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("estimation.kalman.joints.neck_yaw.r"), std::string::npos) << e.what();
-  }
+  expectInputErrorNaming([&] { est::JointKalmanParams::fromConfig(zero_r); }, "estimation.kalman.joints.neck_yaw.r",
+                         "r = 0");
 }
 
 TEST(JointKalmanParams, TheTuningsGaHistoryIsFoundBesideIt) {
@@ -245,11 +249,7 @@ TEST(JointKalmanParams, TheTuningsGaHistoryIsFoundBesideIt) {
   EXPECT_TRUE(untuned.tuning.empty());
   EXPECT_TRUE(untuned.tuning_history.empty());
   auto missing = stylewalk::io::Config::fromString("estimation.kalman.tuning_history = \"/nonexistent/h.csv\"\n");
-  try {
-    est::JointKalmanParams::fromConfig(missing);
-    FAIL() << "missing history accepted";
-  } catch (const stylewalk::io::InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("estimation.kalman.tuning_history"), std::string::npos) << e.what();
-  }
+  expectInputErrorNaming([&] { est::JointKalmanParams::fromConfig(missing); }, "estimation.kalman.tuning_history",
+                         "missing history");
   fs::remove_all(dir);
 }
