@@ -1,4 +1,3 @@
-#include <cstdlib>
 #include "stylewalk/adjustment/CentroidalMpc.hpp"
 
 #include <chrono>
@@ -339,15 +338,13 @@ void CentroidalMpc::Impl::buildResidualSkeleton() {
   for (int k = 0; k < N; ++k)
     for (int i = 0; i < 2; ++i) {
       for (int a = 0; a < 3; ++a) one(vi(k, i) + a);  // velocity regularisation
-      for (int j = 0; j < 4; ++j) {
-        if (p.normal_force_per_foot && j == 0) {  // the mean of the foot's corners
-          Residual r;
-          r.n = 4;
-          for (int q = 0; q < 4; ++q) r.idx[q] = fi(k, i, q) + 2, r.coef[q] = 0.25;
-          residuals.push_back(r);
-        } else {
-          one(fi(k, i, j) + 2);  // nominal normal force
-        }
+      if (p.normal_force_per_foot) {  // nominal normal force: on the mean of the foot's corners
+        Residual r;
+        r.n = 4;
+        for (int q = 0; q < 4; ++q) r.idx[q] = fi(k, i, q) + 2, r.coef[q] = 0.25;
+        residuals.push_back(r);
+      } else {
+        for (int j = 0; j < 4; ++j) one(fi(k, i, j) + 2);  // nominal normal force, per corner
       }
       for (int j = 0; j < 4; ++j)
         for (int a = 0; a < 3; ++a) {  // symmetry: f_j - mean_j f
@@ -683,7 +680,7 @@ const MpcSolution& CentroidalMpc::solve(double t, const MpcState& s, const contr
     for (int i = 0; i < 2; ++i) {
       const double e = P.en[k][i] ? 1.0 : 0.0;
       for (int a = 0; a < 3; ++a) set(0.0, p_.velocity_regularisation);
-      for (int j = 0; j < 4; ++j) set(kG * P.share[k][i] / 4.0, (p_.normal_force_per_foot && j > 0) ? 0.0 : e * p_.force_weight);
+      for (int j = 0; j < (p_.normal_force_per_foot ? 1 : 4); ++j) set(kG * P.share[k][i] / 4.0, e * p_.force_weight);
       for (int j = 0; j < 4; ++j)
         for (int a = 0; a < 3; ++a) set(0.0, e * p_.force_symmetry_weight);
       for (int j = 0; j < 4; ++j)
