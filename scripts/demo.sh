@@ -2,7 +2,7 @@
 # Quick start 1: set up, build, and run the main job: `stylewalk stand` (10 s standing with a 30 N lateral push),
 # the scripted walk of the trajectory control layer, the walk on the network's plan (MANN -> NMPC -> control,
 # config/scenarios/mann_walk.toml), and `stylewalk demo`, the paper's mpc experiment (config/experiments/mpc.toml:
-# gamma 0.6, the authors' joystick schedule, pushes A, B, C; the robot still falls in it, see the README); all
+# gamma 0.6, the authors' joystick schedule, pushes A, B, C; see the README for its outcome); all
 # rendered. Output: out/demo/{stand,walk,mann,experiment_mpc}/{log.csv,summary.json,render/} and, for the walks,
 # report.md with its figures.
 set -euo pipefail

@@ -3,9 +3,10 @@
 (8.55, 8.75, 9.0 s), to both sides, at 30, 50 and 68 N; each run observed to 14 s. Prints one line per run and
 the survived count per force. A single pushed run is chaotic (a few mm change the outcome), so compare tallies.
 
-  tools/push_tally.py --config FILE [--jobs 2] [--stylewalk build/apps/stylewalk] [--out /tmp/push_tally]
+  tools/push_tally.py [--config FILE] [--adjust none|mpc|rhp] [--jobs 2] [--stylewalk build/apps/stylewalk]
+                      [--out /tmp/push_tally]
 
-FILE is any stylewalk config (e.g. [adjustment] mode = "mpc", [control] estimated_base = true).
+FILE is any stylewalk config (e.g. config/scenarios/authors_nmpc.toml); --adjust overrides its adjustment.mode.
 """
 import argparse
 import concurrent.futures
@@ -21,8 +22,10 @@ SIDES = ("left", "right")
 
 def run(args, force, t, side):
     out = os.path.join(args.out, f"{force}N_{t:.2f}s_{side}")
-    cmd = [args.stylewalk, "walk", "--config", args.config, "--duration", "14", "--out", out,
+    cmd = [args.stylewalk, "walk", "--duration", "14", "--out", out,
            "--push", f"t={t:.2f},f={force},dur=0.2,dir={side},body=chest"]
+    cmd += ["--config", args.config] if args.config else []
+    cmd += ["--adjust", args.adjust] if args.adjust else []
     done = subprocess.run(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
     if done.returncode != 0:
         sys.exit(f"push_tally: {' '.join(cmd)} failed:\n{done.stderr}")
@@ -33,7 +36,8 @@ def run(args, force, t, side):
 
 def main():
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("--config", required=True)
+    p.add_argument("--config")
+    p.add_argument("--adjust", choices=("none", "mpc", "rhp"))
     p.add_argument("--jobs", type=int, default=2)
     p.add_argument("--stylewalk", default="build/apps/stylewalk")
     p.add_argument("--out", default="/tmp/push_tally")

@@ -155,7 +155,7 @@ TEST(Cli, WalkOnTheNetworksPlan) {
   const auto s = nlohmann::json::parse(in);
   EXPECT_EQ(s["planner"], "mann");
   EXPECT_EQ(s["adjust"], "mpc");
-  EXPECT_EQ(s["mann"]["spatial_scaling"], 0.3);
+  EXPECT_EQ(s["mann"]["spatial_scaling"], 0.6);
   EXPECT_EQ(s["mann"]["joystick"], "forward");
   EXPECT_EQ(s["mann"]["regenerations"], 4);  // at 1.5, 1.8, 2.1 and 2.4 s
   EXPECT_EQ(s["postural_rmse_rad"].size(), 26u);

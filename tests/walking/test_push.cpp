@@ -1,8 +1,11 @@
-// Closed loop in MuJoCo: the lateral chest push (68 N, 0.2 s) early in a left swing, towards the swing
-// foot, and what the NMPC does with it. With `angular_momentum_weight = 50` (README "Trajectory adjustment") it
-// moves the next landing of the pushed side outward; with its boxes shrunk to zero it cannot. The robot still
-// falls 1.5-4 s after the push in both cases (README), so the runs stop at the landing and only assert up to it.
+// Closed loop in MuJoCo: the lateral chest push (68 N, 0.2 s) early in a left swing of the scripted walk,
+// towards the swing foot, in both NMPC modes. With the default NMPC the next landing of the pushed side moves
+// outward, and in mpc mode the robot survives (rhp falls 3.8 s later; the test records it). With the boxes shrunk
+// to zero the landing cannot move, and the test records whether the robot falls and the largest push of the
+// ladder 68, 50, 30 N it survives (README "Trajectory adjustment": the push tally over 18 pushes).
 #include <gtest/gtest.h>
+
+#include <iostream>
 
 #include "stylewalk/io/TickLog.hpp"
 #include "stylewalk/walking/Walking.hpp"
@@ -10,46 +13,90 @@
 namespace sw = stylewalk;
 
 namespace {
-constexpr double kPushTime = 8.75, kPushForce = 68, kPushDuration = 0.2;  // s, N, s: pushed to the left
+constexpr double kPushTime = 8.75, kPushDuration = 0.2;  // s: pushed to the left
+constexpr double kObserved = 5.25;                        // s after the push (the tally's 14 s)
 
-// The adjusted minus the nominal lateral position of the left foot's next landing after the push, m (+ = outward).
-double outwardLandingShift(sw::walking::WalkingParams params, const std::string& name) {
+struct PushOutcome {
+  bool fell = false;
+  double outward_shift = 0;  // the adjusted minus the nominal y of the left foot's next landing, m (+ = outward)
+};
+
+PushOutcome push(sw::walking::WalkingParams params, double force, const std::string& name) {
   const auto model = sw::robot::loadModel(sw::robot::defaultModelPath());
   sw::sim::Plant plant(model, sw::sim::PlantParams{});
   sw::walking::Walking walker(model, params, plant.params().control_dt);
   const auto& steps = walker.plan().plan.feet[sw::control::kLeft].steps;
   const int next = walker.plan().plan.feet[sw::control::kLeft].nextAfter(kPushTime);
   EXPECT_GE(next, 0);
-  if (next < 0) return 0;
+  if (next < 0) return {};
   const double t_on = steps[next].t_on;
   EXPECT_LT(t_on, kPushTime + 0.8);  // the push falls into this swing
   sw::walking::RunOptions o;
   o.command = "walk";
-  o.duration_s = t_on + 0.05;
-  o.pushes = {{kPushTime, kPushForce, kPushDuration, 90.0, "chest"}};
+  o.duration_s = kPushTime + kObserved;
+  o.pushes = {{kPushTime, force, kPushDuration, 90.0, "chest"}};
   o.out = std::filesystem::temp_directory_path() / name;
   std::filesystem::remove_all(o.out);
   const auto s = sw::walking::run(plant, walker, o);
-  EXPECT_FALSE(s["fell"].get<bool>());  // not before the landing
   EXPECT_TRUE(s["pushes"][0]["applied"].get<bool>());
+  PushOutcome out{s["fell"].get<bool>(), 0};
   const auto log = sw::io::readLog(o.out / "log.csv");
   const int t = log.column("t"), y = log.column("l_foot_des_y");
   for (const auto& row : log.rows)  // the swing target at touchdown is the landing
-    if (row[t] >= t_on - 1e-9) return row[y] - steps[next].position.y();
+    if (row[t] >= t_on - 1e-9) {
+      out.outward_shift = row[y] - steps[next].position.y();
+      return out;
+    }
   ADD_FAILURE() << "the log ends before the landing";
-  return 0;
+  return out;
 }
+
+struct PushCase {
+  sw::walking::AdjustMode mode;
+  const char* name;
+  bool survives;  // the 68 N push with step adjustment
+};
+
+class WalkPush : public ::testing::TestWithParam<PushCase> {
+ protected:
+  sw::walking::WalkingParams params() const {
+    sw::walking::WalkingParams p;
+    p.adjust = GetParam().mode;
+    return p;
+  }
+  std::string name(const std::string& what) const { return "stylewalk_push_" + what + "_" + GetParam().name; }
+};
 }  // namespace
 
-TEST(WalkPush, WithExpensiveAngularMomentumTheNmpcStepsOutward) {
-  sw::walking::WalkingParams params;
-  params.adjust = sw::walking::AdjustMode::Rhp;
-  params.mpc.angular_momentum_weight = 50;
-  // the walk runs straight along +x here, so outward for the left foot is +y; the box allows 5 cm
-  const double shift = outwardLandingShift(params, "stylewalk_push_rhp");
-  EXPECT_GT(shift, 0.04);
-  EXPECT_LT(shift, 0.05 + 1e-6);
-  // the same push with the boxes shrunk to zero: the landing cannot move
-  params.mpc.box_x = params.mpc.box_y_outward = Eigen::Vector2d::Zero();
-  EXPECT_LT(std::abs(outwardLandingShift(params, "stylewalk_push_rhp_box0")), 1e-6);
+// The walk runs straight along +x here, so outward for the left foot is +y; the box allows 5 cm.
+TEST_P(WalkPush, A68NChestPushMovesTheNextLandingOutward) {
+  const auto o = push(params(), 68, name("68N"));
+  RecordProperty("fell", o.fell ? "true" : "false");
+  RecordProperty("outward_shift_m", std::to_string(o.outward_shift));
+  std::cout << "68 N: next landing " << o.outward_shift * 100 << " cm outward, " << (o.fell ? "fell" : "survived") << "\n";
+  EXPECT_EQ(o.fell, !GetParam().survives);
+  EXPECT_GT(o.outward_shift, 0.02);
+  EXPECT_LT(o.outward_shift, 0.05 + 1e-6);
 }
+
+TEST_P(WalkPush, WithoutStepAdjustmentTheLandingStaysAndTheLargestSurvivedPushIsRecorded) {
+  auto p = params();
+  p.mpc.box_x = p.mpc.box_y_outward = Eigen::Vector2d::Zero();
+  double largest = 0;
+  for (const double force : {68.0, 50.0, 30.0}) {
+    const auto o = push(p, force, name("box0_" + std::to_string(static_cast<int>(force)) + "N"));
+    EXPECT_LT(std::abs(o.outward_shift), 1e-6);
+    if (force == 68.0) RecordProperty("fell_at_68N_without_step_adjustment", o.fell ? "true" : "false");
+    if (!o.fell) {
+      largest = force;
+      break;
+    }
+  }
+  RecordProperty("largest_push_survived_without_step_adjustment_N", std::to_string(static_cast<int>(largest)));
+  std::cout << "boxes 0: the largest push survived of 68, 50, 30 N: " << largest << " N\n";
+}
+
+INSTANTIATE_TEST_SUITE_P(Modes, WalkPush,
+                         ::testing::Values(PushCase{sw::walking::AdjustMode::Mpc, "mpc", true},
+                                           PushCase{sw::walking::AdjustMode::Rhp, "rhp", false}),
+                         [](const auto& info) { return std::string(info.param.name); });

@@ -11,7 +11,7 @@ TEST(WalkMann, MpcWalksForwardOnTheGeneratedPlanInTheNetworksPosture) {
   sw::walking::WalkingParams params;
   params.planner_kind = sw::walking::PlannerKind::Mann;
   params.adjust = sw::walking::AdjustMode::Mpc;
-  params.mann.generator.spatial_scaling = 0.3;  // 0.4 and more fall within 20 s (README)
+  params.mann.generator.spatial_scaling = 0.6;  // the paper's (mpc experiment)
   params.mann.duration = 20;
   params.control.ik.joint_weight = params.control.ik.arm_joint_weight = 10;  // config/scenarios/mann_walk.toml
   const auto s = sw::testing::walk(params, "stylewalk_walk_mann_mpc");

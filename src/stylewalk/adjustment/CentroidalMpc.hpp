@@ -31,20 +31,22 @@ struct CentroidalMpcParams {
   double sampling_time = 0.05;     // T_MPC, s
   double adjustment_prevention_time = 0.2;  // s before touchdown in which a landing can no longer move
   double friction = 0.33;          // static friction coefficient (4-face pyramid per corner)
-  // Defaults: the authors' simulation configuration (ergoCubGazeboV1_1), except friction (our ground has 1.0).
+  // Geometry, friction and boxes: the authors' simulation configuration (ergoCubGazeboV1_1), except friction (our
+  // ground has 1.0). The cost weights are ours (README "Trajectory adjustment"): the authors' (com 2, angular
+  // momentum 1, contact 20, force rate 10, symmetry 10, normal force 100 per corner) pin the centre of pressure to
+  // the foot centres, and a 30 N chest push already topples the robot.
   Eigen::Vector2d corner_half = {0.11666, 0.04854};  // contact vertices (+-x, +-y) in the sole frame, m
   Eigen::Vector2d box_x = {-0.01, 0.01};       // step-adjustment box, contact frame x, m
   Eigen::Vector2d box_y_outward = {-0.01, 0.05};  // left foot y in [lo, hi]; mirrored for the right foot
-  Eigen::Vector3d com_weight = {2, 2, 110};
-  double angular_momentum_weight = 1;   // the robot configuration's 500 moves undisturbed steps by 5 cm
-  double contact_position_weight = 20;
-  Eigen::Vector3d force_rate_weight = {10, 10, 10};
-  double force_symmetry_weight = 10;
-  double force_weight = 100;
-  // false (the authors'): the nominal normal force per corner, which also pins the centre of pressure to the foot
-  // centre; true: on the mean of the foot's corners, the centre of pressure is then free (README "Trajectory
-  // adjustment": the push tally goes from 4/6, 3/6, 0/6 to 6/6, 4/6, 4/6 with config/scenarios/per_foot_force.toml)
-  bool normal_force_per_foot = false;
+  Eigen::Vector3d com_weight = {200, 200, 110};
+  double angular_momentum_weight = 500;  // the robot configuration's value: the robot cannot make much h
+  double contact_position_weight = 100;  // keeps undisturbed landings within 1 cm of the nominal ones
+  Eigen::Vector3d force_rate_weight = {1, 1, 1};
+  double force_symmetry_weight = 0.1;
+  double force_weight = 10;
+  // true: the nominal normal force on the mean of each foot's corners, so the centre of pressure is free inside
+  // the foot; false (the authors'): per corner, which also pins it to the foot centre
+  bool normal_force_per_foot = true;
   double velocity_regularisation = 1e-3;
   bool cbf = true;
   double com_z_min = 0.68, com_z_max = 0.71;  // m (the robot configuration; the simulation one has 0.72)
