@@ -78,3 +78,33 @@ TEST(MannNominal, BadModelOrJoystickIsAnInputError) {
   EXPECT_THROW(sw::walking::MannNominal(p, f.model, f.standing.plan.posture, f.standing.start_base, plan),
                sw::io::InputError);
 }
+
+// Standing after a stop, the network keeps its weight on one foot; the nominal CoM and ZMP move to the midpoint
+// of the feet within planner.mann.standing_centre_time of the last touchdown.
+TEST(MannNominal, StandingCentresTheComBetweenTheFeet) {
+  Fixture f;
+  sw::walking::MannPlannerParams p;
+  p.joystick = "stop";
+  sw::control::Plan plan;
+  sw::walking::MannNominal nominal(p, f.model, f.standing.plan.posture, f.standing.start_base, plan);
+  for (double t = 0; t <= 6 + 1e-9; t += 0.05) nominal.update(t, plan);
+  const double t_end = plan.centroidal.endTime();
+  const int l = plan.feet[0].activeAt(t_end), r = plan.feet[1].activeAt(t_end);
+  ASSERT_GE(l, 0);
+  ASSERT_GE(r, 0);
+  const auto &left = plan.feet[0].steps[l], &right = plan.feet[1].steps[r];
+  ASSERT_FALSE(std::isfinite(left.t_off));
+  ASSERT_FALSE(std::isfinite(right.t_off));
+  ASSERT_GT(t_end, std::max(left.t_on, right.t_on) + p.standing_centre_time);
+  const Eigen::Vector2d mid = 0.5 * (left.position.head<2>() + right.position.head<2>());
+  const auto end = plan.centroidal.at(t_end);
+  EXPECT_LT((end.com.head<2>() - mid).norm(), 1e-9);
+  EXPECT_LT((end.zmp - mid).norm(), 1e-9);
+  EXPECT_LT(end.com_vel.head<2>().norm(), 1e-9);
+  // and without it the network's own CoM, which is not there
+  p.standing_centre_time = 0;
+  sw::control::Plan own;
+  sw::walking::MannNominal network(p, f.model, f.standing.plan.posture, f.standing.start_base, own);
+  for (double t = 0; t <= 6 + 1e-9; t += 0.05) network.update(t, own);
+  EXPECT_GT((own.centroidal.at(t_end).com.head<2>() - mid).norm(), 0.005);
+}

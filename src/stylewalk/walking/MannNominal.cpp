@@ -1,5 +1,6 @@
 #include "stylewalk/walking/MannNominal.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -24,6 +25,7 @@ MannPlannerParams MannPlannerParams::fromConfig(io::Config& c) {
   p.start_time = c.number("planner.mann.start_time", p.start_time, 0.5, 60);
   p.duration = c.number("planner.mann.duration", p.duration, 0.1, 3600);
   p.com_height = c.number("planner.mann.com_height", p.com_height, 0.5, 0.8);
+  p.standing_centre_time = c.number("planner.mann.standing_centre_time", p.standing_centre_time, 0, 10);
   p.generator = generation::MannGeneratorParams::fromConfig(c);
   return p;
 }
@@ -101,8 +103,27 @@ void MannNominal::merge(const control::Plan& traj, control::Plan& plan) const {
     sample.com.z() = p_.com_height;
     sample.com_vel.z() = 0;
   }
+  if (p_.standing_centre_time > 0) centreStandingCom(plan);
   plan.posture = traj.posture;
   plan.postures = traj.postures;
+}
+
+void MannNominal::centreStandingCom(control::Plan& plan) const {
+  auto& c = plan.centroidal;
+  for (size_t k = 0; k < c.samples.size(); ++k) {
+    const double t = c.t0 + c.dt * static_cast<double>(k);
+    const int l = plan.feet[0].activeAt(t), r = plan.feet[1].activeAt(t);
+    if (l < 0 || r < 0) continue;
+    const control::Footstep &left = plan.feet[0].steps[static_cast<size_t>(l)],
+                            &right = plan.feet[1].steps[static_cast<size_t>(r)];
+    if (std::isfinite(left.t_off) || std::isfinite(right.t_off)) continue;  // a step follows: still walking
+    const double a = std::clamp((t - std::max(left.t_on, right.t_on)) / p_.standing_centre_time, 0.0, 1.0);
+    const Eigen::Vector2d mid = 0.5 * (left.position.head<2>() + right.position.head<2>());
+    control::CentroidalSample& s = c.samples[k];
+    s.com.head<2>() += a * (mid - s.com.head<2>());
+    s.com_vel.head<2>() *= 1 - a;
+    s.zmp += a * (mid - s.zmp);
+  }
 }
 
 Eigen::Vector3d MannNominal::baseAt(double t) const {

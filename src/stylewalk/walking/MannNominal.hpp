@@ -24,6 +24,11 @@ struct MannPlannerParams {
   // m: the CoM lowers to this while standing and then keeps it (the authors overwrite the generated CoM height
   // with 0.70 m; the network's standing CoM is the initial posture's, above the NMPC's CBF band)
   double com_height = 0.70;
+  // s: once the network stands (both feet down, no lift-off left in its trajectory) the CoM and ZMP references
+  // move to the midpoint of the feet over this time after the last touchdown (0 = keep the network's). The
+  // network stops with its weight on one foot (the CoM 4 cm from one foot, 20 cm from the other); the stiff robot
+  // then stood on one edge and fell in --realtime runs.
+  double standing_centre_time = 1.0;
   generation::MannGeneratorParams generator;  // keys generation.*
   static MannPlannerParams fromConfig(io::Config& c);  // keys planner.mann.* and generation.*
 };
@@ -53,6 +58,7 @@ class MannNominal {
  private:
   void merge(const control::Plan& traj, control::Plan& plan) const;
   void planStanding(const Eigen::Vector3d& com0, control::Plan& plan) const;
+  void centreStandingCom(control::Plan& plan) const;
 
   MannPlannerParams p_;
   generation::JoystickSchedule joystick_;
