@@ -1,8 +1,8 @@
 // Closed loop in MuJoCo: the lateral chest push (68 N, 0.2 s) early in a left swing of the scripted walk,
-// towards the swing foot, in both NMPC modes. With the default NMPC the next landing of the pushed side moves
-// outward, and in mpc mode the robot survives (rhp falls 3.8 s later; the test records it). With the boxes shrunk
-// to zero the landing cannot move, and the test records whether the robot falls and the largest push of the
-// ladder 68, 50, 30 N it survives (README "Trajectory adjustment": the push tally over 18 pushes).
+// towards the swing foot, in both NMPC modes. With the defaults the robot survives it and the next landing of the
+// pushed side moves outward. With the boxes shrunk to zero the landing cannot move, and the test records whether
+// the robot falls and the largest push of the ladder 68, 50, 30 N it survives (README "Trajectory adjustment":
+// the push tally over 18 pushes).
 #include <gtest/gtest.h>
 
 #include <iostream>
@@ -51,30 +51,25 @@ PushOutcome push(sw::walking::WalkingParams params, double force, const std::str
   return out;
 }
 
-struct PushCase {
-  sw::walking::AdjustMode mode;
-  const char* name;
-  bool survives;  // the 68 N push with step adjustment
-};
+std::string modeName(sw::walking::AdjustMode m) { return m == sw::walking::AdjustMode::Rhp ? "rhp" : "mpc"; }
 
-class WalkPush : public ::testing::TestWithParam<PushCase> {
+class WalkPush : public ::testing::TestWithParam<sw::walking::AdjustMode> {
  protected:
   sw::walking::WalkingParams params() const {
     sw::walking::WalkingParams p;
-    p.adjust = GetParam().mode;
+    p.adjust = GetParam();
     return p;
   }
-  std::string name(const std::string& what) const { return "stylewalk_push_" + what + "_" + GetParam().name; }
+  std::string name(const std::string& what) const { return "stylewalk_push_" + what + "_" + modeName(GetParam()); }
 };
 }  // namespace
 
 // The walk runs straight along +x here, so outward for the left foot is +y; the box allows 5 cm.
-TEST_P(WalkPush, A68NChestPushMovesTheNextLandingOutward) {
+TEST_P(WalkPush, A68NChestPushIsSurvivedWithTheNextLandingOutward) {
   const auto o = push(params(), 68, name("68N"));
-  RecordProperty("fell", o.fell ? "true" : "false");
   RecordProperty("outward_shift_m", std::to_string(o.outward_shift));
   std::cout << "68 N: next landing " << o.outward_shift * 100 << " cm outward, " << (o.fell ? "fell" : "survived") << "\n";
-  EXPECT_EQ(o.fell, !GetParam().survives);
+  EXPECT_FALSE(o.fell);
   EXPECT_GT(o.outward_shift, 0.02);
   EXPECT_LT(o.outward_shift, 0.05 + 1e-6);
 }
@@ -97,6 +92,5 @@ TEST_P(WalkPush, WithoutStepAdjustmentTheLandingStaysAndTheLargestSurvivedPushIs
 }
 
 INSTANTIATE_TEST_SUITE_P(Modes, WalkPush,
-                         ::testing::Values(PushCase{sw::walking::AdjustMode::Mpc, "mpc", true},
-                                           PushCase{sw::walking::AdjustMode::Rhp, "rhp", false}),
-                         [](const auto& info) { return std::string(info.param.name); });
+                         ::testing::Values(sw::walking::AdjustMode::Mpc, sw::walking::AdjustMode::Rhp),
+                         [](const auto& info) { return modeName(info.param); });
