@@ -12,6 +12,10 @@
 
 namespace sw = stylewalk;
 
+namespace stylewalk::walking {
+void PrintTo(AdjustMode m, std::ostream* os) { *os << adjustModeName(m); }  // readable test names
+}  // namespace stylewalk::walking
+
 namespace {
 constexpr double kPushTime = 8.75, kPushDuration = 0.2;  // s: pushed to the left
 constexpr double kObserved = 5.25;                        // s after the push (the tally's 14 s)
@@ -45,13 +49,15 @@ PushOutcome push(sw::walking::WalkingParams params, double force, const std::str
   for (const auto& row : log.rows)  // the swing target at touchdown is the landing
     if (row[t] >= t_on - 1e-9) {
       out.outward_shift = row[y] - steps[next].position.y();
+      // summary.json's next_step says the same: the left landing moved that far along the push (+y)
+      const auto& step = s["pushes"][0]["next_step"];
+      EXPECT_EQ(step["foot"], "left");
+      EXPECT_NEAR(step["towards_push_m"].get<double>(), out.outward_shift, 3e-3);
       return out;
     }
   ADD_FAILURE() << "the log ends before the landing";
   return out;
 }
-
-std::string modeName(sw::walking::AdjustMode m) { return m == sw::walking::AdjustMode::Rhp ? "rhp" : "mpc"; }
 
 class WalkPush : public ::testing::TestWithParam<sw::walking::AdjustMode> {
  protected:
@@ -60,7 +66,7 @@ class WalkPush : public ::testing::TestWithParam<sw::walking::AdjustMode> {
     p.adjust = GetParam();
     return p;
   }
-  std::string name(const std::string& what) const { return "stylewalk_push_" + what + "_" + modeName(GetParam()); }
+  std::string name(const std::string& what) const { return "stylewalk_push_" + what + "_" + sw::walking::adjustModeName(GetParam()); }
 };
 }  // namespace
 
@@ -93,4 +99,4 @@ TEST_P(WalkPush, WithoutStepAdjustmentTheLandingStaysAndTheLargestSurvivedPushIs
 
 INSTANTIATE_TEST_SUITE_P(Modes, WalkPush,
                          ::testing::Values(sw::walking::AdjustMode::Mpc, sw::walking::AdjustMode::Rhp),
-                         [](const auto& info) { return modeName(info.param); });
+                         [](const auto& info) { return std::string(sw::walking::adjustModeName(info.param)); });

@@ -210,12 +210,17 @@ std::string markdown(const Json& s, bool kalman_figure) {
     md << "| joint velocity RMSE vs truth | Kalman " << number(v.at("kalman")) << ", finite differences "
        << number(v.at("finite_differences")) << " rad/s (ratio " << number(v.at("ratio"), 2) << ") |\n";
   }
-  md << "\n![top view](topview.png)\n\n## Pushes\n\n| push | t (s) | force (N) | duration (s) | direction (deg) | body | survived |\n"
-        "|---|---|---|---|---|---|---|\n";
+  md << "\n![top view](topview.png)\n\n## Pushes\n\n| push | t (s) | force (N) | duration (s) | direction (deg) | body | survived "
+        "| next landing moved towards it |\n|---|---|---|---|---|---|---|---|\n";
   for (const auto& p : s.at("pushes")) {
+    const Json next = p.value("next_step", Json(nullptr));
     md << "| " << p.value("label", "") << " | " << number(p.at("t_s"), 2) << " | " << number(p.at("force_n"), 0) << " | " << number(p.at("duration_s"), 2)
        << " | " << number(p.at("dir_deg"), 0) << " | " << p.at("body").get<std::string>() << " | "
-       << (!p.at("applied").get<bool>() ? "not applied" : p.at("survived").get<bool>() ? "yes" : "**no**") << " |\n";
+       << (!p.at("applied").get<bool>() ? "not applied" : p.at("survived").get<bool>() ? "yes" : "**no**") << " | "
+       << (next.is_null() ? std::string("—")
+                          : number(next.at("towards_push_m")) + " m (" + next.at("foot").get<std::string>() + ", " +
+                                number(next.at("t_on"), 2) + " s)")
+       << " |\n";
   }
   md << "\n## Timing per layer (ms)\n\n| layer | calls | total (s) | median | p99 | max | deadline misses |\n"
         "|---|---|---|---|---|---|---|\n";

@@ -7,6 +7,7 @@
 
 #include "stylewalk/io/Files.hpp"
 #include "stylewalk/io/TickLog.hpp"
+#include "stylewalk/math/SO3.hpp"
 
 namespace stylewalk::walking {
 
@@ -89,6 +90,21 @@ class SlipMeter {
   double max_slip_ = 0;
 };
 
+// The first landing after a push (either foot) and how far its adjustment (adjusted - nominal) went along the
+// push's horizontal direction `dir` (world yaw at the push's start), m; null when no footstep lands after it.
+nlohmann::json nextStepAlongPush(const nlohmann::json& footsteps, double t_push, double dir) {
+  const nlohmann::json* next = nullptr;
+  for (const auto& f : footsteps)
+    if (!f.at("t_on").is_null() && f.at("t_on").get<double>() > t_push &&
+        (!next || f.at("t_on").get<double>() < next->at("t_on").get<double>()))
+      next = &f;
+  if (!next) return nullptr;
+  const auto &a = next->at("adjusted"), &n = next->at("nominal");
+  const double towards = (a[0].get<double>() - n[0].get<double>()) * std::cos(dir) +
+                         (a[1].get<double>() - n[1].get<double>()) * std::sin(dir);
+  return {{"foot", next->at("foot")}, {"t_on", next->at("t_on")}, {"towards_push_m", towards}};
+}
+
 }  // namespace
 
 nlohmann::json run(sim::Plant& plant, Controller& controller, const RunOptions& o) {
@@ -118,6 +134,7 @@ nlohmann::json run(sim::Plant& plant, Controller& controller, const RunOptions& 
   long velocity_samples = 0;
   double max_lag_ms = 0;  // realtime: how far a tick ended after its wall-clock slot
   long late_ticks = 0;
+  std::vector<double> push_dir(o.pushes.size(), std::nan(""));  // world yaw of each push, from its start
   for (long k = 0; k < ticks; ++k) {
     {
       io::ScopedTimer timer(timing.at("control"));
@@ -132,6 +149,9 @@ nlohmann::json run(sim::Plant& plant, Controller& controller, const RunOptions& 
     plant.step(ref, ref_vel);
     fillRow(plant, ref, row);
     const sim::TrueState& t = plant.truth();
+    for (size_t i = 0; i < o.pushes.size(); ++i)
+      if (std::isnan(push_dir[i]) && t.t >= o.pushes[i].t_s)
+        push_dir[i] = math::yawOf(t.base_quat.toRotationMatrix()) + o.pushes[i].dir_deg * M_PI / 180;
     slip.update(t, row.data() + sole_columns, !plant.fallen());
     controller.logValues(row.data() + own_columns);
     log.row(row);
@@ -201,6 +221,9 @@ nlohmann::json run(sim::Plant& plant, Controller& controller, const RunOptions& 
     s["joint_velocity_rmse_rad_s"] = {{"kalman", kf}, {"finite_differences", fd}, {"ratio", kf / fd}};
   }
   controller.addSummary(s, end);
+  for (size_t i = 0; i < o.pushes.size() && s.contains("footsteps"); ++i)
+    if (!std::isnan(push_dir[i]))
+      s["pushes"][i]["next_step"] = nextStepAlongPush(s["footsteps"], o.pushes[i].t_s, push_dir[i]);
   s.update(o.extra);
   io::writeFileAtomically(o.out / "summary.json", s.dump(2) + "\n");
   return s;

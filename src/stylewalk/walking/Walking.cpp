@@ -45,6 +45,10 @@ AdjustMode parseAdjustMode(const std::string& s) {
   return choose<AdjustMode>(s, {{"none", AdjustMode::None}, {"mpc", AdjustMode::Mpc}, {"rhp", AdjustMode::Rhp}});
 }
 
+const char* adjustModeName(AdjustMode m) {
+  return m == AdjustMode::None ? "none" : m == AdjustMode::Mpc ? "mpc" : "rhp";
+}
+
 PlannerKind parsePlannerKind(const std::string& s) {
   return choose<PlannerKind>(s, {{"simple", PlannerKind::Simple}, {"mann", PlannerKind::Mann}});
 }
@@ -367,7 +371,7 @@ void Walking::logValues(double* v) const {
 
 void Walking::addSummary(nlohmann::json& s, const sim::TrueState& end) const {
   s["planner"] = mann_ ? "mann" : "simple";
-  s["adjust"] = p_.adjust == AdjustMode::None ? "none" : p_.adjust == AdjustMode::Mpc ? "mpc" : "rhp";
+  s["adjust"] = adjustModeName(p_.adjust);
   s["steps"] = mann_ ? landings(end.t) : plan_.swings;
   s["plan_end_time_s"] = duration();
   const Eigen::Vector2d final_base = mann_ ? Eigen::Vector2d(mann_->baseAt(end.t).head<2>()) : plan_.final_base_xy;

@@ -54,6 +54,7 @@ struct WalkingParams {
   static WalkingParams fromConfig(io::Config& c);
 };
 AdjustMode parseAdjustMode(const std::string& s);    // "none" | "mpc" | "rhp"; throws io::InputError
+const char* adjustModeName(AdjustMode m);           // its inverse
 PlannerKind parsePlannerKind(const std::string& s);  // "simple" | "mann"; throws io::InputError
 
 class Walking : public Controller {
