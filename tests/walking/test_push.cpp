@@ -66,7 +66,9 @@ class WalkPush : public ::testing::TestWithParam<sw::walking::AdjustMode> {
     p.adjust = GetParam();
     return p;
   }
-  std::string name(const std::string& what) const { return "stylewalk_push_" + what + "_" + sw::walking::adjustModeName(GetParam()); }
+  std::string name(const std::string& what) const {
+    return "stylewalk_push_" + what + "_" + sw::walking::adjustModeName(GetParam());
+  }
 };
 }  // namespace
 
@@ -74,7 +76,8 @@ class WalkPush : public ::testing::TestWithParam<sw::walking::AdjustMode> {
 TEST_P(WalkPush, A68NChestPushIsSurvivedWithTheNextLandingOutward) {
   const auto o = push(params(), 68, name("68N"));
   RecordProperty("outward_shift_m", std::to_string(o.outward_shift));
-  std::cout << "68 N: next landing " << o.outward_shift * 100 << " cm outward, " << (o.fell ? "fell" : "survived") << "\n";
+  std::cout << "68 N: next landing " << o.outward_shift * 100 << " cm outward, " << (o.fell ? "fell" : "survived")
+            << "\n";
   EXPECT_FALSE(o.fell);
   EXPECT_GT(o.outward_shift, 0.02);
   EXPECT_LT(o.outward_shift, 0.05 + 1e-6);

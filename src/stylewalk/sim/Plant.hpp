@@ -83,6 +83,9 @@ class Plant {
   // kp, damping and the torque limit from the model; the integral is clamped to half the torque limit.
   void step(const robot::JointVector& s_ref, const robot::JointVector& ds_ref = robot::JointVector::Zero());
   void addPush(const Push& p);  // throws io::InputError for an unknown body
+  size_t pushCount() const { return pushes_.size(); }
+  // The world force of the i-th added push, fixed in the heading frame when it started; zero before it started.
+  const Eigen::Vector3d& pushForceWorld(size_t i) const { return pushes_.at(i).force_world; }
 
   // Datasets at the physics rate: while on, step() keeps one JointSample per physics step. The last one's
   // encoders are sensors().s; the intermediate ones draw their noise from a separate generator, so the

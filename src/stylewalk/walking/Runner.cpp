@@ -7,7 +7,6 @@
 
 #include "stylewalk/io/Files.hpp"
 #include "stylewalk/io/TickLog.hpp"
-#include "stylewalk/math/SO3.hpp"
 
 namespace stylewalk::walking {
 
@@ -91,8 +90,8 @@ class SlipMeter {
 };
 
 // The first landing after a push (either foot) and how far its adjustment (adjusted - nominal) went along the
-// push's horizontal direction `dir` (world yaw at the push's start), m; null when no footstep lands after it.
-nlohmann::json nextStepAlongPush(const nlohmann::json& footsteps, double t_push, double dir) {
+// push's horizontal world force `force`, m; null when no footstep lands after it.
+nlohmann::json nextStepAlongPush(const nlohmann::json& footsteps, double t_push, const Eigen::Vector3d& force) {
   const nlohmann::json* next = nullptr;
   for (const auto& f : footsteps)
     if (!f.at("t_on").is_null() && f.at("t_on").get<double>() > t_push &&
@@ -100,14 +99,16 @@ nlohmann::json nextStepAlongPush(const nlohmann::json& footsteps, double t_push,
       next = &f;
   if (!next) return nullptr;
   const auto &a = next->at("adjusted"), &n = next->at("nominal");
-  const double towards = (a[0].get<double>() - n[0].get<double>()) * std::cos(dir) +
-                         (a[1].get<double>() - n[1].get<double>()) * std::sin(dir);
+  const Eigen::Vector2d u = force.head<2>().normalized();
+  const double towards =
+      (a[0].get<double>() - n[0].get<double>()) * u.x() + (a[1].get<double>() - n[1].get<double>()) * u.y();
   return {{"foot", next->at("foot")}, {"t_on", next->at("t_on")}, {"towards_push_m", towards}};
 }
 
 }  // namespace
 
 nlohmann::json run(sim::Plant& plant, Controller& controller, const RunOptions& o) {
+  const size_t first_push = plant.pushCount();
   for (const auto& p : o.pushes) plant.addPush(p);  // validates body names before any output exists
   io::ensureDirectory(o.out);
   std::vector<std::string> columns = logColumns();
@@ -134,7 +135,6 @@ nlohmann::json run(sim::Plant& plant, Controller& controller, const RunOptions& 
   long velocity_samples = 0;
   double max_lag_ms = 0;  // realtime: how far a tick ended after its wall-clock slot
   long late_ticks = 0;
-  std::vector<double> push_dir(o.pushes.size(), std::nan(""));  // world yaw of each push, from its start
   for (long k = 0; k < ticks; ++k) {
     {
       io::ScopedTimer timer(timing.at("control"));
@@ -149,9 +149,6 @@ nlohmann::json run(sim::Plant& plant, Controller& controller, const RunOptions& 
     plant.step(ref, ref_vel);
     fillRow(plant, ref, row);
     const sim::TrueState& t = plant.truth();
-    for (size_t i = 0; i < o.pushes.size(); ++i)
-      if (std::isnan(push_dir[i]) && t.t >= o.pushes[i].t_s)
-        push_dir[i] = math::yawOf(t.base_quat.toRotationMatrix()) + o.pushes[i].dir_deg * M_PI / 180;
     slip.update(t, row.data() + sole_columns, !plant.fallen());
     controller.logValues(row.data() + own_columns);
     log.row(row);
@@ -222,8 +219,8 @@ nlohmann::json run(sim::Plant& plant, Controller& controller, const RunOptions& 
   }
   controller.addSummary(s, end);
   for (size_t i = 0; i < o.pushes.size() && s.contains("footsteps"); ++i)
-    if (!std::isnan(push_dir[i]))
-      s["pushes"][i]["next_step"] = nextStepAlongPush(s["footsteps"], o.pushes[i].t_s, push_dir[i]);
+    if (const Eigen::Vector3d& f = plant.pushForceWorld(first_push + i); f.head<2>().norm() > 0)
+      s["pushes"][i]["next_step"] = nextStepAlongPush(s["footsteps"], o.pushes[i].t_s, f);
   s.update(o.extra);
   io::writeFileAtomically(o.out / "summary.json", s.dump(2) + "\n");
   return s;
