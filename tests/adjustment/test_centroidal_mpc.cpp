@@ -68,13 +68,23 @@ INSTANTIATE_TEST_SUITE_P(NormalForce, MpcDerivatives, ::testing::Values(false, t
                          [](const auto& info) { return info.param ? "PerFoot" : "PerCorner"; });
 
 namespace {
+// Every corner force of the first knot inside its friction pyramid |f_x|, |f_y| <= mu f_z (foot frame; in the
+// world, whatever the foot's yaw: |f_xy| <= sqrt(2) mu f_z). The pyramid is the variables' bound beta >= 0.
+double frictionExcess(const adj::MpcSolution& sol, double mu) {
+  double excess = 0;
+  for (const auto& foot : sol.forces0)
+    for (const auto& f : foot) excess = std::max({excess, -f.z(), f.head<2>().norm() - std::sqrt(2.0) * mu * f.z()});
+  return excess;
+}
+
 void expectFeasible(const adj::CentroidalMpc& mpc) {
   const auto& ev = mpc.evaluator();
   const Eigen::VectorXd x = ev.solution();
   const Eigen::VectorXd g = ev.constraints(x);
   Eigen::VectorXd xl, xu, gl, gu;
   ev.bounds(xl, xu, gl, gu);
-  // equalities (initial state, dynamics): residual <= 1e-6; inequalities (friction, box, CBF) within 1e-6
+  // equalities (initial state, dynamics): residual <= 1e-6; inequalities (box, CBF) and bounds (the friction
+  // pyramids' edge weights) within 1e-6
   double eq = 0, ineq = 0;
   for (int r = 0; r < ev.m(); ++r) {
     if (gl[r] == gu[r]) {
@@ -95,6 +105,7 @@ TEST_F(MpcTest, UndisturbedSolutionIsFeasibleAndKeepsTheNominalSteps) {
     const auto& sol = mpc.solve(t, referenceState(plan.plan, t), plan.plan, adjusted);
     ASSERT_TRUE(sol.ok) << t;
     expectFeasible(mpc);
+    EXPECT_LT(frictionExcess(sol, mpc.params().friction), 1e-6) << t;
     for (int i = 0; i < 2; ++i) {
       if (sol.landing_step[i] < 0) continue;
       EXPECT_LT((sol.landing[i] - plan.plan.feet[i].steps[sol.landing_step[i]].position).head<2>().norm(), 0.01) << t;
@@ -118,6 +129,26 @@ TEST_F(MpcTest, LateralDisturbanceMovesTheNextStepTowardsItInsideTheBox) {
   const double dy = sol.landing[1].y() - nominal.y();
   EXPECT_LT(dy, -0.005);                             // outward (to the right): 8.8 mm with the default weights
   EXPECT_GE(dy, -mpc.params().box_y_outward.y() - 1e-6);  // never outside its box
+}
+
+TEST_F(MpcTest, LowFrictionBoundsTheCornerForces) {
+  // the same push on a slippery floor: the lateral forces that stop the CoM must stay inside the pyramids
+  adj::CentroidalMpcParams p;
+  p.max_iterations = 200;
+  adj::CentroidalMpc free_mpc(p);
+  p.friction = 0.02;
+  adj::CentroidalMpc mpc(p);
+  const double t = 1.6;
+  auto s = referenceState(plan.plan, t);
+  s.com_vel.y() -= 0.25;
+  s.external_force = Eigen::Vector3d(0, -68.0 / 56.65, 0);
+  const auto& loose = free_mpc.solve(t, s, plan.plan, adjusted);
+  ASSERT_TRUE(loose.ok);
+  ASSERT_GT(frictionExcess(loose, 0.02), 0.01);  // with mu 0.33 the plan uses more than mu 0.02 allows
+  const auto& sol = mpc.solve(t, s, plan.plan, adjusted);
+  ASSERT_TRUE(sol.ok);
+  expectFeasible(mpc);
+  EXPECT_LT(frictionExcess(sol, 0.02), 1e-6);
 }
 
 TEST_F(MpcTest, SolverFailureKeepsTheShiftedPreviousPlan) {

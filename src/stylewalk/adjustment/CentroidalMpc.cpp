@@ -16,7 +16,8 @@ namespace {
 constexpr double kInf = 2e19;  // Ipopt's infinity
 constexpr double kG = 9.81;
 constexpr double kForceBound = 1e3;  // per unit mass, m/s^2: far above any real corner force
-constexpr int kNx = 15, kNu = 30;
+constexpr int kNx = 15, kNu = 38;
+constexpr int kNe = 4;  // edges of a corner's friction pyramid
 const double kCornerSign[4][2] = {{1, 1}, {1, -1}, {-1, -1}, {-1, 1}};
 
 Eigen::Matrix3d skew(const Eigen::Vector3d& v) {
@@ -67,6 +68,7 @@ CentroidalMpcParams CentroidalMpcParams::fromConfig(io::Config& c) {
   p.cbf_gamma = c.number(k + "cbf_gamma", p.cbf_gamma, 1e-6, 1);
   p.tolerance = c.number(k + "tolerance", p.tolerance, 1e-10, 1);
   p.max_iterations = c.integer(k + "max_iterations", p.max_iterations, 1, 10000);
+  p.warm_start_mu = c.number(k + "warm_start_mu", p.warm_start_mu, 1e-12, 1);
   p.acceptable_iterations = c.integer(k + "acceptable_iterations", p.acceptable_iterations, 0, 10000);
   p.acceptable_tolerance = c.number(k + "acceptable_tolerance", p.acceptable_tolerance, 1e-10, 1);
   p.acceptable_constraint_violation =
@@ -83,12 +85,13 @@ void CentroidalMpcParams::validate() const {
 // ---------------------------------------------------------------------------------------------------------------
 // The NLP: variable/constraint layout, per-solve data, evaluation with exact derivatives.
 struct CentroidalMpc::Impl : CentroidalMpc::Evaluator {
+  static constexpr int kMaxTerms = 16;
   struct Residual {  // w * (sum coef_a x[idx_a] - target)^2
     int n = 0;
-    int idx[4] = {0, 0, 0, 0};
-    double coef[4] = {0, 0, 0, 0};
+    int idx[kMaxTerms] = {};
+    double coef[kMaxTerms] = {};
     double target = 0, w = 0;
-    int slot[10];    // Hessian slots of the pairs (a >= b), in the order a = 0..n-1, b = 0..a
+    int slot[kMaxTerms * (kMaxTerms + 1) / 2];  // Hessian slots of the pairs (a >= b): a = 0..n-1, b = 0..a
   };
 
   CentroidalMpcParams p;
@@ -105,7 +108,7 @@ struct CentroidalMpc::Impl : CentroidalMpc::Evaluator {
   std::vector<Residual> residuals;
   // derivative structure
   std::vector<int> jac_rows, jac_cols, hess_rows, hess_cols;
-  std::vector<std::array<int, 18>> hess_dyn_slots;  // per (k, i, j): 9 (f, p) + 9 (f, c) slots
+  std::vector<std::array<int, 24>> hess_dyn_slots;  // per (k, i, j): 12 (beta, p) + 12 (beta, c) slots
   std::vector<int> hess_cbf_slots;                  // per knot 0..H: z-z slot
   // solution and warm start
   Eigen::VectorXd x, zl, zu, lambda;
@@ -119,19 +122,37 @@ struct CentroidalMpc::Impl : CentroidalMpc::Evaluator {
   // indices
   int sx(int k) const { return kNx * k; }
   int su(int k) const { return nx_total + kNu * k; }
-  int fi(int k, int i, int j) const { return su(k) + 12 * i + 3 * j; }
-  int vi(int k, int i) const { return su(k) + 24 + 3 * i; }
+  int bi(int k, int i, int j) const { return su(k) + 4 * kNe * i + kNe * j; }  // the corner's kNe edge weights
+  int vi(int k, int i) const { return su(k) + 8 * kNe + 3 * i; }
   int pi(int k, int i) const { return sx(k) + 9 + 3 * i; }
   int rowDyn(int k) const { return kNx + kNx * k; }
-  int rowFric(int k, int i, int j) const { return kNx * (N + 1) + ((k * 2 + i) * 4 + j) * 4; }
-  int rowBox(int k, int i) const { return kNx * (N + 1) + 32 * N + (k * 2 + i) * 3; }
-  int rowCbf(int k) const { return kNx * (N + 1) + 32 * N + 6 * (N + 1) + k; }
+  int rowBox(int k, int i) const { return kNx * (N + 1) + (k * 2 + i) * 3; }
+  int rowCbf(int k) const { return kNx * (N + 1) + 6 * (N + 1) + k; }
   int cbfRows() const { return p.cbf ? p.cbf_horizon : 0; }
 
   Eigen::Vector3d corner(int k, int i, int j) const {  // R_i v_j in world (nominal yaw)
     const double c = std::cos(yaw[k][i]), s = std::sin(yaw[k][i]);
     const double vx = kCornerSign[j][0] * p.corner_half.x(), vy = kCornerSign[j][1] * p.corner_half.y();
     return {c * vx - s * vy, s * vx + c * vy, 0.0};
+  }
+  // The friction pyramid |f_x|, |f_y| <= mu f_z (foot frame) is the cone of its 4 edges: a corner force is
+  // f = E beta with beta >= 0, so friction is a bound on the variables, not 16 inequality rows per foot.
+  Eigen::Matrix<double, 3, kNe> localEdges() const {
+    Eigen::Matrix<double, 3, kNe> L;
+    for (int l = 0; l < kNe; ++l) L.col(l) << kCornerSign[l][0] * p.friction, kCornerSign[l][1] * p.friction, 1.0;
+    return L;
+  }
+  Eigen::Matrix<double, 3, kNe> edges(int k, int i) const {  // in world (nominal yaw)
+    const double c = std::cos(yaw[k][i]), s = std::sin(yaw[k][i]);
+    Eigen::Matrix3d R;
+    R << c, -s, 0, s, c, 0, 0, 0, 1;
+    return R * localEdges();
+  }
+  Eigen::Vector3d localForce(const double* X, int k, int i, int j) const {
+    return localEdges() * Eigen::Map<const Eigen::Matrix<double, kNe, 1>>(X + bi(k, i, j));
+  }
+  Eigen::Vector3d force(const double* X, int k, int i, int j) const {
+    return edges(k, i) * Eigen::Map<const Eigen::Matrix<double, kNe, 1>>(X + bi(k, i, j));
   }
   // Integrates the dynamics from x0 with the inputs in X (the warm start becomes dynamically consistent).
   void rollout(double* X) const {
@@ -146,7 +167,7 @@ struct CentroidalMpc::Impl : CentroidalMpc::Evaluator {
       for (int i = 0; i < 2; ++i) {
         if (!en[k][i]) continue;
         for (int j = 0; j < 4; ++j) {
-          const Eigen::Vector3d f = xv.segment<3>(fi(k, i, j));
+          const Eigen::Vector3d f = force(X, k, i, j);
           acc += f;
           torque += (corner(k, i, j) + xv.segment<3>(pi(k, i)) - c).cross(f);
         }
@@ -200,7 +221,7 @@ struct CentroidalMpc::Impl : CentroidalMpc::Evaluator {
 CentroidalMpc::Impl::Impl(const CentroidalMpcParams& params) : p(params), N(params.knots) {
   nx_total = kNx * (N + 1);
   n_vars = nx_total + kNu * N;
-  m_cons = kNx * (N + 1) + 32 * N + 6 * (N + 1) + cbfRows();
+  m_cons = kNx * (N + 1) + 6 * (N + 1) + cbfRows();
   en.assign(N + 1, {false, false});
   frozen.assign(N, {true, true});
   pnom.assign(N + 1, {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()});
@@ -233,16 +254,17 @@ void CentroidalMpc::Impl::emitJacobian(const double* X, Emit&& emit) const {
     for (int i = 0; i < 2; ++i) {
       const double e = en[k][i] ? 1.0 : 0.0;
       const Eigen::Map<const Eigen::Vector3d> pc(X + pi(k, i));
+      const Eigen::Matrix<double, 3, kNe> E = edges(k, i);
       Eigen::Vector3d fsum = Eigen::Vector3d::Zero();
       for (int j = 0; j < 4; ++j) {
-        const int f = fi(k, i, j);
-        const Eigen::Map<const Eigen::Vector3d> fj(X + f);
-        fsum += fj;
-        for (int r = 0; r < 3; ++r) emit(row + 3 + r, f + r, -T * e);  // cdot: -T f
-        // h: -T (arm x f): d/df = -T [arm]x, d/dp = +T [f]x, d/dc = -T [f]x
-        const Eigen::Matrix3d Sa = skew(corner(k, i, j) + pc - c);
+        const int b = bi(k, i, j);
+        fsum += force(X, k, i, j);
+        // cdot: -T f = -T E beta; h: -T (arm x f): d/dbeta = -T [arm]x E, d/dp = +T [f]x, d/dc = -T [f]x
+        const Eigen::Matrix<double, 3, kNe> SaE = skew(corner(k, i, j) + pc - c) * E;
         for (int r = 0; r < 3; ++r)
-          for (int q = 0; q < 3; ++q) emit(row + 6 + r, f + q, -T * e * Sa(r, q));
+          for (int q = 0; q < kNe; ++q) emit(row + 3 + r, b + q, -T * e * E(r, q));
+        for (int r = 0; r < 3; ++r)
+          for (int q = 0; q < kNe; ++q) emit(row + 6 + r, b + q, -T * e * SaE(r, q));
       }
       const Eigen::Matrix3d Sf = skew(fsum);
       for (int r = 0; r < 3; ++r)
@@ -252,14 +274,6 @@ void CentroidalMpc::Impl::emitJacobian(const double* X, Emit&& emit) const {
         }
       const double mv = frozen[k][i] ? 0.0 : 1.0;
       for (int r = 0; r < 3; ++r) emit(row + 9 + 3 * i + r, vi(k, i) + r, -T * mv);
-      // friction pyramid: (+-e_x or +-e_y - mu e_z)' R' f <= 0, per corner
-      const double cy = std::cos(yaw[k][i]), sy = std::sin(yaw[k][i]);
-      const Eigen::Vector3d ex(cy, sy, 0), ey(-sy, cy, 0), ez(0, 0, 1);
-      const Eigen::Vector3d rows[4] = {ex - p.friction * ez, -ex - p.friction * ez, ey - p.friction * ez,
-                                       -ey - p.friction * ez};
-      for (int j = 0; j < 4; ++j)
-        for (int l = 0; l < 4; ++l)
-          for (int q = 0; q < 3; ++q) emit(rowFric(k, i, j) + l, fi(k, i, j) + q, rows[l][q]);
     }
   }
   for (int k = 0; k <= N; ++k)  // box: R_nom' (p - p_nom)
@@ -291,7 +305,7 @@ void CentroidalMpc::Impl::evalConstraints(const double* X, double* g) const {
       if (!en[k][i]) continue;
       const Eigen::Vector3d pc = xv.segment<3>(pi(k, i));
       for (int j = 0; j < 4; ++j) {
-        const Eigen::Vector3d f = xv.segment<3>(fi(k, i, j));
+        const Eigen::Vector3d f = force(X, k, i, j);
         acc += f;
         torque += (corner(k, i, j) + pc - c).cross(f);
       }
@@ -301,16 +315,6 @@ void CentroidalMpc::Impl::evalConstraints(const double* X, double* g) const {
     gk.segment<3>(6) -= T * torque;
     for (int i = 0; i < 2; ++i)
       if (!frozen[k][i]) gk.segment<3>(9 + 3 * i) -= T * xv.segment<3>(vi(k, i));
-    for (int i = 0; i < 2; ++i) {
-      const double cy = std::cos(yaw[k][i]), sy = std::sin(yaw[k][i]);
-      for (int j = 0; j < 4; ++j) {
-        const Eigen::Vector3d f = xv.segment<3>(fi(k, i, j));
-        const double fx = cy * f.x() + sy * f.y(), fy = -sy * f.x() + cy * f.y();
-        double* out = g + rowFric(k, i, j);
-        out[0] = fx - p.friction * f.z(), out[1] = -fx - p.friction * f.z();
-        out[2] = fy - p.friction * f.z(), out[3] = -fy - p.friction * f.z();
-      }
-    }
   }
   for (int k = 0; k <= N; ++k)
     for (int i = 0; i < 2; ++i) {
@@ -335,30 +339,35 @@ void CentroidalMpc::Impl::buildResidualSkeleton() {
     for (int i = 0; i < 2; ++i)
       for (int a = 0; a < 3; ++a) one(pi(k, i) + a);  // contact position
   }
+  // The force terms are written in the foot frame, where a corner force is L beta with constant L (the
+  // symmetry term equals the world one; the rate term does too while the x and y weights are equal).
+  const Eigen::Matrix<double, 3, kNe> L = localEdges();
+  auto addForce = [&](Residual& r, int b, int a, double scale) {  // + scale * (L beta)_a of the corner at b
+    for (int l = 0; l < kNe; ++l) r.idx[r.n] = b + l, r.coef[r.n++] = scale * L(a, l);
+  };
   for (int k = 0; k < N; ++k)
     for (int i = 0; i < 2; ++i) {
       for (int a = 0; a < 3; ++a) one(vi(k, i) + a);  // velocity regularisation
-      if (p.normal_force_per_foot) {  // nominal normal force: on the mean of the foot's corners
-        Residual r;
-        r.n = 4;
-        for (int q = 0; q < 4; ++q) r.idx[q] = fi(k, i, q) + 2, r.coef[q] = 0.25;
+      for (int j = 0; j < (p.normal_force_per_foot ? 1 : 4); ++j) {
+        Residual r;  // nominal normal force: on the mean of the foot's corners, or per corner
+        if (p.normal_force_per_foot) {
+          for (int q = 0; q < 4; ++q) addForce(r, bi(k, i, q), 2, 0.25);
+        } else {
+          addForce(r, bi(k, i, j), 2, 1.0);
+        }
         residuals.push_back(r);
-      } else {
-        for (int j = 0; j < 4; ++j) one(fi(k, i, j) + 2);  // nominal normal force, per corner
       }
       for (int j = 0; j < 4; ++j)
         for (int a = 0; a < 3; ++a) {  // symmetry: f_j - mean_j f
           Residual r;
-          r.n = 4;
-          for (int q = 0; q < 4; ++q) r.idx[q] = fi(k, i, q) + a, r.coef[q] = (q == j ? 1.0 : 0.0) - 0.25;
+          for (int q = 0; q < 4; ++q) addForce(r, bi(k, i, q), a, (q == j ? 1.0 : 0.0) - 0.25);
           residuals.push_back(r);
         }
       for (int j = 0; j < 4; ++j)
         for (int a = 0; a < 3; ++a) {  // rate of change (k = 0 against the previous solution's first force)
           Residual r;
-          r.n = k == 0 ? 1 : 2;
-          r.idx[0] = fi(k, i, j) + a, r.coef[0] = 1;
-          if (k > 0) r.idx[1] = fi(k - 1, i, j) + a, r.coef[1] = -1;
+          addForce(r, bi(k, i, j), a, 1.0);
+          if (k > 0) addForce(r, bi(k - 1, i, j), a, -1.0);
           residuals.push_back(r);
         }
     }
@@ -380,11 +389,11 @@ void CentroidalMpc::Impl::buildHessianPattern() {
   for (int k = 0; k < N; ++k)
     for (int i = 0; i < 2; ++i)
       for (int j = 0; j < 4; ++j) {
-        std::array<int, 18> s;
-        for (int r = 0; r < 3; ++r)
+        std::array<int, 24> s;
+        for (int l = 0; l < kNe; ++l)
           for (int q = 0; q < 3; ++q) {
-            s[3 * r + q] = slot(fi(k, i, j) + r, pi(k, i) + q);
-            s[9 + 3 * r + q] = slot(fi(k, i, j) + r, sx(k) + q);
+            s[3 * l + q] = slot(bi(k, i, j) + l, pi(k, i) + q);
+            s[12 + 3 * l + q] = slot(bi(k, i, j) + l, sx(k) + q);
           }
         hess_dyn_slots.push_back(s);
       }
@@ -404,20 +413,23 @@ void CentroidalMpc::Impl::hessianValues(const double*, double sigma, const doubl
         values[r.slot[s++]] += (a != b && r.idx[a] == r.idx[b]) ? 2 * v : v;
       }
   }
-  // h-dynamics: -T en lambda_h . (arm x f), arm = R v + p - c: d2/df dp = -T en [lambda]x, d2/df dc = +T en [lambda]x
+  // h-dynamics: -T en lambda_h . (arm x E beta), arm = R v + p - c:
+  // d2/dbeta dp = -T en E' [lambda]x, d2/dbeta dc = +T en E' [lambda]x
   const double T = p.sampling_time;
   for (int k = 0, n = 0; k < N; ++k) {
     const Eigen::Map<const Eigen::Vector3d> lh(lam + rowDyn(k) + 6);
     const Eigen::Matrix3d S = skew(lh);
-    for (int i = 0; i < 2; ++i)
+    for (int i = 0; i < 2; ++i) {
+      const Eigen::Matrix<double, kNe, 3> ES = edges(k, i).transpose() * S;
       for (int j = 0; j < 4; ++j, ++n) {
         if (!en[k][i]) continue;
-        for (int r = 0; r < 3; ++r)
+        for (int l = 0; l < kNe; ++l)
           for (int q = 0; q < 3; ++q) {
-            values[hess_dyn_slots[n][3 * r + q]] += -T * S(r, q);
-            values[hess_dyn_slots[n][9 + 3 * r + q]] += T * S(r, q);
+            values[hess_dyn_slots[n][3 * l + q]] += -T * ES(l, q);
+            values[hess_dyn_slots[n][12 + 3 * l + q]] += T * ES(l, q);
           }
       }
+    }
   }
   // CBF: g'' = -2
   for (int k = 0; k < cbfRows(); ++k) {
@@ -453,25 +465,14 @@ void CentroidalMpc::Impl::bounds(Eigen::VectorXd& xl, Eigen::VectorXd& xu, Eigen
   for (int k = 0; k < N; ++k)
     for (int i = 0; i < 2; ++i)
       for (int j = 0; j < 4; ++j) {
-        // Every force component has two finite bounds, so Ipopt's bound structure (and MUMPS's symbolic
-        // analysis) is the same in every solve; a foot off the ground has its forces fixed at zero.
-        const int f = fi(k, i, j);
-        if (en[k][i]) {
-          xl.segment<3>(f) << -kForceBound, -kForceBound, 0.0;  // unilateral contact (flat ground: local z = world z)
-          xu.segment<3>(f).setConstant(kForceBound);
-        } else {
-          xl.segment<3>(f).setZero(), xu.segment<3>(f).setZero();
-        }
+        // beta >= 0 is the unilateral contact and the friction pyramid (flat ground). Every edge weight has
+        // two finite bounds, so Ipopt's bound structure (and MUMPS's symbolic analysis) is the same in every
+        // solve; a foot off the ground has its forces fixed at zero.
+        xl.segment<kNe>(bi(k, i, j)).setZero();
+        xu.segment<kNe>(bi(k, i, j)).setConstant(en[k][i] ? kForceBound : 0.0);
       }
   gl = Eigen::VectorXd::Zero(m_cons);
   gu = Eigen::VectorXd::Zero(m_cons);
-  for (int k = 0; k < N; ++k)
-    for (int i = 0; i < 2; ++i)
-      for (int j = 0; j < 4; ++j) {
-        // the pyramid of a foot off the ground (zero forces) is relaxed, so it is not a degenerate active set
-        gl.segment<4>(rowFric(k, i, j)).setConstant(-kInf);
-        gu.segment<4>(rowFric(k, i, j)).setConstant(en[k][i] ? 0.0 : kForceBound);
-      }
   for (int k = 0; k <= N; ++k)
     for (int i = 0; i < 2; ++i) {
       // the right box is the mirror of the left one
@@ -596,6 +597,10 @@ CentroidalMpc::CentroidalMpc(CentroidalMpcParams p) : p_(p), impl_(std::make_uni
   opt->SetStringValue("mu_strategy", "monotone");  // with the warm start: 3.6 iterations on average vs 4.8 (adaptive)
   opt->SetStringValue("fixed_variable_treatment", "relax_bounds");
   opt->SetIntegerValue("mumps_pivot_order", 6);
+  // no MUMPS scaling (the problem is per unit mass, its entries within a few decades): 10 % less per iteration,
+  // p99 30 ms instead of 36 ms (bench_adjustment 6)
+  opt->SetIntegerValue("mumps_scaling", 0);
+  opt->SetIntegerValue("mumps_permuting_scaling", 0);
   if (impl_->app->Initialize() != Ipopt::Solve_Succeeded) throw std::runtime_error("Ipopt initialisation failed");
   impl_->nlp = new MpcNlp(*impl_);
 }
@@ -686,7 +691,7 @@ const MpcSolution& CentroidalMpc::solve(double t, const MpcState& s, const contr
       for (int j = 0; j < 4; ++j)
         for (int a = 0; a < 3; ++a) {
           // k = 0: against the first force of the previous solution (shifted), if any
-          const double prev = k == 0 && P.have_solution ? P.x[P.fi(1, i, j) + a] : 0.0;
+          const double prev = k == 0 && P.have_solution ? P.localForce(P.x.data(), 1, i, j)[a] : 0.0;
           set(prev, (k == 0 && !P.have_solution) ? 0.0 : e * p_.force_rate_weight[a]);
         }
     }
@@ -698,10 +703,7 @@ const MpcSolution& CentroidalMpc::solve(double t, const MpcState& s, const contr
       for (int k = 0; k + 1 < N; ++k) v->segment<kNu>(P.su(k)) = v->segment<kNu>(P.su(k + 1));
     }
     Eigen::VectorXd& l = P.lambda;
-    for (int k = 0; k + 1 < N; ++k) {
-      l.segment<kNx>(P.rowDyn(k)) = l.segment<kNx>(P.rowDyn(k + 1));
-      l.segment<32>(P.rowFric(k, 0, 0)) = l.segment<32>(P.rowFric(k + 1, 0, 0));
-    }
+    for (int k = 0; k + 1 < N; ++k) l.segment<kNx>(P.rowDyn(k)) = l.segment<kNx>(P.rowDyn(k + 1));
     for (int k = 0; k < N; ++k) l.segment<6>(P.rowBox(k, 0)) = l.segment<6>(P.rowBox(k + 1, 0));
     for (int k = 0; k + 1 < P.cbfRows(); ++k) l[P.rowCbf(k)] = l[P.rowCbf(k + 1)];
     P.x.segment<kNx>(0) = P.x0;
@@ -717,11 +719,11 @@ const MpcSolution& CentroidalMpc::solve(double t, const MpcState& s, const contr
   for (int k = 0; k < N; ++k)  // forces consistent with the contact schedule
     for (int i = 0; i < 2; ++i)
       for (int j = 0; j < 4; ++j) {
-        auto f = P.x.segment<3>(P.fi(k, i, j));
+        auto beta = P.x.segment<kNe>(P.bi(k, i, j));  // the normal force is the sum of the edge weights
         if (!P.en[k][i]) {
-          f.setZero();
-        } else if (!P.have_solution || f.z() <= 0) {
-          f = Eigen::Vector3d(0, 0, kG * std::max(P.share[k][i], 0.1) / 4.0);
+          beta.setZero();
+        } else if (!P.have_solution || beta.sum() <= 0) {
+          beta.setConstant(kG * std::max(P.share[k][i], 0.1) / (4.0 * kNe));
         }
       }
 
@@ -735,7 +737,7 @@ const MpcSolution& CentroidalMpc::solve(double t, const MpcState& s, const contr
                           "warm_start_slack_bound_frac", "warm_start_mult_bound_push"})
       opt->SetNumericValue(o, 1e-6);
   }
-  opt->SetNumericValue("mu_init", warm ? 1e-3 : 0.1);
+  opt->SetNumericValue("mu_init", warm ? p_.warm_start_mu : 0.1);
   const auto t0 = std::chrono::steady_clock::now();
   auto* nlp = static_cast<MpcNlp*>(Ipopt::GetRawPtr(P.nlp));
   const Eigen::VectorXd x_before = P.x;
@@ -778,7 +780,7 @@ const MpcSolution& CentroidalMpc::solve(double t, const MpcState& s, const contr
     Eigen::Vector2d cop = Eigen::Vector2d::Zero();
     for (int i = 0; i < 2; ++i)
       for (int j = 0; j < 4; ++j) {
-        const Eigen::Vector3d f = P.x.segment<3>(P.fi(k, i, j));
+        const Eigen::Vector3d f = P.force(P.x.data(), k, i, j);
         if (k == 0) sol_.forces0[i][j] = f;
         if (!P.en[k][i]) continue;
         cop += f.z() * (P.corner(k, i, j) + P.x.segment<3>(P.pi(k, i))).head<2>();

@@ -2,11 +2,14 @@
 // The trajectory adjustment layer (paper III-B): a centroidal nonlinear MPC with online step adjustment.
 // Direct multiple shooting over N knots of T seconds, forward Euler, every quantity per unit mass:
 //   state  x_k = [c, cdot, h (angular momentum / m), p_L, p_R]            (15)
-//   input  u_k = [f_{i,j} (4 corners x 2 feet, 3 each), v_L, v_R]        (30)
+//   input  u_k = [beta_{i,j} (4 corners x 2 feet, 4 each), v_L, v_R]     (38)
+// A corner force is f_ij = E_i beta_ij: E_i holds the 4 edges of the corner's linearised friction pyramid
+// |f_x|, |f_y| <= mu f_z (foot frame), so beta >= 0 is the unilateral contact and the friction cone at once (as
+// bounds: the KKT system is about 40 % smaller than with 16 pyramid rows per foot, and Ipopt + MUMPS 2x faster).
 // Dynamics (paper eq. centroidal_dynamics, Euler):
 //   c+ = c + T cdot;  cdot+ = cdot + T (g + f_ext + sum en_i f_ij);
 //   h+ = h + T (tau_ext + sum en_i (R_i v_j + p_i - c) x f_ij);  p_i+ = p_i + (1 - frozen_i) T v_i
-// Constraints: initial state; dynamics; linearised friction pyramid per corner; contact box R_nom'(p - p_nom) in
+// Constraints: initial state; dynamics; friction pyramid per corner (beta >= 0); contact box R_nom'(p - p_nom) in
 // [lo, hi]; discrete CBF on the CoM height g(z) = -(z - z_min)(z - z_max), g_{k+1} + (gamma - 1) g_k >= 0
 // (paper eq. cbf_constraint) for k = 1 .. cbf_horizon (with forward Euler the height of knot 1 follows from the
 // initial state alone, so the authors' k = 0 row can be infeasible for a measured state); forces of inactive
@@ -61,6 +64,9 @@ struct CentroidalMpcParams {
   double acceptable_tolerance = 1e-2;
   double acceptable_constraint_violation = 1e-6;  // the dynamics residual the plan may have
   int max_iterations = 30;         // per solve (Ipopt 3.11's max_cpu_time counts across warm-started solves)
+  // Ipopt mu_init of a warm-started solve: 1e-4 takes 2 iterations (median) where 1e-3 took 4; 1e-5 and 1e-6
+  // take more again (the warm start is then too far from the central path)
+  double warm_start_mu = 1e-4;
   static CentroidalMpcParams fromConfig(io::Config& c);
   void validate() const;
 };
