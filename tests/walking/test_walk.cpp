@@ -84,4 +84,14 @@ TEST(Walk, InjectedSolverFailuresKeepThePreviousPlan) {
   EXPECT_LE(s["solver_failures"].get<int>(), 11);
   EXPECT_LT(s["max_step_adjustment_m"].get<double>(), 0.01);
   EXPECT_LT(s["final_base_error_m"].get<double>(), 0.10);
+  // the log counts them where they happen: none before the injection, all of them by its end (+ one period)
+  const auto log = sw::io::readLog(std::filesystem::temp_directory_path() / "stylewalk_walk_failures" / "log.csv");
+  const int t = log.column("t"), n = log.column("mpc_failed_solves");
+  for (const auto& r : log.rows) {
+    if (r[t] < 5.0) {
+      EXPECT_EQ(r[n], 0) << r[t];
+    } else if (r[t] > 5.6) {
+      EXPECT_EQ(r[n], s["solver_failures"].get<double>()) << r[t];
+    }
+  }
 }

@@ -125,6 +125,7 @@ class Walking : public Controller {
   robot::JointVector postural_sq_ = robot::JointVector::Zero();
   long postural_samples_ = 0;
   double max_adjustment_ = 0;
+  long failed_solves_ = 0;  // NMPC solutions applied that had not converged (the log's mpc_failed_solves)
   nlohmann::json max_adjustment_at_ = nullptr;
 };
 
