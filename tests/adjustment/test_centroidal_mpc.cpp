@@ -131,6 +131,23 @@ TEST_F(MpcTest, LateralDisturbanceMovesTheNextStepTowardsItInsideTheBox) {
   EXPECT_GE(dy, -mpc.params().box_y_outward.y() - 1e-6);  // never outside its box
 }
 
+TEST_F(MpcTest, AFootInTheAirWithoutAPlannedLandingKeepsItsLastContact) {
+  // The network has not generated the right foot's next step yet: it lifts off inside the horizon and lands
+  // beyond the plan. Its contact position must stay at the step it left (not jump to the sequence's first step,
+  // whose box, 0.3 m behind, made the problem infeasible).
+  auto& right = plan.plan.feet[1].steps;
+  ASSERT_GE(right.size(), 3u);
+  right.resize(2);  // step 1 lands at 2.1 s; it lifts off at its t_off, and no step follows
+  adjusted[1].steps.resize(2);
+  const double t = right[1].t_off - 0.3;
+  ASSERT_GT((right[1].position - right[0].position).head<2>().norm(), 0.1);
+  adj::CentroidalMpc mpc;
+  const auto& sol = mpc.solve(t, referenceState(plan.plan, t), plan.plan, adjusted);
+  ASSERT_TRUE(sol.ok);
+  expectFeasible(mpc);
+  EXPECT_EQ(sol.landing_step[1], -1);  // no touchdown of the right foot in the horizon
+}
+
 TEST_F(MpcTest, LowFrictionBoundsTheCornerForces) {
   // the same push on a slippery floor: the lateral forces that stop the CoM must stay inside the pyramids
   adj::CentroidalMpcParams p;

@@ -614,10 +614,14 @@ int CentroidalMpc::hessianNonzeros() const { return static_cast<int>(impl_->hess
 const CentroidalMpc::Evaluator& CentroidalMpc::evaluator() const { return *impl_; }
 
 namespace {
-// The step of `seq` in contact at t, or the one that lands next (-1 if none).
-int stepAtOrNext(const control::ContactSequence& seq, double t) {
+// The step of `seq` in contact at t, or the one that lands next; for a foot in the air whose landing is not
+// planned yet (a long swing, the network has not generated the step), the one it lifted off from: its contact
+// position stays where it was (not the sequence's first step, whose box would make the problem infeasible).
+int stepAtNextOrLast(const control::ContactSequence& seq, double t) {
   const int a = seq.activeAt(t);
-  return a >= 0 ? a : seq.nextAfter(t);
+  if (a >= 0) return a;
+  const int n = seq.nextAfter(t);
+  return n >= 0 ? n : static_cast<int>(seq.steps.size()) - 1;
 }
 }  // namespace
 
@@ -627,16 +631,14 @@ const MpcSolution& CentroidalMpc::solve(double t, const MpcState& s, const contr
   const int N = P.N;
   const double T = p_.sampling_time;
   // --- contact schedule, nominal positions and normal-force shares along the horizon
-  const int on_ground[2] = {nominal.feet[0].activeAt(t), nominal.feet[1].activeAt(t)};  // step index or -1
   for (int k = 0; k <= N; ++k) {
     const double tk = t + k * T;
     for (int i = 0; i < 2; ++i) {
       const auto& seq = nominal.feet[i];
       P.en[k][i] = seq.activeAt(tk) >= 0;
-      const int idx = stepAtOrNext(seq, tk);
-      // a contact that is already on the ground keeps where it really landed; future ones are nominal
-      const bool landed = on_ground[i] >= 0 && idx == on_ground[i];
-      const auto& step = landed ? adjusted[i].steps[idx] : seq.steps[std::max(idx, 0)];
+      const int idx = stepAtNextOrLast(seq, tk);
+      // a contact that has landed by now keeps where it really landed; future ones are nominal
+      const auto& step = seq.steps[idx].t_on <= t ? adjusted[i].steps[idx] : seq.steps[idx];
       P.pnom[k][i] = step.position;
       P.yaw[k][i] = step.yaw;
     }
@@ -666,8 +668,7 @@ const MpcSolution& CentroidalMpc::solve(double t, const MpcState& s, const contr
   // --- initial state: measured or integrated centroidal state, current contact positions
   P.x0.segment<3>(0) = s.com, P.x0.segment<3>(3) = s.com_vel, P.x0.segment<3>(6) = s.ang_mom;
   for (int i = 0; i < 2; ++i) {
-    const int idx = stepAtOrNext(adjusted[i], t);
-    P.x0.segment<3>(9 + 3 * i) = adjusted[i].steps[std::max(idx, 0)].position;
+    P.x0.segment<3>(9 + 3 * i) = adjusted[i].steps[stepAtNextOrLast(adjusted[i], t)].position;
   }
   P.fext = s.external_force, P.text = s.external_torque;
   // --- cost targets and weights
