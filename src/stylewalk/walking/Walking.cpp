@@ -346,10 +346,11 @@ void Walking::addTimings(io::TimingTable& t) const {
 }
 
 std::vector<std::string> Walking::logColumns() const {
-  std::vector<std::string> c = {"com_ref_x", "com_ref_y", "com_ref_z", "com_des_x", "com_des_y", "com_meas_x", "com_meas_y",
-          "zmp_ref_x", "zmp_ref_y", "zmp_meas_x", "zmp_meas_y", "l_foot_des_x", "l_foot_des_y", "l_foot_des_z",
-          "r_foot_des_x", "r_foot_des_y", "r_foot_des_z", "ik_status", "ext_fx", "ext_fy", "ext_fz", "obs_fx", "obs_fy", "l_arm_fx", "l_arm_fy", "l_arm_fz", "r_arm_fx", "r_arm_fy", "r_arm_fz",
-          "mpc_failed_solves"};
+  std::vector<std::string> c = {
+      "com_ref_x", "com_ref_y", "com_ref_z", "com_des_x", "com_des_y", "com_meas_x", "com_meas_y",
+      "zmp_ref_x", "zmp_ref_y", "zmp_meas_x", "zmp_meas_y", "l_foot_des_x", "l_foot_des_y", "l_foot_des_z",
+      "r_foot_des_x", "r_foot_des_y", "r_foot_des_z", "ik_status", "ext_fx", "ext_fy", "ext_fz", "obs_fx", "obs_fy",
+      "l_arm_fx", "l_arm_fy", "l_arm_fz", "r_arm_fx", "r_arm_fy", "r_arm_fz", "mpc_failed_solves"};
   for (const auto name : robot::kJointNames) c.push_back("posture_" + std::string(name));  // the nominal (postural)
   return c;
 }
