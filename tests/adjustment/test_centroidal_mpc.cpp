@@ -37,6 +37,7 @@ TEST_P(MpcDerivatives, MatchFiniteDifferences) {
   adj::CentroidalMpcParams p;
   p.knots = 6, p.sampling_time = 0.1, p.cbf_horizon = 3;  // small enough for dense finite differences
   p.normal_force_per_foot = GetParam();
+  p.terminal_capture = true;  // its rows too
   adj::CentroidalMpc mpc(p);
   mpc.solve(1.9, referenceState(plan.plan, 1.9), plan.plan, adjusted);  // right foot in the air, lands at 2.1
   const auto& ev = mpc.evaluator();
@@ -146,6 +147,39 @@ TEST_F(MpcTest, AFootInTheAirWithoutAPlannedLandingKeepsItsLastContact) {
   ASSERT_TRUE(sol.ok);
   expectFeasible(mpc);
   EXPECT_EQ(sol.landing_step[1], -1);  // no touchdown of the right foot in the horizon
+}
+
+TEST_F(MpcTest, TerminalCaptureKeepsTheCapturePointOnTheStanceFoot) {
+  // The right foot lifts off and its landing is beyond the plan: single support on the left at the horizon's
+  // end, while the nominal CoM heads for the right foot's next step. With terminal_capture the last knot's
+  // capture point lies inside the left foot; without, the plan lets it leave the foot.
+  auto& right = plan.plan.feet[1].steps;
+  right.resize(2);
+  adjusted[1].steps.resize(2);
+  const double t = right[1].t_off + 0.7 - 1.2;  // the horizon ends 0.7 s after the right lift-off
+  ASSERT_GE(plan.plan.feet[0].activeAt(t + 1.2), 0);
+  ASSERT_LT(plan.plan.feet[1].activeAt(t + 1.2), 0);
+  auto capture = [&](bool on) {
+    adj::CentroidalMpcParams p;
+    p.terminal_capture = on;
+    adj::CentroidalMpc mpc(p);
+    auto state = referenceState(plan.plan, t);
+    state.com_vel.y() -= 0.1;  // a nudge towards the swing side
+    const auto& sol = mpc.solve(t, state, plan.plan, adjusted);
+    EXPECT_TRUE(sol.ok) << on;
+    const double omega = std::sqrt(9.81 / plan.plan.centroidal.at(t + 1.2).com.z());
+    const int idx = plan.plan.feet[0].activeAt(t + 1.2);
+    const auto& left = plan.plan.feet[0].steps[static_cast<size_t>(idx)];
+    // the left foot lands inside the horizon: where the NMPC put it (it may move it to capture the CoM)
+    const Eigen::Vector3d at = sol.landing_step[0] == idx ? sol.landing[0] : left.position;
+    const Eigen::Vector2d xi = sol.com.back().head<2>() + sol.com_vel.back().head<2>() / omega;
+    return Eigen::Vector2d(stylewalk::math::rotZ(left.yaw).topLeftCorner<2, 2>().transpose() * (xi - at.head<2>()));
+  };
+  const adj::CentroidalMpcParams d;
+  const Eigen::Vector2d off = capture(false), on = capture(true);
+  EXPECT_GT(std::max(std::abs(off.x()) - d.corner_half.x(), std::abs(off.y()) - d.corner_half.y()), 0.01);
+  EXPECT_LE(std::abs(on.x()), d.corner_half.x() + 1e-6);
+  EXPECT_LE(std::abs(on.y()), d.corner_half.y() + 1e-6);
 }
 
 TEST_F(MpcTest, LowFrictionBoundsTheCornerForces) {

@@ -66,6 +66,8 @@ CentroidalMpcParams CentroidalMpcParams::fromConfig(io::Config& c) {
   p.com_z_max = c.number(k + "com_z_max", p.com_z_max, 0.2, 1.5);
   p.cbf_horizon = c.integer(k + "cbf_horizon", p.cbf_horizon, 1, 200);
   p.cbf_gamma = c.number(k + "cbf_gamma", p.cbf_gamma, 1e-6, 1);
+  p.terminal_capture = c.boolean(k + "terminal_capture", p.terminal_capture);
+  p.terminal_capture_margin = c.number(k + "terminal_capture_margin", p.terminal_capture_margin, 0.05, 2);
   p.tolerance = c.number(k + "tolerance", p.tolerance, 1e-10, 1);
   p.max_iterations = c.integer(k + "max_iterations", p.max_iterations, 1, 10000);
   p.warm_start_mu = c.number(k + "warm_start_mu", p.warm_start_mu, 1e-12, 1);
@@ -129,6 +131,9 @@ struct CentroidalMpc::Impl : CentroidalMpc::Evaluator {
   int rowBox(int k, int i) const { return kNx * (N + 1) + (k * 2 + i) * 3; }
   int rowCbf(int k) const { return kNx * (N + 1) + 6 * (N + 1) + k; }
   int cbfRows() const { return p.cbf ? p.cbf_horizon : 0; }
+  int rowCapture(int i) const { return rowCbf(cbfRows()) + 2 * i; }  // 2 rows per foot: x, y in its frame
+  int captureRows() const { return p.terminal_capture ? 4 : 0; }
+  double omega() const { return std::sqrt(kG / std::max(cref[N].z(), 0.1)); }  // of the linear inverted pendulum
 
   Eigen::Vector3d corner(int k, int i, int j) const {  // R_i v_j in world (nominal yaw)
     const double c = std::cos(yaw[k][i]), s = std::sin(yaw[k][i]);
@@ -221,7 +226,7 @@ struct CentroidalMpc::Impl : CentroidalMpc::Evaluator {
 CentroidalMpc::Impl::Impl(const CentroidalMpcParams& params) : p(params), N(params.knots) {
   nx_total = kNx * (N + 1);
   n_vars = nx_total + kNu * N;
-  m_cons = kNx * (N + 1) + 6 * (N + 1) + cbfRows();
+  m_cons = kNx * (N + 1) + 6 * (N + 1) + cbfRows() + captureRows();
   en.assign(N + 1, {false, false});
   frozen.assign(N, {true, true});
   pnom.assign(N + 1, {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()});
@@ -288,6 +293,16 @@ void CentroidalMpc::Impl::emitJacobian(const double* X, Emit&& emit) const {
     emit(rowCbf(k), sx(k + 2) + 2, cbfDg(X[sx(k + 2) + 2]));
     emit(rowCbf(k), sx(k + 1) + 2, (p.cbf_gamma - 1) * cbfDg(X[sx(k + 1) + 2]));
   }
+  for (int i = 0; i < captureRows() / 2; ++i) {  // R_i' (c_N + cdot_N / omega - p_iN), xy
+    const double cy = std::cos(yaw[N][i]), sy = std::sin(yaw[N][i]), w = omega();
+    const double Rt[2][2] = {{cy, sy}, {-sy, cy}};
+    for (int a = 0; a < 2; ++a)
+      for (int q = 0; q < 2; ++q) {
+        emit(rowCapture(i) + a, sx(N) + q, Rt[a][q]);
+        emit(rowCapture(i) + a, sx(N) + 3 + q, Rt[a][q] / w);
+        emit(rowCapture(i) + a, pi(N, i) + q, -Rt[a][q]);
+      }
+  }
 }
 
 void CentroidalMpc::Impl::evalConstraints(const double* X, double* g) const {
@@ -325,6 +340,11 @@ void CentroidalMpc::Impl::evalConstraints(const double* X, double* g) const {
     }
   for (int k = 0; k < cbfRows(); ++k)
     g[rowCbf(k)] = cbfG(X[sx(k + 2) + 2]) + (p.cbf_gamma - 1) * cbfG(X[sx(k + 1) + 2]);
+  for (int i = 0; i < captureRows() / 2; ++i) {
+    const Eigen::Vector2d d = xv.segment<2>(sx(N)) + xv.segment<2>(sx(N) + 3) / omega() - xv.segment<2>(pi(N, i));
+    const double cy = std::cos(yaw[N][i]), sy = std::sin(yaw[N][i]);
+    g[rowCapture(i)] = cy * d.x() + sy * d.y(), g[rowCapture(i) + 1] = -sy * d.x() + cy * d.y();
+  }
 }
 
 void CentroidalMpc::Impl::buildResidualSkeleton() {
@@ -482,6 +502,13 @@ void CentroidalMpc::Impl::bounds(Eigen::VectorXd& xl, Eigen::VectorXd& xu, Eigen
       gl[rowBox(k, i) + 1] = ylo, gu[rowBox(k, i) + 1] = yhi;
     }
   for (int k = 0; k < cbfRows(); ++k) gl[rowCbf(k)] = 0, gu[rowCbf(k)] = kInf;
+  for (int i = 0; i < captureRows() / 2; ++i) {
+    // only in single support at the horizon's end; else relaxed (finite bounds: the structure stays the same)
+    const bool single = en[N][i] && !en[N][1 - i];
+    const Eigen::Vector2d half = single ? Eigen::Vector2d(p.terminal_capture_margin * p.corner_half)
+                                        : Eigen::Vector2d(kForceBound, kForceBound);
+    gl.segment<2>(rowCapture(i)) = -half, gu.segment<2>(rowCapture(i)) = half;
+  }
 }
 
 // ---------------------------------------------------------------------------------------------------------------

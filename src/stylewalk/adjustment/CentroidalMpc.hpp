@@ -55,6 +55,11 @@ struct CentroidalMpcParams {
   double com_z_min = 0.68, com_z_max = 0.71;  // m (the robot configuration; the simulation one has 0.72)
   int cbf_horizon = 2;
   double cbf_gamma = 0.1;
+  // Ours, not the paper's: when a single foot is on the ground at the horizon's end, the capture point
+  // c + cdot / omega of the last knot must lie inside that foot (scaled by terminal_capture_margin), so the plan
+  // cannot let the CoM drift away from a stance foot whose swing ends beyond the horizon
+  bool terminal_capture = false;
+  double terminal_capture_margin = 1.0;
   double tolerance = 1e-3;         // Ipopt tol
   // acceptable_iterations > 0: Ipopt stops once that many consecutive iterates have an error below
   // acceptable_tolerance and a constraint violation below acceptable_constraint_violation. With 1, warm solves
