@@ -135,10 +135,14 @@ struct CentroidalMpc::Impl : CentroidalMpc::Evaluator {
   int captureRows() const { return p.terminal_capture ? 4 : 0; }
   double omega() const { return std::sqrt(kG / std::max(cref[N].z(), 0.1)); }  // of the linear inverted pendulum
 
+  Eigen::Matrix2d toFoot(int k, int i) const {  // R_i' in the plane: world xy into the nominal foot frame
+    return Eigen::Rotation2Dd(yaw[k][i]).toRotationMatrix().transpose();
+  }
   Eigen::Vector3d corner(int k, int i, int j) const {  // R_i v_j in world (nominal yaw)
-    const double c = std::cos(yaw[k][i]), s = std::sin(yaw[k][i]);
-    const double vx = kCornerSign[j][0] * p.corner_half.x(), vy = kCornerSign[j][1] * p.corner_half.y();
-    return {c * vx - s * vy, s * vx + c * vy, 0.0};
+    const Eigen::Vector2d v(kCornerSign[j][0] * p.corner_half.x(), kCornerSign[j][1] * p.corner_half.y());
+    Eigen::Vector3d r = Eigen::Vector3d::Zero();
+    r.head<2>() = toFoot(k, i).transpose() * v;
+    return r;
   }
   // The friction pyramid |f_x|, |f_y| <= mu f_z (foot frame) is the cone of its 4 edges: a corner force is
   // f = E beta with beta >= 0, so friction is a bound on the variables, not 16 inequality rows per foot.
@@ -148,10 +152,9 @@ struct CentroidalMpc::Impl : CentroidalMpc::Evaluator {
     return L;
   }
   Eigen::Matrix<double, 3, kNe> edges(int k, int i) const {  // in world (nominal yaw)
-    const double c = std::cos(yaw[k][i]), s = std::sin(yaw[k][i]);
-    Eigen::Matrix3d R;
-    R << c, -s, 0, s, c, 0, 0, 0, 1;
-    return R * localEdges();
+    Eigen::Matrix<double, 3, kNe> E = localEdges();
+    E.topRows<2>() = toFoot(k, i).transpose() * E.topRows<2>();
+    return E;
   }
   Eigen::Vector3d localForce(const double* X, int k, int i, int j) const {
     return localEdges() * Eigen::Map<const Eigen::Matrix<double, kNe, 1>>(X + bi(k, i, j));
@@ -263,7 +266,7 @@ void CentroidalMpc::Impl::emitJacobian(const double* X, Emit&& emit) const {
       Eigen::Vector3d fsum = Eigen::Vector3d::Zero();
       for (int j = 0; j < 4; ++j) {
         const int b = bi(k, i, j);
-        fsum += force(X, k, i, j);
+        fsum += E * Eigen::Map<const Eigen::Matrix<double, kNe, 1>>(X + b);
         // cdot: -T f = -T E beta; h: -T (arm x f): d/dbeta = -T [arm]x E, d/dp = +T [f]x, d/dc = -T [f]x
         const Eigen::Matrix<double, 3, kNe> SaE = skew(corner(k, i, j) + pc - c) * E;
         for (int r = 0; r < 3; ++r)
@@ -283,10 +286,10 @@ void CentroidalMpc::Impl::emitJacobian(const double* X, Emit&& emit) const {
   }
   for (int k = 0; k <= N; ++k)  // box: R_nom' (p - p_nom)
     for (int i = 0; i < 2; ++i) {
-      const double cy = std::cos(yaw[k][i]), sy = std::sin(yaw[k][i]);
+      const Eigen::Matrix2d Rt = toFoot(k, i);
       const int row = rowBox(k, i), col = pi(k, i);
-      emit(row, col, cy), emit(row, col + 1, sy);
-      emit(row + 1, col, -sy), emit(row + 1, col + 1, cy);
+      for (int a = 0; a < 2; ++a)
+        for (int q = 0; q < 2; ++q) emit(row + a, col + q, Rt(a, q));
       emit(row + 2, col + 2, 1.0);
     }
   for (int k = 0; k < cbfRows(); ++k) {  // g(z_{k+2}) + (gamma - 1) g(z_{k+1})
@@ -294,13 +297,13 @@ void CentroidalMpc::Impl::emitJacobian(const double* X, Emit&& emit) const {
     emit(rowCbf(k), sx(k + 1) + 2, (p.cbf_gamma - 1) * cbfDg(X[sx(k + 1) + 2]));
   }
   for (int i = 0; i < captureRows() / 2; ++i) {  // R_i' (c_N + cdot_N / omega - p_iN), xy
-    const double cy = std::cos(yaw[N][i]), sy = std::sin(yaw[N][i]), w = omega();
-    const double Rt[2][2] = {{cy, sy}, {-sy, cy}};
+    const Eigen::Matrix2d Rt = toFoot(N, i);
+    const double w = omega();
     for (int a = 0; a < 2; ++a)
       for (int q = 0; q < 2; ++q) {
-        emit(rowCapture(i) + a, sx(N) + q, Rt[a][q]);
-        emit(rowCapture(i) + a, sx(N) + 3 + q, Rt[a][q] / w);
-        emit(rowCapture(i) + a, pi(N, i) + q, -Rt[a][q]);
+        emit(rowCapture(i) + a, sx(N) + q, Rt(a, q));
+        emit(rowCapture(i) + a, sx(N) + 3 + q, Rt(a, q) / w);
+        emit(rowCapture(i) + a, pi(N, i) + q, -Rt(a, q));
       }
   }
 }
@@ -334,16 +337,14 @@ void CentroidalMpc::Impl::evalConstraints(const double* X, double* g) const {
   for (int k = 0; k <= N; ++k)
     for (int i = 0; i < 2; ++i) {
       const Eigen::Vector3d d = xv.segment<3>(pi(k, i)) - pnom[k][i];
-      const double cy = std::cos(yaw[k][i]), sy = std::sin(yaw[k][i]);
-      double* out = g + rowBox(k, i);
-      out[0] = cy * d.x() + sy * d.y(), out[1] = -sy * d.x() + cy * d.y(), out[2] = d.z();
+      Eigen::Map<Eigen::Vector3d> out(g + rowBox(k, i));
+      out << toFoot(k, i) * d.head<2>(), d.z();
     }
   for (int k = 0; k < cbfRows(); ++k)
     g[rowCbf(k)] = cbfG(X[sx(k + 2) + 2]) + (p.cbf_gamma - 1) * cbfG(X[sx(k + 1) + 2]);
   for (int i = 0; i < captureRows() / 2; ++i) {
     const Eigen::Vector2d d = xv.segment<2>(sx(N)) + xv.segment<2>(sx(N) + 3) / omega() - xv.segment<2>(pi(N, i));
-    const double cy = std::cos(yaw[N][i]), sy = std::sin(yaw[N][i]);
-    g[rowCapture(i)] = cy * d.x() + sy * d.y(), g[rowCapture(i) + 1] = -sy * d.x() + cy * d.y();
+    Eigen::Map<Eigen::Vector2d>(g + rowCapture(i)) = toFoot(N, i) * d;
   }
 }
 
