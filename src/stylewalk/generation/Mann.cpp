@@ -1,6 +1,8 @@
 #include "stylewalk/generation/Mann.hpp"
 
+#include <algorithm>
 #include <fstream>
+#include <new>
 
 #include "stylewalk/io/Config.hpp"
 #include "stylewalk/io/Files.hpp"
@@ -48,23 +50,22 @@ long elements(const std::vector<int>& shape) {
   return n;
 }
 
-// y = W x + b for a column-major W (rows x cols), as axpys over the columns: that loop vectorises without
-// reassociating sums. Compiled for AVX-512, AVX2+FMA and plain x86-64, chosen at load time (ifunc): the
-// project builds for generic x86-64, and these products are the whole cost of an inference.
-__attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default"))) void affine(
+// y = W x + b for a column-major W (rows x cols, leading dimension ld), as axpys over the columns: that loop
+// vectorises without reassociating sums. Compiled for AVX-512, AVX2+FMA and plain x86-64, chosen at load time
+// (ifunc): the project builds for generic x86-64, and these products are the whole cost of an inference.
+__attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default"))) void axpys(
     const float* __restrict W, const float* __restrict b, const float* __restrict x, float* __restrict y, long rows,
-    long cols) {
+    long cols, long ld) {
   for (long r = 0; r < rows; ++r) y[r] = b[r];
   for (long c = 0; c < cols; ++c) {
     const float xc = x[c];
-    const float* __restrict w = W + c * rows;
+    const float* __restrict w = W + c * ld;
     for (long r = 0; r < rows; ++r) y[r] += w[r] * xc;
   }
 }
 
-void affine(const MannLayer& l, const Eigen::VectorXf& x, Eigen::VectorXf& y) {
-  affine(l.w.data(), l.b.data(), x.data(), y.data(), l.w.rows(), l.w.cols());
-}
+constexpr long kAlignFloats = 16;  // 64 bytes
+long padded(long n) { return (n + kAlignFloats - 1) / kAlignFloats * kAlignFloats; }
 
 void elu(Eigen::VectorXf& v) {
   v = v.unaryExpr([](float a) { return a > 0.0f ? a : std::expm1(a); });
@@ -169,42 +170,61 @@ MannWeights readMann(const std::filesystem::path& file) {
 
 Mann::Mann(MannWeights w) : w_(std::move(w)) {
   w_.validate("Mann");
-  const int k = w_.experts;
+  std::array<const MannLayer*, 6> layers{};
+  long floats = 0;
+  for (int l = 0; l < 3; ++l) {
+    layers[l] = &w_.gating[l], layers[3 + l] = &w_.expert[l];
+    floats += padded(w_.expert[l].w.rows());  // stacked output
+  }
+  for (const MannLayer* L : layers) floats += padded(L->w.rows()) * L->w.cols() + padded(L->w.rows());
+  block_.reset(static_cast<float*>(std::aligned_alloc(kAlignFloats * sizeof(float), floats * sizeof(float))));
+  if (!block_) throw std::bad_alloc();
+  float* next = block_.get();
+  std::fill(next, next + floats, 0.0f);
+  for (int i = 0; i < 6; ++i) {
+    const MannLayer& L = *layers[i];
+    Operand& o = i < 3 ? gating_[i] : expert_[i - 3];
+    o.rows = L.w.rows(), o.cols = L.w.cols(), o.ld = padded(o.rows);
+    Eigen::Map<Eigen::MatrixXf, 0, Eigen::OuterStride<>>(next, o.rows, o.cols, Eigen::OuterStride<>(o.ld)) = L.w;
+    o.w = next, next += o.ld * o.cols;
+    Eigen::Map<Eigen::VectorXf>(next, o.rows) = L.b;
+    o.b = next, next += o.ld;
+  }
+  for (int l = 0; l < 3; ++l) stacked_[l] = next, next += padded(expert_[l].rows);
   x_.resize(w_.inputSize());
-  g0_.resize(w_.gating[0].b.size());
-  g1_.resize(w_.gating[1].b.size());
-  alpha_.resize(k);
-  s0_.resize(w_.expert[0].b.size());
-  s1_.resize(w_.expert[1].b.size());
-  s2_.resize(w_.expert[2].b.size());
-  h0_.resize(s0_.size() / k);
-  h1_.resize(s1_.size() / k);
+  g0_.resize(gating_[0].rows);
+  g1_.resize(gating_[1].rows);
+  alpha_.resize(w_.experts);
+  h0_.resize(expert_[0].rows / w_.experts);
+  h1_.resize(expert_[1].rows / w_.experts);
   y_.resize(w_.outputSize());
 }
 
-void Mann::blend(const MannLayer& l, const Eigen::VectorXf& x, Eigen::VectorXf& stacked, Eigen::VectorXf& y) const {
-  affine(l, x, stacked);
+void Mann::affine(const Operand& l, const float* x, float* y) { axpys(l.w, l.b, x, y, l.rows, l.cols, l.ld); }
+
+void Mann::blend(const Operand& l, const Eigen::VectorXf& x, float* stacked, Eigen::VectorXf& y) const {
+  affine(l, x.data(), stacked);
   const long out = y.size();
   y.setZero();
-  for (int k = 0; k < w_.experts; ++k) y += alpha_[k] * stacked.segment(k * out, out);
+  for (int k = 0; k < w_.experts; ++k) y += alpha_[k] * Eigen::Map<const Eigen::VectorXf>(stacked + k * out, out);
 }
 
 const Eigen::VectorXf& Mann::predict(const Eigen::Ref<const Eigen::VectorXf>& x) {
   x_ = (x - w_.x_mean).cwiseQuotient(w_.x_std);
   // gating network -> alpha = softmax(.)
-  affine(w_.gating[0], x_, g0_);
+  affine(gating_[0], x_.data(), g0_.data());
   elu(g0_);
-  affine(w_.gating[1], g0_, g1_);
+  affine(gating_[1], g0_.data(), g1_.data());
   elu(g1_);
-  affine(w_.gating[2], g1_, alpha_);
+  affine(gating_[2], g1_.data(), alpha_.data());
   alpha_ = (alpha_.array() - alpha_.maxCoeff()).exp();
   alpha_ /= alpha_.sum();
   // motion prediction network with the experts blended by alpha
-  blend(w_.expert[0], x_, s0_, h0_);
+  blend(expert_[0], x_, stacked_[0], h0_);
   elu(h0_);
-  blend(w_.expert[1], h0_, s1_, h1_);
+  blend(expert_[1], h0_, stacked_[1], h1_);
   elu(h1_);
-  blend(w_.expert[2], h1_, s2_, y_);
+  blend(expert_[2], h1_, stacked_[2], y_);
   y_ = y_.cwiseProduct(w_.y_std) + w_.y_mean;
   return y_;
 }

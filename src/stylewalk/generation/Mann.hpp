@@ -18,7 +18,9 @@
 //            expert.{0,1,2}.weight [K,out,in], expert.{0,1,2}.bias [K,out],
 //            x_mean, x_std, y_mean, y_std [n or m]
 #include <array>
+#include <cstdlib>
 #include <filesystem>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -63,11 +65,23 @@ class Mann {
   const MannWeights& weights() const { return w_; }
 
  private:
-  // One expert layer: y = sum_k alpha_k (W_k x + b_k).
-  void blend(const MannLayer& l, const Eigen::VectorXf& x, Eigen::VectorXf& stacked, Eigen::VectorXf& y) const;
+  // A layer's operands in the aligned block: w column-major with leading dimension ld (a multiple of 16 floats).
+  struct Operand {
+    const float *w = nullptr, *b = nullptr;
+    long rows = 0, cols = 0, ld = 0;
+  };
+  static void affine(const Operand& l, const float* x, float* y);
+  // One expert layer: y = sum_k alpha_k (W_k x + b_k), the stacked W_k x + b_k in `stacked`.
+  void blend(const Operand& l, const Eigen::VectorXf& x, float* stacked, Eigen::VectorXf& y) const;
 
   MannWeights w_;
-  Eigen::VectorXf x_, g0_, g1_, alpha_, s0_, s1_, s2_, h0_, h1_, y_;
+  // The products' weights, biases and stacked outputs, copied into one 64-byte aligned block: Eigen aligns a
+  // MatrixXf to 16 bytes only in this generic x86-64 build, and AVX-512 loads that straddle two cache lines
+  // made the 512-wide model's inference 30 % slower (bench_generation: 112 instead of 83 us per step).
+  std::unique_ptr<float[], void (*)(void*)> block_{nullptr, std::free};
+  std::array<Operand, 3> gating_, expert_;
+  std::array<float*, 3> stacked_{};
+  Eigen::VectorXf x_, g0_, g1_, alpha_, h0_, h1_, y_;
 };
 
 }  // namespace stylewalk::generation
