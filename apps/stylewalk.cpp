@@ -24,7 +24,7 @@ namespace {
 // Options every run subcommand takes.
 struct RunArgs {
   std::string config, out;
-  std::vector<std::string> pushes;
+  std::vector<std::string> pushes, retimed;
   double duration = 10;
 };
 
@@ -35,6 +35,7 @@ void addRunOptions(CLI::App* cmd, RunArgs& a, double default_duration) {
   cmd->add_option("--duration", a.duration, "simulated time, s (walk: 0 = until the plan ends)")
       ->check(CLI::NonNegativeNumber);
   cmd->add_option("--push", a.pushes, "t=S,f=N,dur=S,dir=left|right|forward|backward|DEG,body=NAME (repeatable)");
+  cmd->add_option("--retime-push", a.retimed, "LABEL=S: the config's push LABEL starts at S s instead (repeatable)");
 }
 
 // Everything a closed-loop run needs, read and validated before any output is written.
@@ -50,6 +51,7 @@ Setup loadSetup(const RunArgs& a) {
   Setup s;
   if (!a.config.empty()) s.config = sw::io::Config::fromFile(a.config);
   s.pushes = sw::sim::pushesFromConfig(s.config);  // the scenario's [[pushes]], then --push adds to them
+  for (const auto& r : a.retimed) sw::sim::retimePush(s.pushes, r);
   for (const auto& p : a.pushes) s.pushes.push_back(sw::sim::parsePush(p));
   const auto model_path = s.config.path("model.path", sw::robot::defaultModelPath());
   s.plant = sw::sim::PlantParams::fromConfig(s.config);

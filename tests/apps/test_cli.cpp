@@ -243,6 +243,15 @@ TEST(Cli, ExperimentFilesAreValid) {
     EXPECT_EQ(s["pushes"].size(), std::string(e) == "mpc" ? 3u : 2u);
     EXPECT_EQ(s["plan_end_time_s"], 40.0);
   }
+  // --retime-push moves one labelled push of the file (tools/push_sweep.py)
+  const std::string mpc = std::string(STYLEWALK_ROOT_DIR) + "/config/experiments/mpc.toml";
+  const Result r = runCli("walk --config " + mpc + " --duration 0.01 --retime-push B=20.7 --out " + (d / "B").string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  const auto s = summaryOf(d / "B");
+  EXPECT_EQ(s["pushes"][0]["t_s"], 10.0);
+  EXPECT_EQ(s["pushes"][1]["t_s"], 20.7);
+  expectRejected("walk --config " + mpc + " --retime-push Z=3 --out " + (d / "Z").string(), "no push labelled 'Z'",
+                 d / "Z");
 }
 
 TEST(Cli, DemoWritesSummaryReportAndFigures) {

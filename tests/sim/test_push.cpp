@@ -89,3 +89,16 @@ TEST(Push, BadScenarioPushesNameTheKey) {
   EXPECT_NE(msg.find("config s.toml: key 'pushes[0].body': the model has no body 'nose'"), std::string::npos) << msg;
   EXPECT_NO_THROW(stylewalk::sim::checkPushBodies({stylewalk::sim::parsePush("t=1,f=2,body=r_forearm")}, model.get()));
 }
+
+TEST(Push, RetimeMovesTheLabelledPushOnly) {
+  std::vector<stylewalk::sim::Push> pushes = {parsePush("t=10,f=50"), parsePush("t=20,f=68")};
+  pushes[0].label = "A", pushes[1].label = "B";
+  stylewalk::sim::retimePush(pushes, "B=20.7");
+  EXPECT_DOUBLE_EQ(pushes[0].t_s, 10.0);
+  EXPECT_DOUBLE_EQ(pushes[1].t_s, 20.7);
+  EXPECT_NE(errorOf([&] { stylewalk::sim::retimePush(pushes, "C=3"); }).find("no push labelled 'C'"), std::string::npos);
+  EXPECT_NE(errorOf([&] { stylewalk::sim::retimePush(pushes, "B=x"); }).find("must be a number"), std::string::npos);
+  EXPECT_NE(errorOf([&] { stylewalk::sim::retimePush(pushes, "B"); }).find("expected LABEL=SECONDS"), std::string::npos);
+  EXPECT_NE(errorOf([&] { stylewalk::sim::retimePush(pushes, "B=-1"); }).find(">= 0"), std::string::npos);
+  EXPECT_DOUBLE_EQ(pushes[1].t_s, 20.7);
+}

@@ -25,6 +25,21 @@ double number(const std::string& where, const std::string& field, std::string_vi
 }
 }  // namespace
 
+void retimePush(std::vector<Push>& pushes, std::string_view spec) {
+  const std::string where = "--retime-push '" + std::string(spec) + "'";
+  const size_t eq = spec.find('=');
+  if (eq == std::string_view::npos || eq == 0) throw io::InputError(where + ": expected LABEL=SECONDS");
+  const std::string label(spec.substr(0, eq));
+  const double t = number(where, "the time", spec.substr(eq + 1));
+  if (t < 0) throw io::InputError(where + ": the time must be >= 0");
+  for (Push& p : pushes) {
+    if (p.label != label) continue;
+    p.t_s = t;
+    return;
+  }
+  throw io::InputError(where + ": no push labelled '" + label + "' (label = \"...\" in [[pushes]])");
+}
+
 Push parsePush(std::string_view spec) {
   const auto& kDirections = directions();
   Push p;

@@ -28,6 +28,10 @@ struct Push {
 // throws io::InputError naming the bad field.
 Push parsePush(std::string_view spec);
 
+// `--retime-push LABEL=T`: the push labelled LABEL starts at T s instead (a sweep of a scenario's push over
+// the gait phase: tools/push_sweep.py). Throws io::InputError when the spec is malformed or no push has LABEL.
+void retimePush(std::vector<Push>& pushes, std::string_view spec);
+
 // The pushes of a scenario file: an array of tables [[pushes]] with t (s, required), force (N, required),
 // duration (s, default 0.1), dir (a direction name as in parsePush or degrees, default "left"), body (default
 // "chest") and label (default ""). Bad values throw io::InputError naming the key (e.g. 'pushes[1].force').
