@@ -70,7 +70,7 @@ TEST(Walk, MpcWithMeasuredComWalksThePlanUndisturbed) {
   expectUndisturbedAdjustedWalk(s, "mpc");
 }
 
-// A solver failure inside the controller (iteration limit 1 for half a second, 10 solves) keeps the shifted
+// A solver failure inside the controller (iteration limit 0 for half a second, 10 solves) keeps the shifted
 // previous plan: the robot walks on, and the failures are counted.
 TEST(Walk, InjectedSolverFailuresKeepThePreviousPlan) {
   sw::walking::WalkingParams params;

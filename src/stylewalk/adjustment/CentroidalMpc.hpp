@@ -67,7 +67,11 @@ struct CentroidalMpcParams {
   // development VM (0 = off: full solves to `tolerance`).
   int acceptable_iterations = 1;
   double acceptable_tolerance = 1e-2;
-  double acceptable_constraint_violation = 1e-6;  // the dynamics residual the plan may have
+  // the dynamics residual the plan may have (m, m/s, m^2/s). 1e-4 lets most warm solves stop after their first
+  // iteration (bench_adjustment: median 7.2 ms instead of 12.6; the mpc demo's lockstep real-time factor 2.23),
+  // but in `demo --realtime` the solves got slower (p99 125-139 ms in three of four runs, 55 in one; 60 with
+  // 1e-6), 11-14 failed in those three, and they fell after the stop (37.2-37.7 s)
+  double acceptable_constraint_violation = 1e-6;
   int max_iterations = 30;         // per solve (Ipopt 3.11's max_cpu_time counts across warm-started solves)
   // Ipopt mu_init of a warm-started solve: 1e-4 takes 2 iterations (median) where 1e-3 took 4; 1e-5 and 1e-6
   // take more again (the warm start is then too far from the central path)

@@ -233,7 +233,7 @@ adjustment::MpcState Walking::adjustmentState(double t) {
 
 int Walking::adjustmentIterations(double t) const {
   const bool injected = t >= p_.inject_failures_from && t < p_.inject_failures_from + p_.inject_failures_for;
-  return injected ? 1 : p_.mpc.max_iterations;
+  return injected ? 0 : p_.mpc.max_iterations;
 }
 
 double Walking::adjust(double t) {
