@@ -12,22 +12,18 @@ FILE is a scenario with labelled [[pushes]] (default config/experiments/<experim
 """
 import argparse
 import concurrent.futures
-import json
 import os
-import subprocess
 import sys
+
+from walk_run import walk_summary
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
 
 def run(args, config, t):
     out = os.path.join(args.out, f"{args.push}_{t:.2f}s")
-    cmd = [args.stylewalk, "walk", "--config", config, "--retime-push", f"{args.push}={t:.3f}", "--out", out]
-    done = subprocess.run(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
-    if done.returncode != 0:
-        sys.exit(f"push_sweep: {' '.join(cmd)} failed:\n{done.stderr}")
-    with open(os.path.join(out, "summary.json")) as f:
-        s = json.load(f)
+    walk = ["--config", config, "--retime-push", f"{args.push}={t:.3f}"]
+    s = walk_summary(args.stylewalk, walk, out, "push_sweep")
     push = next(p for p in s["pushes"] if p.get("label") == args.push)
     nxt = push.get("next_step") or {}
     return t, s["fell"], s.get("fall_time_s"), push["survived"], nxt.get("foot", "none"), nxt.get("towards_push_m", 0.0)

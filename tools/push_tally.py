@@ -10,10 +10,9 @@ FILE is any stylewalk config (e.g. config/scenarios/authors_nmpc.toml); --adjust
 """
 import argparse
 import concurrent.futures
-import json
 import os
-import subprocess
-import sys
+
+from walk_run import walk_summary
 
 FORCES = (30, 50, 68)
 TIMES = (8.55, 8.75, 9.0)
@@ -22,15 +21,10 @@ SIDES = ("left", "right")
 
 def run(args, force, t, side):
     out = os.path.join(args.out, f"{force}N_{t:.2f}s_{side}")
-    cmd = [args.stylewalk, "walk", "--duration", "14", "--out", out,
-           "--push", f"t={t:.2f},f={force},dur=0.2,dir={side},body=chest"]
-    cmd += ["--config", args.config] if args.config else []
-    cmd += ["--adjust", args.adjust] if args.adjust else []
-    done = subprocess.run(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
-    if done.returncode != 0:
-        sys.exit(f"push_tally: {' '.join(cmd)} failed:\n{done.stderr}")
-    with open(os.path.join(out, "summary.json")) as f:
-        s = json.load(f)
+    walk = ["--duration", "14", "--push", f"t={t:.2f},f={force},dur=0.2,dir={side},body=chest"]
+    walk += ["--config", args.config] if args.config else []
+    walk += ["--adjust", args.adjust] if args.adjust else []
+    s = walk_summary(args.stylewalk, walk, out, "push_tally")
     return force, t, side, s["fell"], s.get("fall_time_s"), s.get("max_step_adjustment_m", 0.0)
 
 
