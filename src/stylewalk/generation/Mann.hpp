@@ -77,7 +77,7 @@ class Mann {
   MannWeights w_;
   // The products' weights, biases and stacked outputs, copied into one 64-byte aligned block: Eigen aligns a
   // MatrixXf to 16 bytes only in this generic x86-64 build, and AVX-512 loads that straddle two cache lines
-  // made the 512-wide model's inference 30 % slower (bench_generation: 112 instead of 83 us per step).
+  // made the 512-wide model's inference 30 % slower (bench_generation: 112 instead of 84 us per step).
   std::unique_ptr<float[], void (*)(void*)> block_{nullptr, std::free};
   std::array<Operand, 3> gating_, expert_;
   std::array<float*, 3> stacked_{};
