@@ -2,7 +2,8 @@
 // Run: build/bench/bench_adjustment [seconds=30] [config.toml]
 // Solves the NMPC every T_MPC along the model-based plan (no physics), from the state the previous solution
 // predicted (the rhp feedback), warm-started and cold, and prints solve time (median, p99, max), iterations
-// and the problem size, and a profile of where the time goes (our callbacks vs Ipopt + MUMPS). Undisturbed,
+// and the problem size, and a profile of where the time goes (our callbacks vs Ipopt and its linear solver:
+// ours by default, MUMPS with a config file holding [adjustment] linear_solver = "mumps"). Undisturbed,
 // the adjusted steps should stay on the nominal ones; the largest step adjustment and the largest planned
 // angular momentum show how far they do not. The config file's [adjustment] keys set the NMPC (weights,
 // knots, sampling time; no other keys); the defaults otherwise.
@@ -43,7 +44,7 @@ struct Stats {
                 failures, max_adjustment, max_ang_mom);
     const double rest = total_ms - functions_ms - jacobian_ms - hessian_ms;
     std::printf("      profile: %.2f ms per iteration; objective+gradient+constraints %.1f %%, Jacobian %.1f %%, "
-                "Hessian %.1f %%, Ipopt + MUMPS (KKT factorisation and solves, line search) %.1f %%\n",
+                "Hessian %.1f %%, Ipopt + linear solver (KKT factorisation and solves, line search) %.1f %%\n",
                 total_ms / std::max(1L, total_iterations), 100 * functions_ms / total_ms, 100 * jacobian_ms / total_ms,
                 100 * hessian_ms / total_ms, 100 * rest / total_ms);
   }

@@ -26,8 +26,14 @@ target_link_libraries(stylewalk_estimation PUBLIC stylewalk_robot stylewalk_math
 
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
+# Our KKT solver for Ipopt (adjustment/KktLinearSolver.hpp): a shared library, because Ipopt's HSL loader finds
+# the MA27 entry points in one (it is loaded with the program, and the loader is pointed at it).
+add_library(stylewalk_kkt SHARED adjustment/KktLinearSolver.cpp math/SparseLdlt.cpp)
+target_include_directories(stylewalk_kkt PUBLIC ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(stylewalk_kkt PUBLIC Eigen3::Eigen PRIVATE PkgConfig::IPOPT ${CMAKE_DL_LIBS})
 add_library(stylewalk_adjustment adjustment/CentroidalMpc.cpp)
-target_link_libraries(stylewalk_adjustment PUBLIC stylewalk_control PRIVATE PkgConfig::IPOPT ${CMAKE_DL_LIBS})
+target_link_libraries(stylewalk_adjustment PUBLIC stylewalk_control
+  PRIVATE stylewalk_kkt PkgConfig::IPOPT ${CMAKE_DL_LIBS})
 
 add_library(stylewalk_generation generation/SimplePlanner.cpp generation/Mann.cpp generation/MannSchedule.cpp
   generation/MannFeatures.cpp generation/Joystick.cpp generation/Autoregression.cpp generation/MannGenerator.cpp)

@@ -1,5 +1,5 @@
 // The centroidal NMPC: hand-written derivatives against finite differences, feasibility of its solutions,
-// and step adjustment under a lateral disturbance.
+// step adjustment under a lateral disturbance, and our KKT solver against MUMPS.
 #include <gtest/gtest.h>
 
 #include <random>
@@ -7,6 +7,7 @@
 #include "stylewalk/adjustment/CentroidalMpc.hpp"
 #include "stylewalk/adjustment/Disturbance.hpp"
 #include "stylewalk/generation/SimplePlanner.hpp"
+#include "stylewalk/io/Config.hpp"
 #include "stylewalk/robot/Posture.hpp"
 
 namespace adj = stylewalk::adjustment;
@@ -131,6 +132,38 @@ TEST_F(MpcTest, LateralDisturbanceMovesTheNextStepTowardsItInsideTheBox) {
   const double dy = sol.landing[1].y() - nominal.y();
   EXPECT_LT(dy, -0.005);                             // outward (to the right): 8.8 mm with the default weights
   EXPECT_GE(dy, -mpc.params().box_y_outward.y() - 1e-6);  // never outside its box
+}
+
+// Our KKT solver (adjustment.linear_solver "ldlt", the default) against the MUMPS that Ipopt ships: the same
+// plans, warm-started along a walk and cold under a push.
+TEST_F(MpcTest, OurLinearSolverAndMumpsGiveTheSamePlans) {
+  adj::CentroidalMpcParams ours, mumps;
+  mumps.linear_solver = "mumps";
+  adj::CentroidalMpc a(ours), b(mumps);
+  auto s = referenceState(plan.plan, 1.6);
+  s.com_vel.y() -= 0.25;
+  for (double t = 1.6; t < 2.2; t += 0.05) {
+    const auto& sa = a.solve(t, s, plan.plan, adjusted);
+    const auto& sb = b.solve(t, s, plan.plan, adjusted);
+    ASSERT_TRUE(sa.ok && sb.ok) << t;
+    EXPECT_EQ(sa.iterations, sb.iterations) << t;
+    for (size_t k = 0; k < sa.com.size(); ++k) {
+      EXPECT_LT((sa.com[k] - sb.com[k]).norm(), 1e-6) << t << " knot " << k;
+      EXPECT_LT((sa.ang_mom[k] - sb.ang_mom[k]).norm(), 1e-6) << t << " knot " << k;
+    }
+    for (int i = 0; i < 2; ++i) EXPECT_LT((sa.landing[i] - sb.landing[i]).norm(), 1e-6) << t;
+    s = referenceState(plan.plan, t + 0.05);
+  }
+}
+
+TEST(MpcParams, RejectsAnUnknownLinearSolver) {
+  auto c = stylewalk::io::Config::fromString("[adjustment]\nlinear_solver = \"ma57\"\n");
+  try {
+    adj::CentroidalMpcParams::fromConfig(c);
+    FAIL() << "accepted ma57";
+  } catch (const stylewalk::io::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("adjustment.linear_solver"), std::string::npos) << e.what();
+  }
 }
 
 TEST_F(MpcTest, AFootInTheAirWithoutAPlannedLandingKeepsItsLastContact) {

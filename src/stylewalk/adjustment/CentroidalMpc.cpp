@@ -1,5 +1,7 @@
 #include "stylewalk/adjustment/CentroidalMpc.hpp"
 
+#include "stylewalk/adjustment/KktLinearSolver.hpp"
+
 #include <chrono>
 #include <cmath>
 #include <dlfcn.h>
@@ -75,6 +77,7 @@ CentroidalMpcParams CentroidalMpcParams::fromConfig(io::Config& c) {
   p.acceptable_tolerance = c.number(k + "acceptable_tolerance", p.acceptable_tolerance, 1e-10, 1);
   p.acceptable_constraint_violation =
       c.number(k + "acceptable_constraint_violation", p.acceptable_constraint_violation, 1e-12, 1);
+  p.linear_solver = c.string(k + "linear_solver", p.linear_solver);
   p.validate();
   return p;
 }
@@ -82,6 +85,8 @@ CentroidalMpcParams CentroidalMpcParams::fromConfig(io::Config& c) {
 void CentroidalMpcParams::validate() const {
   if (com_z_min >= com_z_max) throw io::InputError("adjustment.com_z_min must be below adjustment.com_z_max");
   if (cbf_horizon > knots - 1) throw io::InputError("adjustment.cbf_horizon must be below adjustment.knots");
+  if (linear_solver != "ldlt" && linear_solver != "mumps")
+    throw io::InputError("adjustment.linear_solver must be \"ldlt\" or \"mumps\", not \"" + linear_solver + "\"");
 }
 
 // ---------------------------------------------------------------------------------------------------------------
@@ -116,6 +121,7 @@ struct CentroidalMpc::Impl : CentroidalMpc::Evaluator {
   Eigen::VectorXd x, zl, zu, lambda;
   bool have_solution = false;
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app;
+  KktLinearSolver kkt;  // used when p.linear_solver is "ldlt"
   Ipopt::SmartPtr<Ipopt::TNLP> nlp;
   bool first_solve = true;
 
@@ -617,7 +623,17 @@ CentroidalMpc::CentroidalMpc(CentroidalMpcParams p) : p_(p), impl_(std::make_uni
   auto opt = impl_->app->Options();
   opt->SetIntegerValue("print_level", 0);
   opt->SetStringValue("sb", "yes");
-  opt->SetStringValue("linear_solver", "mumps");
+  // The constraint Jacobian is rank deficient (with delta_c = 0 every iteration's first factorisation was
+  // singular and Ipopt factorised again with delta_c > 0): regularising from the start halves the factorisations,
+  // with the same iterations (bench_adjustment: 2 median, 6 p99, 8 max either way)
+  opt->SetStringValue("perturb_always_cd", "yes");
+  if (p_.linear_solver == "ldlt") {
+    KktLinearSolver::install();
+    opt->SetStringValue("linear_solver", "ma27");  // i.e. ours, see KktLinearSolver.hpp
+    opt->SetStringValue("linear_system_scaling", "none");
+  } else {
+    opt->SetStringValue("linear_solver", "mumps");
+  }
   opt->SetNumericValue("tol", p_.tolerance);
   opt->SetNumericValue("acceptable_tol", p_.acceptable_tolerance);
   opt->SetIntegerValue("acceptable_iter", p_.acceptable_iterations);
@@ -773,6 +789,7 @@ const MpcSolution& CentroidalMpc::solve(double t, const MpcState& s, const contr
   nlp->functions_ms = nlp->jacobian_ms = nlp->hessian_ms = 0;
   // The forces of a foot off the ground are fixed at zero; with relaxed bounds they stay variables, so the
   // structure never changes and MUMPS's symbolic analysis is reused (ReOptimizeTNLP).
+  const KktLinearSolver::Scope kkt(P.kkt);
   const Ipopt::ApplicationReturnStatus st = P.first_solve ? P.app->OptimizeTNLP(P.nlp) : P.app->ReOptimizeTNLP(P.nlp);
   P.first_solve = false;
   sol_.solve_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();

@@ -20,6 +20,7 @@
 // warm start from the previous solution.
 #include <array>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include <Eigen/Dense>
@@ -76,6 +77,9 @@ struct CentroidalMpcParams {
   // Ipopt mu_init of a warm-started solve: 1e-4 takes 2 iterations (median) where 1e-3 took 4; 1e-5 and 1e-6
   // take more again (the warm start is then too far from the central path)
   double warm_start_mu = 1e-4;
+  // the KKT systems' linear solver: "ldlt" (ours, math::SparseLdlt through adjustment::KktLinearSolver: about 4x
+  // faster per factorisation) or "mumps" (the one Debian's Ipopt ships)
+  std::string linear_solver = "ldlt";
   static CentroidalMpcParams fromConfig(io::Config& c);
   void validate() const;
 };
@@ -93,7 +97,7 @@ struct MpcSolution {
   int iterations = 0;
   double solve_ms = 0;
   // profile of the solve: our callbacks (objective, gradient, constraints; Jacobian; Hessian); the rest of
-  // solve_ms is Ipopt itself, i.e. mostly MUMPS factorising and solving the KKT system
+  // solve_ms is Ipopt itself, i.e. mostly the linear solver factorising and solving the KKT system
   double functions_ms = 0, jacobian_ms = 0, hessian_ms = 0;
   std::vector<Eigen::Vector3d> com, com_vel, ang_mom;  // N + 1 knots
   // adjusted landing of each foot's next touchdown inside the horizon (nominal where none); index into
