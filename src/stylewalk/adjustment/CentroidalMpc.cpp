@@ -493,7 +493,7 @@ void CentroidalMpc::Impl::bounds(Eigen::VectorXd& xl, Eigen::VectorXd& xu, Eigen
     for (int i = 0; i < 2; ++i)
       for (int j = 0; j < 4; ++j) {
         // beta >= 0 is the unilateral contact and the friction pyramid (flat ground). Every edge weight has
-        // two finite bounds, so Ipopt's bound structure (and MUMPS's symbolic analysis) is the same in every
+        // two finite bounds, so Ipopt's bound structure (and the linear solver's analysis) is the same in every
         // solve; a foot off the ground has its forces fixed at zero.
         xl.segment<kNe>(bi(k, i, j)).setZero();
         xu.segment<kNe>(bi(k, i, j)).setConstant(en[k][i] ? kForceBound : 0.0);
@@ -525,7 +525,7 @@ namespace {
 using Ipopt::Index;
 using Ipopt::Number;
 
-// Adds the time of its scope to `ms` (the solve's profile: our callbacks vs the rest, i.e. Ipopt and MUMPS).
+// Adds the time of its scope to `ms` (the solve's profile: our callbacks vs the rest, Ipopt and its linear solver).
 struct AccumulatingTimer {
   explicit AccumulatingTimer(double& ms) : ms_(ms), t0_(std::chrono::steady_clock::now()) {}
   ~AccumulatingTimer() { ms_ += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0_).count(); }
@@ -633,6 +633,11 @@ CentroidalMpc::CentroidalMpc(CentroidalMpcParams p) : p_(p), impl_(std::make_uni
     opt->SetStringValue("linear_system_scaling", "none");
   } else {
     opt->SetStringValue("linear_solver", "mumps");
+    opt->SetIntegerValue("mumps_pivot_order", 6);
+    // no MUMPS scaling (the problem is per unit mass, its entries within a few decades): 10 % less per
+    // iteration, p99 30 ms instead of 36 ms (bench_adjustment 6)
+    opt->SetIntegerValue("mumps_scaling", 0);
+    opt->SetIntegerValue("mumps_permuting_scaling", 0);
   }
   opt->SetNumericValue("tol", p_.tolerance);
   opt->SetNumericValue("acceptable_tol", p_.acceptable_tolerance);
@@ -640,11 +645,6 @@ CentroidalMpc::CentroidalMpc(CentroidalMpcParams p) : p_(p), impl_(std::make_uni
   opt->SetNumericValue("acceptable_constr_viol_tol", p_.acceptable_constraint_violation);
   opt->SetStringValue("mu_strategy", "monotone");  // with the warm start: 3.6 iterations on average vs 4.8 (adaptive)
   opt->SetStringValue("fixed_variable_treatment", "relax_bounds");
-  opt->SetIntegerValue("mumps_pivot_order", 6);
-  // no MUMPS scaling (the problem is per unit mass, its entries within a few decades): 10 % less per iteration,
-  // p99 30 ms instead of 36 ms (bench_adjustment 6)
-  opt->SetIntegerValue("mumps_scaling", 0);
-  opt->SetIntegerValue("mumps_permuting_scaling", 0);
   if (impl_->app->Initialize() != Ipopt::Solve_Succeeded) throw std::runtime_error("Ipopt initialisation failed");
   impl_->nlp = new MpcNlp(*impl_);
 }
@@ -788,7 +788,7 @@ const MpcSolution& CentroidalMpc::solve(double t, const MpcState& s, const contr
   const Eigen::VectorXd x_before = P.x;
   nlp->functions_ms = nlp->jacobian_ms = nlp->hessian_ms = 0;
   // The forces of a foot off the ground are fixed at zero; with relaxed bounds they stay variables, so the
-  // structure never changes and MUMPS's symbolic analysis is reused (ReOptimizeTNLP).
+  // KKT pattern never changes and our KKT solver keeps its orderings from solve to solve.
   const KktLinearSolver::Scope kkt(P.kkt);
   const Ipopt::ApplicationReturnStatus st = P.first_solve ? P.app->OptimizeTNLP(P.nlp) : P.app->ReOptimizeTNLP(P.nlp);
   P.first_solve = false;

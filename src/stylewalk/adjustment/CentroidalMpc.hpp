@@ -16,8 +16,8 @@
 // feet are zero.
 // Cost: CoM (z weight decaying along the horizon), angular momentum, contact position regularisation, corner
 // force symmetry, nominal normal force (the paper's heuristic share), force rate of change.
-// Exact first and second derivatives are written by hand (CentroidalMpc.cpp). Solved by Ipopt (MUMPS) with a
-// warm start from the previous solution.
+// Exact first and second derivatives are written by hand (CentroidalMpc.cpp). Solved by Ipopt with a warm start
+// from the previous solution; its KKT systems by our sparse LDL^T (KktLinearSolver.hpp), or MUMPS.
 #include <array>
 #include <memory>
 #include <string>
