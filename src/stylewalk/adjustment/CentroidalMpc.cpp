@@ -525,7 +525,7 @@ namespace {
 using Ipopt::Index;
 using Ipopt::Number;
 
-// Adds the time of its scope to `ms` (the solve's profile: our callbacks vs the rest, Ipopt and its linear solver).
+// Adds the time of its scope to `ms` (the solve's profile: our callbacks vs the rest: Ipopt, its linear solver).
 struct AccumulatingTimer {
   explicit AccumulatingTimer(double& ms) : ms_(ms), t0_(std::chrono::steady_clock::now()) {}
   ~AccumulatingTimer() { ms_ += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0_).count(); }
@@ -627,6 +627,10 @@ CentroidalMpc::CentroidalMpc(CentroidalMpcParams p) : p_(p), impl_(std::make_uni
   // singular and Ipopt factorised again with delta_c > 0): regularising from the start halves the factorisations,
   // with the same iterations (bench_adjustment: 2 median, 6 p99, 8 max either way)
   opt->SetStringValue("perturb_always_cd", "yes");
+  // A cold start's least-squares multiplier estimate is singular for the same reason, and cost our KKT solver an
+  // ordering of its own: cold starts begin from zero multipliers instead (bench_adjustment: the first solve's
+  // 86 ms become 44 ms, cold iterations median 5 instead of 6)
+  opt->SetNumericValue("constr_mult_init_max", 0);
   if (p_.linear_solver == "ldlt") {
     KktLinearSolver::install();
     opt->SetStringValue("linear_solver", "ma27");  // i.e. ours, see KktLinearSolver.hpp

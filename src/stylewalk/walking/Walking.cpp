@@ -41,12 +41,17 @@ JointVelocitySource parseJointVelocitySource(const std::string& s) {
 }
 }  // namespace
 
-AdjustMode parseAdjustMode(const std::string& s) {
-  return choose<AdjustMode>(s, {{"none", AdjustMode::None}, {"mpc", AdjustMode::Mpc}, {"rhp", AdjustMode::Rhp}});
+namespace {
+const std::initializer_list<std::pair<std::string_view, AdjustMode>> kAdjustModes = {
+    {"none", AdjustMode::None}, {"mpc", AdjustMode::Mpc}, {"rhp", AdjustMode::Rhp}};
 }
 
+AdjustMode parseAdjustMode(const std::string& s) { return choose<AdjustMode>(s, kAdjustModes); }
+
 const char* adjustModeName(AdjustMode m) {
-  return m == AdjustMode::None ? "none" : m == AdjustMode::Mpc ? "mpc" : "rhp";
+  for (const auto& [name, mode] : kAdjustModes)
+    if (mode == m) return name.data();
+  return "?";
 }
 
 PlannerKind parsePlannerKind(const std::string& s) {
