@@ -285,6 +285,31 @@ TEST(Cli, DemoWritesSummaryReportAndFigures) {
   expectRejected("demo --experiment walk --out " + (d / "bad").string(), "--experiment", d / "bad");
 }
 
+// Issue 6/6's must-show, the whole 40 s of both experiments (lockstep, about 10 s each): no fall, every push
+// survived, a step adjusted >= 2 cm towards a push (mpc: C, as in the paper, not B; rhp: push 2), and the
+// upper body following the network's posture
+TEST(Cli, BothExperimentsWalkSurviveTheirPushesAndStepTowardsThem) {
+  const auto d = fresh("stylewalk_cli_experiment_runs");
+  for (const char* e : {"mpc", "rhp"}) {
+    const Result r = runCli(std::string("demo --experiment ") + e + " --out " + (d / e).string());
+    ASSERT_EQ(r.status, 0) << e << ": " << r.output;
+    const auto s = summaryOf(d / e);
+    EXPECT_FALSE(s["fell"].get<bool>()) << e;
+    EXPECT_GE(s["sim_time_s"].get<double>(), 40.0 - 1e-6) << e;
+    double towards = -1;
+    for (const auto& p : s["pushes"]) {
+      EXPECT_TRUE(p["survived"].get<bool>()) << e << " push " << p["label"];
+      towards = std::max(towards, p["next_step"]["towards_push_m"].get<double>());
+    }
+    EXPECT_GE(towards, 0.02) << e;
+    // rad; measured in stop 16: arms and neck <= 0.12, torso <= 0.15 (rhp's pitch)
+    for (const char* j : {"l_shoulder_pitch", "r_shoulder_pitch", "l_elbow", "r_elbow", "neck_pitch"})
+      EXPECT_LT(s["postural_rmse_rad"][j].get<double>(), 0.15) << e << " " << j;
+    for (const char* j : {"torso_pitch", "torso_roll", "torso_yaw"})
+      EXPECT_LT(s["postural_rmse_rad"][j].get<double>(), 0.2) << e << " " << j;
+  }
+}
+
 TEST(Cli, RealtimeWalkReportsItsPacingAndDeadlines) {
   // paced to the wall clock, the NMPC in its own thread: runs, and says so; no assertion on the timing itself
   const auto d = fresh("stylewalk_cli_realtime");
