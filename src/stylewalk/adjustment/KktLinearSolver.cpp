@@ -70,11 +70,11 @@ math::SparseLdlt::Factorization KktLinearSolver::factorize(const double* values)
   ++analyses_;
   const auto f = o.ldlt.factorize(v);
   o.singular = f.singular, o.zeros = std::move(zeros);
-  // least fill first; the new one stays where it is (its factors are the present ones) if it is not the least
-  if (orderings_.size() > 1 && o.ldlt.factorNonzeros() < orderings_.front().ldlt.factorNonzeros())
-    std::rotate(orderings_.begin(), orderings_.end() - 1, orderings_.end()), active_ = 0;
-  else
-    active_ = static_cast<int>(orderings_.size()) - 1;
+  // into its place by fill (moving an ordering moves its factors with it)
+  auto at = orderings_.end() - 1;
+  for (; at != orderings_.begin() && (at - 1)->ldlt.factorNonzeros() > at->ldlt.factorNonzeros(); --at)
+    std::iter_swap(at - 1, at);
+  active_ = static_cast<int>(at - orderings_.begin());
   return f;
 }
 
