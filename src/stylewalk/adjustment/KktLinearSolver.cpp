@@ -36,12 +36,18 @@ void KktLinearSolver::install() {
 KktLinearSolver::Scope::Scope(KktLinearSolver& s) : previous_(current) { current = &s; }
 KktLinearSolver::Scope::~Scope() { current = previous_; }
 
+// Ipopt calls it at every solve (ReOptimizeTNLP); the pattern is the same each time, and its orderings are kept.
 void KktLinearSolver::setPattern(int n, const int* rows, const int* cols, int nonzeros) {
-  std::vector<int> r(rows, rows + nonzeros), c(cols, cols + nonzeros);
-  for (int& i : r) --i;
-  for (int& j : c) --j;
-  if (n == n_ && r == rows_ && c == cols_) return;  // the same structure: keep the ordering
-  n_ = n, rows_ = std::move(r), cols_ = std::move(c);
+  const auto same = [&] {
+    if (n != n_ || static_cast<size_t>(nonzeros) != rows_.size()) return false;
+    for (int k = 0; k < nonzeros; ++k)
+      if (rows[k] - 1 != rows_[k] || cols[k] - 1 != cols_[k]) return false;
+    return true;
+  };
+  if (same()) return;
+  n_ = n;
+  rows_.resize(nonzeros), cols_.resize(nonzeros);
+  for (int k = 0; k < nonzeros; ++k) rows_[k] = rows[k] - 1, cols_[k] = cols[k] - 1;
   orderings_.clear();
 }
 
@@ -53,7 +59,6 @@ void KktLinearSolver::setPattern(int n, const int* rows, const int* cols, int no
 // it reports singular without an analysis each time.
 math::SparseLdlt::Factorization KktLinearSolver::factorize(const double* values) {
   const std::span<const double> v(values, rows_.size());
-  ++factorizations_;
   for (size_t i = 0; i < orderings_.size(); ++i) {
     if (orderings_[i].singular) continue;
     const auto f = orderings_[i].ldlt.factorize(v);
@@ -67,7 +72,6 @@ math::SparseLdlt::Factorization KktLinearSolver::factorize(const double* values)
   if (orderings_.size() == kKept) orderings_.pop_back();  // the most fill
   Ordering& o = orderings_.emplace_back();
   o.ldlt.analyse(n_, rows_, cols_, v);
-  ++analyses_;
   const auto f = o.ldlt.factorize(v);
   o.singular = f.singular, o.zeros = std::move(zeros);
   // into its place by fill (moving an ordering moves its factors with it)

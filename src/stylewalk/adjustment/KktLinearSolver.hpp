@@ -34,9 +34,6 @@ class KktLinearSolver {
   math::SparseLdlt::Factorization factorize(const double* values);
   void solve(double* rhs) const;
 
-  int analyses() const { return analyses_; }  // orderings computed (a new pattern, or a zero pivot)
-  int factorizations() const { return factorizations_; }
-
  private:
   int n_ = 0;
   std::vector<int> rows_, cols_;
@@ -48,7 +45,6 @@ class KktLinearSolver {
   std::vector<char> zeroDiagonals(std::span<const double> values) const;
   std::vector<Ordering> orderings_;  // the last few computed, least fill first
   int active_ = 0;                   // the one that factorised last
-  int analyses_ = 0, factorizations_ = 0;
 };
 
 }  // namespace stylewalk::adjustment

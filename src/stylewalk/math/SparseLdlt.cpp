@@ -58,7 +58,6 @@ void SparseLdlt::analyse(int n, std::span<const int> rows, std::span<const int> 
     graph[v].diagonal = diagonal[v];
   }
   n_ = n;
-  rows_.assign(rows.begin(), rows.end()), cols_.assign(cols.begin(), cols.end());
   std::vector<std::vector<int>> structure;
   order(graph, structure);
   buildSupernodes(structure);
@@ -66,14 +65,14 @@ void SparseLdlt::analyse(int n, std::span<const int> rows, std::span<const int> 
   std::vector<int> snode_of(n);
   for (int s = 0; s < supernodes(); ++s)
     for (int j = 0; j < snodes_[s].cols; ++j) snode_of[snodes_[s].first + j] = s;
-  entry_target_.resize(rows.size());
+  entries_.resize(rows.size());
   for (size_t k = 0; k < rows.size(); ++k) {
     const int a = position_[rows[k]], b = position_[cols[k]];
     const int hi = std::max(a, b), lo = std::min(a, b);
     const Supernode& s = snodes_[snode_of[lo]];
     const int* r = &row_list_[s.row_index];
     const int row = static_cast<int>(std::lower_bound(r, r + s.rows, hi) - r);
-    entry_target_[k] = s.panel + static_cast<long>(lo - s.first) * s.rows + row;
+    entries_[k] = {s.panel + static_cast<long>(lo - s.first) * s.rows + row, a, b};
   }
 }
 
@@ -202,14 +201,15 @@ void SparseLdlt::buildSupernodes(const std::vector<std::vector<int>>& structure)
 }
 
 SparseLdlt::Factorization SparseLdlt::factorize(std::span<const double> values) {
-  if (values.size() != entry_target_.size())
+  if (values.size() != entries_.size())
     throw std::invalid_argument("SparseLdlt::factorize: values do not match the analysed pattern");
   std::fill(panel_.begin(), panel_.end(), 0.0);
   std::fill(row_scale_.begin(), row_scale_.end(), 0.0);
   for (size_t k = 0; k < values.size(); ++k) {
-    panel_[entry_target_[k]] += values[k];
+    const Entry& e = entries_[k];
+    panel_[e.target] += values[k];
     const double a = std::abs(values[k]);
-    for (int node : {rows_[k], cols_[k]}) row_scale_[position_[node]] = std::max(row_scale_[position_[node]], a);
+    row_scale_[e.row] = std::max(row_scale_[e.row], a), row_scale_[e.col] = std::max(row_scale_[e.col], a);
   }
   Factorization f;
   for (const Supernode& s : snodes_) factorSupernode(s, f);

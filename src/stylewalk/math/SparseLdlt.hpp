@@ -32,11 +32,10 @@ class SparseLdlt {
   void solve(std::span<double> x) const;
 
   bool analysed() const { return n_ > 0; }
-  int size() const { return n_; }
   long factorNonzeros() const { return static_cast<long>(panel_.size()); }
   int supernodes() const { return static_cast<int>(snodes_.size()); }
   double pivot_floor = 1e-12;      // relative to the largest |entry| of the pivot's row in the matrix
-  double pivot_threshold = 1e-13;   // analysis: |pivot| >= this * the largest remaining entry of its row
+  double pivot_threshold = 1e-13;  // analysis: |pivot| >= this * the largest remaining entry of its row
 
  private:
   struct Supernode {
@@ -58,13 +57,16 @@ class SparseLdlt {
 
   int n_ = 0;
   std::vector<int> perm_, position_;  // elimination position -> node, node -> position
-  std::vector<int> rows_, cols_;      // the analysed triplets' pattern
   std::vector<Supernode> snodes_;
   std::vector<int> row_list_;          // rows of every supernode, global positions
   std::vector<int> children_;          // child supernodes, grouped by parent
   std::vector<int> relative_;          // per supernode: where its rows below sit in its parent's rows
   std::vector<long> relative_begin_;
-  std::vector<long> entry_target_;     // per triplet: its place in panel_
+  struct Entry {
+    long target;   // its place in panel_
+    int row, col;  // its row and column, elimination positions
+  };
+  std::vector<Entry> entries_;         // per triplet
   std::vector<double> panel_, update_, diagonal_;
   std::vector<double> work_;           // the update products' scratch
   mutable std::vector<double> solve_;  // solve()'s vector, in elimination order

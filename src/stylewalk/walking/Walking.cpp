@@ -39,12 +39,10 @@ JointVelocitySource parseJointVelocitySource(const std::string& s) {
   return choose<JointVelocitySource>(s, {{"finite_differences", JointVelocitySource::FiniteDifferences},
                                          {"kalman", JointVelocitySource::Kalman}});
 }
-}  // namespace
 
-namespace {
 const std::initializer_list<std::pair<std::string_view, AdjustMode>> kAdjustModes = {
     {"none", AdjustMode::None}, {"mpc", AdjustMode::Mpc}, {"rhp", AdjustMode::Rhp}};
-}
+}  // namespace
 
 AdjustMode parseAdjustMode(const std::string& s) { return choose<AdjustMode>(s, kAdjustModes); }
 
