@@ -1,8 +1,11 @@
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <random>
+#include <thread>
 
 #include "stylewalk/generation/Mann.hpp"
 #include "stylewalk/io/Config.hpp"
@@ -59,6 +62,36 @@ TEST(Mann, EigenInferenceAgreesWithLibtorch) {
   }
   EXPECT_LT(worst, 1e-5);
   EXPECT_GT(Yt.cwiseAbs().maxCoeff(), 0.5f);  // not a trivially small output
+}
+
+// The hidden units split between threads (multiples of 16 units per part): the authors' shape in 2 and 3
+// parts, and a narrow one whose 40 units leave parts of 16, 16, 8 and empty ones at 8 threads.
+TEST(Mann, EveryThreadCountGivesBitIdenticalOutputs) {
+  for (const int hidden : {512, 40}) {
+    const auto w = randomWeights(124, 91, 4, 32, hidden);
+    gen::Mann one(w);
+    std::vector<std::unique_ptr<gen::Mann>> many;
+    for (const int t : {2, 3, gen::Mann::kMaxThreads}) many.push_back(std::make_unique<gen::Mann>(w, t));
+    EXPECT_EQ(many[0]->threads(), 2);
+    std::mt19937 rng(5);
+    std::normal_distribution<float> n(0.0f, 1.0f);
+    for (int i = 0; i < 300; ++i) {  // back to back, as a horizon runs them
+      Eigen::VectorXf x(w.inputSize());
+      for (int c = 0; c < x.size(); ++c) x[c] = w.x_mean[c] + w.x_std[c] * 2.0f * n(rng);
+      const Eigen::VectorXf y = one.predict(x);
+      for (auto& m : many) {
+        ASSERT_EQ(m->predict(x), y) << "hidden " << hidden << ", " << m->threads() << " threads, sample " << i;
+        ASSERT_EQ(m->gatingCoefficients(), one.gatingCoefficients());
+      }
+      if (i == 150) std::this_thread::sleep_for(std::chrono::milliseconds(5));  // the helpers go to sleep
+    }
+  }
+}
+
+TEST(Mann, RejectsAThreadCountOutOfRange) {
+  const auto w = randomWeights(6, 3, 3, 5, 7);
+  EXPECT_THROW(gen::Mann(w, 0), std::invalid_argument);
+  EXPECT_THROW(gen::Mann(w, gen::Mann::kMaxThreads + 1), std::invalid_argument);
 }
 
 TEST(Mann, BlendingTheOutputsEqualsBlendingTheWeights) {

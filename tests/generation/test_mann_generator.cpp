@@ -42,6 +42,15 @@ TEST(MannAutoregression, RejectsAModelOfAnotherLayout) {
   EXPECT_THROW(gen::MannAutoregression(small, model(), {}), io::InputError);
 }
 
+TEST(MannAutoregression, RejectsAnInferenceThreadCountOutOfRange) {
+  for (const char* bad : {"0", "9"}) {
+    auto c = io::Config::fromString(std::string("[generation]\ninference_threads = ") + bad + "\n");
+    EXPECT_THROW(gen::AutoregressionParams::fromConfig(c), io::InputError) << bad;
+  }
+  auto c = io::Config::fromString("[generation]\ninference_threads = 2\n");
+  EXPECT_EQ(gen::AutoregressionParams::fromConfig(c).inference_threads, 2);
+}
+
 TEST(MannAutoregression, StandingStartHasTheSupportCornerOnTheGround) {
   gen::MannAutoregression net(test::testMannWeights(), model(), {});
   const auto x = net.initialState(robot::initialPosture(), standingBase());
@@ -212,10 +221,13 @@ TEST(MannGenerator, RegenerationContinuesFromTheMergeIndex) {
   for (size_t k = 0; k + 5 < first.knots.size(); ++k) EXPECT_EQ(second.knots[k].base_position, first.knots[k + 5].base_position);
 }
 
+// The generation in its own thread, with its inferences split over two threads, against one thread in lockstep.
 TEST(MannGenerator, ThreadedGenerationEqualsLockstep) {
   gen::MannTrajectoryGenerator lockstep(test::testMannWeights(), model(), params());
   gen::MannPlanner planner(lockstep, lockstep.initialState(robot::initialPosture(), standingBase()));
-  gen::AsyncMannGenerator async(test::testMannWeights(), model(), params());
+  auto threaded = params();
+  threaded.autoregression.inference_threads = 2;
+  gen::AsyncMannGenerator async(test::testMannWeights(), model(), threaded);
   async.start();
   auto x = async.generator().initialState(robot::initialPosture(), standingBase());
   const char* inputs[] = {"forward", "left", "left", "stop"};

@@ -13,6 +13,7 @@ AutoregressionParams AutoregressionParams::fromConfig(io::Config& c) {
   p.stopped_tolerance = c.number(k + "stopped_tolerance", p.stopped_tolerance, 0, 1);
   p.position_blending = c.number(k + "position_blending", p.position_blending, 0.1, 10);
   p.direction_blending = c.number(k + "direction_blending", p.direction_blending, 0.1, 10);
+  p.inference_threads = c.integer(k + "inference_threads", p.inference_threads, 1, Mann::kMaxThreads);
   return p;
 }
 
@@ -34,7 +35,7 @@ bool unchanged(const Eigen::VectorXf& now, const Eigen::Matrix<float, kInputSize
 
 MannAutoregression::MannAutoregression(MannWeights weights, const robot::MjModelPtr& model,
                                        const AutoregressionParams& p, const std::string& origin)
-    : mann_((checkMannLayout(weights, origin), std::move(weights))),
+    : mann_((checkMannLayout(weights, origin), std::move(weights)), p.inference_threads),
       model_(model),
       p_(p),
       chest_(model_.frame("chest")),

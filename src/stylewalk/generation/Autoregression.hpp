@@ -30,6 +30,7 @@ struct AutoregressionParams {
   double stopped_tolerance = 0.05;   // relative change of every input block below which the robot is stopped
   double position_blending = 1.5;    // tau of the future base positions
   double direction_blending = 1.3;   // tau of the future facing directions and velocities
+  int inference_threads = 1;         // threads of one network inference (Mann), the generation's included
   static AutoregressionParams fromConfig(io::Config& c);  // keys generation.*
 };
 

@@ -1,8 +1,12 @@
 #include "stylewalk/generation/Mann.hpp"
 
 #include <algorithm>
+#include <atomic>
+#include <chrono>
 #include <fstream>
 #include <new>
+#include <stdexcept>
+#include <thread>
 
 #include "stylewalk/io/Config.hpp"
 #include "stylewalk/io/Files.hpp"
@@ -64,12 +68,30 @@ __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default"))) vo
   }
 }
 
-constexpr long kAlignFloats = 16;  // 64 bytes
+constexpr long kAlignFloats = 16;  // 64 bytes: a cache line
 long padded(long n) { return (n + kAlignFloats - 1) / kAlignFloats * kAlignFloats; }
 
-void elu(Eigen::VectorXf& v) {
-  v = v.unaryExpr([](float a) { return a > 0.0f ? a : std::expm1(a); });
+void elu(float* v, long n) {
+  Eigen::Map<Eigen::VectorXf> m(v, n);
+  m = m.unaryExpr([](float a) { return a > 0.0f ? a : std::expm1(a); });
 }
+
+// y = sum_k alpha_k s_k over the experts' rows of one part (k ascending, as Eigen's y += alpha_k s_k did).
+void blendExperts(const float* s, const float* alpha, int experts, long n, float* y) {
+  std::fill(y, y + n, 0.0f);
+  for (int k = 0; k < experts; ++k)
+    for (long i = 0; i < n; ++i) y[i] += alpha[k] * s[k * n + i];
+}
+
+// Units [begin, end) of part p of `parts`; the boundaries are multiples of 16, so no two parts share a line.
+std::pair<long, long> unitRange(long units, int parts, int p) {
+  const long chunk = padded((units + parts - 1) / parts);
+  return {std::min(units, p * chunk), std::min(units, (p + 1) * chunk)};
+}
+
+struct alignas(64) Counter {  // one per cache line: the threads poll them
+  std::atomic<long> v{0};
+};
 
 }  // namespace
 
@@ -168,64 +190,181 @@ MannWeights readMann(const std::filesystem::path& file) {
   return w;
 }
 
-Mann::Mann(MannWeights w) : w_(std::move(w)) {
+// A product's operands in the aligned block: w column-major with leading dimension ld (a multiple of 16 floats).
+struct Operand {
+  const float *w = nullptr, *b = nullptr;
+  long rows = 0, cols = 0, ld = 0;
+  void apply(const float* x, float* y) const { axpys(w, b, x, y, rows, cols, ld); }
+};
+
+struct Mann::Work {
+  // Units [begin, end) of every expert of one layer, their rows stacked expert by expert.
+  struct Part {
+    Operand op;
+    long begin = 0, end = 0;
+    float* stacked = nullptr;  // op's output, K * (end - begin)
+  };
+  struct Layer {
+    std::vector<Part> parts;
+    const float* in = nullptr;
+    float* out = nullptr;  // the blended units
+    bool elu = true;
+  };
+
+  int experts = 0, parts = 1;
+  const float* alpha = nullptr;
+  std::unique_ptr<float[], void (*)(void*)> block{nullptr, std::free};
+  std::array<Operand, 3> gating;
+  std::array<Layer, 3> expert;
+
+  Counter epoch;  // the inference the caller has published
+  std::array<Counter, 3> claimed, finished;  // per layer, parts claimed / done since the start: epoch * parts
+  std::atomic<int> parked{0};
+  std::atomic<bool> stop{false};
+  std::vector<std::thread> helpers;
+
+  void part(int l, long p) const {
+    const Layer& L = expert[l];
+    const Part& P = L.parts[p];
+    const long n = P.end - P.begin;
+    if (n == 0) return;
+    P.op.apply(L.in, P.stacked);
+    blendExperts(P.stacked, alpha, experts, n, L.out + P.begin);
+    if (L.elu) elu(L.out + P.begin, n);
+  }
+  // Computes the parts of layer l of inference e that nobody has claimed yet.
+  void claim(int l, long e) {
+    std::atomic<long>& c = claimed[l].v;
+    const long end = e * parts;
+    for (long i = c.load(std::memory_order_relaxed); i < end;) {
+      if (c.compare_exchange_weak(i, i + 1, std::memory_order_acq_rel, std::memory_order_relaxed)) {
+        part(l, i - (end - parts));
+        finished[l].v.fetch_add(1, std::memory_order_release);
+        i = c.load(std::memory_order_relaxed);
+      }
+    }
+  }
+  void await(int l, long e) const {
+    while (finished[l].v.load(std::memory_order_acquire) < e * parts) {
+    }
+  }
+  void helper() {
+    using Clock = std::chrono::steady_clock;
+    constexpr auto kSpin = std::chrono::microseconds(500);  // then sleep until the next inference
+    long seen = 0;
+    for (;;) {
+      long e = epoch.v.load();
+      for (auto since = Clock::now(); e == seen; e = epoch.v.load()) {
+        if (Clock::now() - since < kSpin) continue;
+        parked.fetch_add(1);
+        epoch.v.wait(seen);
+        parked.fetch_sub(1);
+        since = Clock::now();
+      }
+      if (stop.load()) return;
+      seen = e;
+      for (int l = 0; l < 3; ++l) {
+        if (l > 0) await(l - 1, e);
+        claim(l, e);
+      }
+    }
+  }
+};
+
+Mann::Mann(MannWeights w, int threads) : w_(std::move(w)), work_(std::make_unique<Work>()) {
   w_.validate("Mann");
-  std::array<const MannLayer*, 6> layers{};
+  if (threads < 1 || threads > kMaxThreads)
+    throw std::invalid_argument("Mann: threads must be 1 .. " + std::to_string(kMaxThreads));
+  Work& k = *work_;
+  k.experts = w_.experts, k.parts = threads;
+  const auto units = [&](int l) { return w_.expert[l].w.rows() / w_.experts; };
   long floats = 0;
+  for (const MannLayer& L : w_.gating) floats += padded(L.w.rows()) * (L.w.cols() + 1);
   for (int l = 0; l < 3; ++l) {
-    layers[l] = &w_.gating[l], layers[3 + l] = &w_.expert[l];
-    floats += padded(w_.expert[l].w.rows());  // stacked output
+    floats += padded(units(l));  // blended output
+    for (int p = 0; p < threads; ++p) {
+      const auto [begin, end] = unitRange(units(l), threads, p);
+      floats += padded(w_.experts * (end - begin)) * (w_.expert[l].w.cols() + 2);  // weights, bias, stacked
+    }
   }
-  for (const MannLayer* L : layers) floats += padded(L->w.rows()) * L->w.cols() + padded(L->w.rows());
-  block_.reset(static_cast<float*>(std::aligned_alloc(kAlignFloats * sizeof(float), floats * sizeof(float))));
-  if (!block_) throw std::bad_alloc();
-  float* next = block_.get();
+  k.block.reset(static_cast<float*>(std::aligned_alloc(kAlignFloats * sizeof(float), floats * sizeof(float))));
+  if (!k.block) throw std::bad_alloc();
+  float* next = k.block.get();
   std::fill(next, next + floats, 0.0f);
-  for (int i = 0; i < 6; ++i) {
-    const MannLayer& L = *layers[i];
-    Operand& o = i < 3 ? gating_[i] : expert_[i - 3];
+  const auto take = [&](long n) { float* at = next; next += padded(n); return at; };
+  using Strided = Eigen::Map<Eigen::MatrixXf, 0, Eigen::OuterStride<>>;
+  for (int l = 0; l < 3; ++l) {
+    const MannLayer& L = w_.gating[l];
+    Operand& o = k.gating[l];
     o.rows = L.w.rows(), o.cols = L.w.cols(), o.ld = padded(o.rows);
-    Eigen::Map<Eigen::MatrixXf, 0, Eigen::OuterStride<>>(next, o.rows, o.cols, Eigen::OuterStride<>(o.ld)) = L.w;
-    o.w = next, next += o.ld * o.cols;
+    Strided(next, o.rows, o.cols, Eigen::OuterStride<>(o.ld)) = L.w;
+    o.w = take(o.ld * o.cols);
     Eigen::Map<Eigen::VectorXf>(next, o.rows) = L.b;
-    o.b = next, next += o.ld;
+    o.b = take(o.rows);
   }
-  for (int l = 0; l < 3; ++l) stacked_[l] = next, next += padded(expert_[l].rows);
+  for (int l = 0; l < 3; ++l) {
+    const MannLayer& L = w_.expert[l];
+    Work::Layer& layer = k.expert[l];
+    layer.elu = l < 2;
+    layer.out = take(units(l));
+    for (int p = 0; p < threads; ++p) {
+      Work::Part part;
+      std::tie(part.begin, part.end) = unitRange(units(l), threads, p);
+      const long n = part.end - part.begin;
+      Operand& o = part.op;
+      o.rows = w_.experts * n, o.cols = L.w.cols(), o.ld = padded(o.rows);
+      Strided W(next, o.rows, o.cols, Eigen::OuterStride<>(o.ld));
+      Eigen::Map<Eigen::VectorXf> b(next + o.ld * o.cols, o.rows);
+      for (int e = 0; e < w_.experts; ++e) {
+        W.middleRows(e * n, n) = L.w.middleRows(e * units(l) + part.begin, n);
+        b.segment(e * n, n) = L.b.segment(e * units(l) + part.begin, n);
+      }
+      o.w = take(o.ld * o.cols), o.b = take(o.rows);
+      part.stacked = take(o.rows);
+      layer.parts.push_back(part);
+    }
+  }
   x_.resize(w_.inputSize());
-  g0_.resize(gating_[0].rows);
-  g1_.resize(gating_[1].rows);
+  g0_.resize(k.gating[0].rows);
+  g1_.resize(k.gating[1].rows);
   alpha_.resize(w_.experts);
-  h0_.resize(expert_[0].rows / w_.experts);
-  h1_.resize(expert_[1].rows / w_.experts);
   y_.resize(w_.outputSize());
+  k.alpha = alpha_.data();
+  k.expert[0].in = x_.data();
+  k.expert[1].in = k.expert[0].out;
+  k.expert[2].in = k.expert[1].out;
+  for (int t = 1; t < threads; ++t) k.helpers.emplace_back([&k] { k.helper(); });
 }
 
-void Mann::affine(const Operand& l, const float* x, float* y) { axpys(l.w, l.b, x, y, l.rows, l.cols, l.ld); }
-
-void Mann::blend(const Operand& l, const Eigen::VectorXf& x, float* stacked, Eigen::VectorXf& y) const {
-  affine(l, x.data(), stacked);
-  const long out = y.size();
-  y.setZero();
-  for (int k = 0; k < w_.experts; ++k) y += alpha_[k] * Eigen::Map<const Eigen::VectorXf>(stacked + k * out, out);
+Mann::~Mann() {
+  work_->stop.store(true);
+  work_->epoch.v.fetch_add(1);
+  work_->epoch.v.notify_all();
+  for (std::thread& t : work_->helpers) t.join();
 }
+
+int Mann::threads() const { return work_->parts; }
 
 const Eigen::VectorXf& Mann::predict(const Eigen::Ref<const Eigen::VectorXf>& x) {
+  Work& k = *work_;
   x_ = (x - w_.x_mean).cwiseQuotient(w_.x_std);
   // gating network -> alpha = softmax(.)
-  affine(gating_[0], x_.data(), g0_.data());
-  elu(g0_);
-  affine(gating_[1], g0_.data(), g1_.data());
-  elu(g1_);
-  affine(gating_[2], g1_.data(), alpha_.data());
+  k.gating[0].apply(x_.data(), g0_.data());
+  elu(g0_.data(), g0_.size());
+  k.gating[1].apply(g0_.data(), g1_.data());
+  elu(g1_.data(), g1_.size());
+  k.gating[2].apply(g1_.data(), alpha_.data());
   alpha_ = (alpha_.array() - alpha_.maxCoeff()).exp();
   alpha_ /= alpha_.sum();
-  // motion prediction network with the experts blended by alpha
-  blend(expert_[0], x_, stacked_[0], h0_);
-  elu(h0_);
-  blend(expert_[1], h0_, stacked_[1], h1_);
-  elu(h1_);
-  blend(expert_[2], h1_, stacked_[2], y_);
-  y_ = y_.cwiseProduct(w_.y_std) + w_.y_mean;
+  // motion prediction network with the experts blended by alpha, its parts shared with the helpers
+  const long e = k.epoch.v.load(std::memory_order_relaxed) + 1;
+  k.epoch.v.store(e);
+  if (k.parked.load()) k.epoch.v.notify_all();
+  for (int l = 0; l < 3; ++l) {
+    k.claim(l, e);
+    k.await(l, e);
+  }
+  y_ = Eigen::Map<const Eigen::VectorXf>(k.expert[2].out, y_.size()).cwiseProduct(w_.y_std) + w_.y_mean;
   return y_;
 }
 

@@ -55,33 +55,33 @@ void writeMann(const std::filesystem::path& file, const MannWeights& w);
 MannWeights readMann(const std::filesystem::path& file);
 
 // Inference, one sample at a time; every buffer is allocated once, in the constructor.
+//
+// With threads > 1 the expert layers are split by hidden unit: part p computes units [u_p, u_p+1) of every
+// expert, blends them and applies the ELU, so the threads exchange only the blended activations (a 512-wide
+// inference reads 5.8 MB of weights, which bounds one core at about 60 us by its L3 bandwidth). Each unit's
+// sums are the same in the same order whatever the thread count, so the outputs are bit-identical. The caller's
+// thread takes every part that no helper has claimed, so a helper without a core delays nothing but its own
+// part; helpers spin for a while after an inference (a horizon runs its steps back to back), then sleep.
 class Mann {
  public:
-  explicit Mann(MannWeights w);
+  static constexpr int kMaxThreads = 8;
+  // threads: 1 .. kMaxThreads, the caller's thread included (throws std::invalid_argument otherwise).
+  explicit Mann(MannWeights w, int threads = 1);
+  ~Mann();
+  Mann(const Mann&) = delete;
+  Mann& operator=(const Mann&) = delete;
   // x: input in dataset units (not normalised); returns the output in dataset units, valid until the next call.
   const Eigen::VectorXf& predict(const Eigen::Ref<const Eigen::VectorXf>& x);
   // The blending coefficients of the last predict().
   const Eigen::VectorXf& gatingCoefficients() const { return alpha_; }
   const MannWeights& weights() const { return w_; }
+  int threads() const;
 
  private:
-  // A layer's operands in the aligned block: w column-major with leading dimension ld (a multiple of 16 floats).
-  struct Operand {
-    const float *w = nullptr, *b = nullptr;
-    long rows = 0, cols = 0, ld = 0;
-  };
-  static void affine(const Operand& l, const float* x, float* y);
-  // One expert layer: y = sum_k alpha_k (W_k x + b_k), the stacked W_k x + b_k in `stacked`.
-  void blend(const Operand& l, const Eigen::VectorXf& x, float* stacked, Eigen::VectorXf& y) const;
-
+  struct Work;  // the aligned operands, the activations and the helper threads; fixed in memory
   MannWeights w_;
-  // The products' weights, biases and stacked outputs, copied into one 64-byte aligned block: Eigen aligns a
-  // MatrixXf to 16 bytes only in this generic x86-64 build, and AVX-512 loads that straddle two cache lines
-  // made the 512-wide model's inference 30 % slower (bench_generation: 112 instead of 84 us per step).
-  std::unique_ptr<float[], void (*)(void*)> block_{nullptr, std::free};
-  std::array<Operand, 3> gating_, expert_;
-  std::array<float*, 3> stacked_{};
-  Eigen::VectorXf x_, g0_, g1_, alpha_, h0_, h1_, y_;
+  std::unique_ptr<Work> work_;
+  Eigen::VectorXf x_, g0_, g1_, alpha_, y_;
 };
 
 }  // namespace stylewalk::generation
