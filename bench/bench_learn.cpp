@@ -3,7 +3,7 @@
 // Training throughput of the authors' network (124 inputs, 91 outputs, K = 4, 32 / 512 hidden, dropout 0.3)
 // on a synthetic dataset of that shape, for batch sizes 32 (the authors'), 128 (mann512.mann's) and 256, with
 // `threads` torch threads; then the Eigen inference of one sample (generation::Mann::predict) with the trained
-// weights. The load average is printed: the figures depend on it (the development VM is shared).
+// weights, with 1 and 2 inference threads (generation.inference_threads). The load average is printed: the figures depend on it (the development VM is shared).
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -42,19 +42,21 @@ int main(int argc, char** argv) {
                 batch, p.threads, e.samples_per_s, 1e3 * batch / e.samples_per_s, 150000.0 / e.samples_per_s);
   }
 
-  sw::generation::Mann mann(trained.weights);
-  std::vector<double> us;
-  const int calls = 20000;
-  us.reserve(calls);
-  float sink = 0;
-  for (int i = 0; i < calls; ++i) {
-    const Eigen::VectorXf x = d.X.row(i % d.samples()).transpose();
-    const auto t0 = std::chrono::steady_clock::now();
-    sink += mann.predict(x)[0];
-    us.push_back(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());
+  for (const int threads : {1, 2}) {
+    sw::generation::Mann mann(trained.weights, threads);
+    std::vector<double> us;
+    const int calls = 20000;
+    us.reserve(calls);
+    float sink = 0;
+    for (int i = 0; i < calls; ++i) {
+      const Eigen::VectorXf x = d.X.row(i % d.samples()).transpose();
+      const auto t0 = std::chrono::steady_clock::now();
+      sink += mann.predict(x)[0];
+      us.push_back(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());
+    }
+    std::sort(us.begin(), us.end());
+    std::printf("Eigen inference, one sample (124 -> 91), %d thread(s): median %.1f us, p99 %.1f us, max %.1f us  (%g)\n",
+                threads, us[us.size() / 2], us[us.size() * 99 / 100], us.back(), static_cast<double>(sink) * 0.0);
   }
-  std::sort(us.begin(), us.end());
-  std::printf("Eigen inference, one sample (124 -> 91): median %.1f us, p99 %.1f us, max %.1f us  (%g)\n",
-              us[us.size() / 2], us[us.size() * 99 / 100], us.back(), static_cast<double>(sink) * 0.0);
   return 0;
 }
