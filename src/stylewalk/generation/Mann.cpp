@@ -57,7 +57,13 @@ long elements(const std::vector<int>& shape) {
 // y = W x + b for a column-major W (rows x cols, leading dimension ld), as axpys over the columns: that loop
 // vectorises without reassociating sums. Compiled for AVX-512, AVX2+FMA and plain x86-64, chosen at load time
 // (ifunc): the project builds for generic x86-64, and these products are the whole cost of an inference.
-__attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default"))) void axpys(
+// STYLEWALK_NO_TARGET_CLONES builds one generic version (ThreadSanitizer crashes in the ifunc resolvers).
+#ifdef STYLEWALK_NO_TARGET_CLONES
+#define STYLEWALK_TARGET_CLONES
+#else
+#define STYLEWALK_TARGET_CLONES __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
+#endif
+STYLEWALK_TARGET_CLONES void axpys(
     const float* __restrict W, const float* __restrict b, const float* __restrict x, float* __restrict y, long rows,
     long cols, long ld) {
   for (long r = 0; r < rows; ++r) y[r] = b[r];
