@@ -3,7 +3,8 @@
 // Training throughput of the authors' network (124 inputs, 91 outputs, K = 4, 32 / 512 hidden, dropout 0.3)
 // on a synthetic dataset of that shape, for batch sizes 32 (the authors'), 128 (mann512.mann's) and 256, with
 // `threads` torch threads; then the Eigen inference of one sample (generation::Mann::predict) with the trained
-// weights, with 1 and 2 inference threads (generation.inference_threads). The load average is printed: the figures depend on it (the development VM is shared).
+// weights, with 1 and 2 inference threads (generation.inference_threads). The load average is printed: the
+// figures depend on it (the development VM is shared).
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -55,7 +56,8 @@ int main(int argc, char** argv) {
       us.push_back(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());
     }
     std::sort(us.begin(), us.end());
-    std::printf("Eigen inference, one sample (124 -> 91), %d thread(s): median %.1f us, p99 %.1f us, max %.1f us  (%g)\n",
+    std::printf("Eigen inference, one sample (124 -> 91), %d thread(s): median %.1f us, p99 %.1f us, max %.1f us"
+                "  (%g)\n",
                 threads, us[us.size() / 2], us[us.size() * 99 / 100], us.back(), static_cast<double>(sink) * 0.0);
   }
   return 0;
