@@ -183,6 +183,23 @@ TEST_F(MpcTest, AFootInTheAirWithoutAPlannedLandingKeepsItsLastContact) {
   EXPECT_EQ(sol.landing_step[1], -1);  // no touchdown of the right foot in the horizon
 }
 
+TEST_F(MpcTest, AFrozenLandingOutsideItsBoxStaysWhereItIs) {
+  // A landing adjusted to its box's edge, then frozen (inside adjustment_prevention_time), then the nominal
+  // regenerated so that the landing lies 2 mm beyond that edge: the landing cannot move, so its box holds it.
+  // Without that the problem is infeasible (Ipopt's restoration failed at every stop of the mpc experiment).
+  adj::CentroidalMpc mpc;
+  const double t_on = plan.plan.feet[1].steps[1].t_on;  // the right foot lands at 2.1 s
+  const double t = t_on - 0.5 * mpc.params().adjustment_prevention_time;
+  ASSERT_GT(t, plan.plan.feet[1].steps[0].t_off);  // in the air
+  auto& landing = adjusted[1].steps[1].position;
+  landing.y() -= mpc.params().box_y_outward.y() + 0.002;  // outward (right): beyond the box
+  const auto& sol = mpc.solve(t, referenceState(plan.plan, t), plan.plan, adjusted);
+  ASSERT_TRUE(sol.ok);
+  expectFeasible(mpc);
+  ASSERT_EQ(sol.landing_step[1], 1);
+  EXPECT_LT((sol.landing[1] - landing).norm(), 1e-6);
+}
+
 TEST_F(MpcTest, TerminalCaptureKeepsTheCapturePointOnTheStanceFoot) {
   // The right foot lifts off and its landing is beyond the plan: single support on the left at the horizon's
   // end, while the nominal CoM heads for the right foot's next step. With terminal_capture the last knot's

@@ -508,6 +508,18 @@ void CentroidalMpc::Impl::bounds(Eigen::VectorXd& xl, Eigen::VectorXd& xu, Eigen
       gl[rowBox(k, i)] = p.box_x.x(), gu[rowBox(k, i)] = p.box_x.y();
       gl[rowBox(k, i) + 1] = ylo, gu[rowBox(k, i) + 1] = yhi;
     }
+  // A contact that cannot move up to knot k (every transition before it frozen) stays where it is: its box holds
+  // that place. A frozen landing just outside the box of a regenerated nominal (its yaw turned a little) would
+  // otherwise leave the problem infeasible, and Ipopt's restoration fails. Only x and y: the height row stays an
+  // equality (a range would change the KKT pattern, and our KKT solver would order it again in every solve).
+  for (int i = 0; i < 2; ++i)
+    for (int k = 0; k <= N && (k == 0 || frozen[k - 1][i]); ++k) {
+      const Eigen::Vector2d v = toFoot(k, i) * (x0.segment<2>(9 + 3 * i) - pnom[k][i].head<2>());
+      for (int a = 0; a < 2; ++a) {
+        gl[rowBox(k, i) + a] = std::min(gl[rowBox(k, i) + a], v[a]);
+        gu[rowBox(k, i) + a] = std::max(gu[rowBox(k, i) + a], v[a]);
+      }
+    }
   for (int k = 0; k < cbfRows(); ++k) gl[rowCbf(k)] = 0, gu[rowCbf(k)] = kInf;
   for (int i = 0; i < captureRows() / 2; ++i) {
     // only in single support at the horizon's end; else relaxed (finite bounds: the structure stays the same)
