@@ -144,6 +144,13 @@ struct CentroidalMpc::Impl : CentroidalMpc::Evaluator {
   Eigen::Matrix2d toFoot(int k, int i) const {  // R_i' in the plane: world xy into the nominal foot frame
     return Eigen::Rotation2Dd(yaw[k][i]).toRotationMatrix().transpose();
   }
+  // The box rows of contact i at knot k for its position c: R_i' (c - c_nom) in the plane, c_z - c_nom,z.
+  Eigen::Vector3d boxRows(int k, int i, const Eigen::Vector3d& c) const {
+    const Eigen::Vector3d d = c - pnom[k][i];
+    Eigen::Vector3d r;
+    r << toFoot(k, i) * d.head<2>(), d.z();
+    return r;
+  }
   Eigen::Vector3d corner(int k, int i, int j) const {  // R_i v_j in world (nominal yaw)
     const Eigen::Vector2d v(kCornerSign[j][0] * p.corner_half.x(), kCornerSign[j][1] * p.corner_half.y());
     Eigen::Vector3d r = Eigen::Vector3d::Zero();
@@ -342,9 +349,7 @@ void CentroidalMpc::Impl::evalConstraints(const double* X, double* g) const {
   }
   for (int k = 0; k <= N; ++k)
     for (int i = 0; i < 2; ++i) {
-      const Eigen::Vector3d d = xv.segment<3>(pi(k, i)) - pnom[k][i];
-      Eigen::Map<Eigen::Vector3d> out(g + rowBox(k, i));
-      out << toFoot(k, i) * d.head<2>(), d.z();
+      Eigen::Map<Eigen::Vector3d>(g + rowBox(k, i)) = boxRows(k, i, xv.segment<3>(pi(k, i)));
     }
   for (int k = 0; k < cbfRows(); ++k)
     g[rowCbf(k)] = cbfG(X[sx(k + 2) + 2]) + (p.cbf_gamma - 1) * cbfG(X[sx(k + 1) + 2]);
@@ -514,7 +519,7 @@ void CentroidalMpc::Impl::bounds(Eigen::VectorXd& xl, Eigen::VectorXd& xu, Eigen
   // equality (a range would change the KKT pattern, and our KKT solver would order it again in every solve).
   for (int i = 0; i < 2; ++i)
     for (int k = 0; k <= N && (k == 0 || frozen[k - 1][i]); ++k) {
-      const Eigen::Vector2d v = toFoot(k, i) * (x0.segment<2>(9 + 3 * i) - pnom[k][i].head<2>());
+      const Eigen::Vector3d v = boxRows(k, i, x0.segment<3>(9 + 3 * i));
       for (int a = 0; a < 2; ++a) {
         gl[rowBox(k, i) + a] = std::min(gl[rowBox(k, i) + a], v[a]);
         gu[rowBox(k, i) + a] = std::max(gu[rowBox(k, i) + a], v[a]);
