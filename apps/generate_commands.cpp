@@ -83,7 +83,7 @@ Json stepSummary(const std::vector<Landing>& landings) {
 
 GenerateCommand::GenerateCommand(CLI::App& app) {
   auto* c = cmd_ = app.add_subcommand("generate", "generate walking with the MANN from a joystick (no physics)");
-  c->add_option("--joystick", a_.joystick, "forward, left, right, backward, stop or a schedule SCHEDULE.toml");
+  c->add_option("--joystick", a_.joystick, "forward, backward, left, right, stop, spot-left, spot-right, random:SEED or a schedule SCHEDULE.toml");
   c->add_option("--duration", a_.duration, "robot time to generate, s")->check(CLI::PositiveNumber);
   c->add_option("--out", a_.out, "output folder: log.csv, summary.json, render/")->required();
   c->add_option("--model", a_.model, "MANN model file (default models/mann/default.mann)");
@@ -108,6 +108,11 @@ std::optional<int> GenerateCommand::run() const {
   robot::RobotModel kin(model);
   const robot::JointVector s0 = robot::initialPosture();
   gen::MannPlanner planner(generator, generator.initialState(s0, robot::standingBasePose(kin, s0)));
+  gen::TrackingParams tp;
+  tp.spatial_scaling = p.spatial_scaling;
+  tp.time_scaling = p.time_scaling;
+  if (!p.command_reference.empty()) tp.reference = gen::readCommandReference(p.command_reference);
+  gen::CommandTracker tracker(schedule, 0.0, tp);
   const auto& schedule_c2 = planner.schedule();
   io::TickLog log(out / "log.csv", logColumns());
   io::TimingTable timing;
@@ -133,6 +138,8 @@ std::optional<int> GenerateCommand::run() const {
       done = knot.t >= a_.duration - 1e-9;
       if (k == schedule_c2.merge_index && !done) break;  // the next trajectory starts here
       logKnot(log, knot, x, row);
+      tracker.add(knot.t, knot.base_position.head<2>(), math::yawOf(knot.base_orientation.toRotationMatrix()),
+                  knot.contact[0], knot.contact[1]);
       max_excess = std::max(max_excess, knot.joint_limit_excess);
       for (int f = 0; f < 2; ++f) {  // a landing: a new contact since the previous executed knot
         if (x.contact[f].t_on != last.contact[f].t_on) {
@@ -150,6 +157,8 @@ std::optional<int> GenerateCommand::run() const {
   Json summary = {{"command", "generate"},
                   {"model", std::filesystem::absolute(model_file).string()},
                   {"joystick", a_.joystick},
+                  {"joystick_schedule", schedule.toJson(last.t)},
+                  {"tracking", tracker.summary()},
                   {"duration_s", last.t},
                   {"time_scaling", p.time_scaling},
                   {"spatial_scaling", p.spatial_scaling},

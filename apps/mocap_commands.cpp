@@ -10,6 +10,8 @@
 #include "stylewalk/io/Config.hpp"
 #include "stylewalk/io/Files.hpp"
 #include "stylewalk/learn/Training.hpp"
+#include "stylewalk/generation/MannGenerator.hpp"
+#include "stylewalk/mocap/CommandReference.hpp"
 #include "stylewalk/mocap/DatasetBuilder.hpp"
 #include "stylewalk/mocap/Features.hpp"
 #include "stylewalk/robot/MujocoModel.hpp"
@@ -125,7 +127,12 @@ int dataset(const MocapArgs& a) {
   const fs::path out = a.out;
   sw::io::ensureDirectory(out);
   sw::io::writeDataset(out, b.dataset);
+  // what each joystick command should give (the tracking tables compare with it), at the default gamma and eta
+  const sw::generation::MannGeneratorParams g;
+  sw::io::writeFileAtomically(out / "command_reference.json",
+                              sw::mocap::commandReference(b.dataset, g.spatial_scaling, g.time_scaling).dump(2) + "\n");
   b.summary["dataset"] = "dataset.json";
+  b.summary["command_reference"] = "command_reference.json";
   sw::io::writeFileAtomically(out / "summary.json", b.summary.dump(2) + "\n");
   std::cout << "dataset: " << clips.size() << " clips, " << b.dataset.samples() << " samples (" << b.dataset.inputSize()
             << " inputs, " << b.dataset.outputSize() << " outputs), max stance slip "

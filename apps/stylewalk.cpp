@@ -92,6 +92,10 @@ nlohmann::json walkAndReport(const WalkArgs& a, const std::string& command, cons
   Setup s = loadSetup(a.run);
   if (!a.adjust.empty()) s.walking.adjust = sw::walking::parseAdjustMode(a.adjust);
   if (!a.planner.empty()) s.walking.planner_kind = sw::walking::parsePlannerKind(a.planner);
+  // the network's plan walks with the NMPC unless told otherwise: without it (`none`) it falls within seconds
+  if (a.adjust.empty() && s.walking.planner_kind == sw::walking::PlannerKind::Mann &&
+      !s.config.contains("adjustment.mode"))
+    s.walking.adjust = sw::walking::AdjustMode::Mpc;
   if (!a.joystick.empty()) s.walking.mann.joystick = a.joystick;
   if (!a.model.empty()) s.walking.mann.model = a.model;
   s.walking.threaded = a.realtime;
@@ -194,12 +198,16 @@ int main(int argc, char** argv) {
                        "plan source: simple (model-based footsteps + DCM) or mann (the network from --joystick)")
       ->check(CLI::IsMember({"simple", "mann"}));
   walk_cmd->add_option("--joystick", walk_args.joystick,
-                       "mann: forward, left, right, backward, stop or a schedule SCHEDULE.toml (times from the start)");
+                       "mann: forward, backward, left, right, stop, spot-left, spot-right, random:SEED (2-10 s "
+                       "segments) or a schedule SCHEDULE.toml (times from the start)");
   walk_cmd->add_option("--model", walk_args.model, "mann: MANN model file (default models/mann/default.mann)")
       ->check(CLI::ExistingFile);
   walk_cmd->add_option("--adjust", walk_args.adjust,
                        "trajectory adjustment: none, mpc (measured feedback) or rhp (receding-horizon planner)")
       ->check(CLI::IsMember({"none", "mpc", "rhp"}));
+  walk_cmd->get_option("--adjust")->description(
+      "trajectory adjustment: none, mpc (measured feedback) or rhp (receding-horizon planner); default: "
+      "adjustment.mode of the config, else mpc with --planner mann and none with simple");
 
   walk_cmd->add_flag("--realtime", walk_args.realtime,
                      "pace the simulation to the wall clock (real-time factor 1), the NMPC in its own thread");
@@ -212,6 +220,8 @@ int main(int argc, char** argv) {
   demo_cmd->get_option("--duration")->description("simulated time, s (0 = the scenario's planner.mann.duration)");
   demo_cmd->add_option("--experiment", demo_args.experiment, "mpc (T_MPC 50 ms, gamma 0.6) or rhp (60 ms, gamma 0.7)")
       ->check(CLI::IsMember({"mpc", "rhp"}));
+  demo_cmd->add_option("--joystick", demo_args.walk.joystick,
+                       "instead of the experiment's schedule: a preset, random:SEED or a schedule SCHEDULE.toml");
   demo_cmd->add_flag("--realtime", demo_args.walk.realtime,
                      "pace the simulation to the wall clock (real-time factor 1), the NMPC in its own thread");
 

@@ -39,6 +39,7 @@ stylewalk_test(test_mocap_cli SOURCES mocap/test_mocap_cli.cpp LIBS stylewalk_io
 add_dependencies(test_mocap_cli stylewalk)
 # MANN autoregression, joystick, C1-C3 (random-weight model of the generation's layout; no libtorch)
 stylewalk_test(test_mann_generation SOURCES generation/test_joystick.cpp generation/test_mann_generator.cpp
+  generation/test_command_tracking.cpp
   LIBS stylewalk_generation LABEL unit)
 stylewalk_test(test_generate_cli SOURCES generation/test_generate_cli.cpp LIBS stylewalk_generation LABEL cli)
 add_dependencies(test_generate_cli stylewalk)

@@ -36,7 +36,8 @@ target_link_libraries(stylewalk_adjustment PUBLIC stylewalk_control
   PRIVATE stylewalk_kkt PkgConfig::IPOPT ${CMAKE_DL_LIBS})
 
 add_library(stylewalk_generation generation/SimplePlanner.cpp generation/Mann.cpp generation/MannSchedule.cpp
-  generation/MannFeatures.cpp generation/Joystick.cpp generation/Autoregression.cpp generation/MannGenerator.cpp)
+  generation/MannFeatures.cpp generation/Joystick.cpp generation/Autoregression.cpp generation/MannGenerator.cpp
+  generation/CommandTracking.cpp)
 target_link_libraries(stylewalk_generation PUBLIC stylewalk_control)
 
 # MANN training: the only library that links libtorch (keep it out of every other target: it compiles slowly).
@@ -54,5 +55,5 @@ add_library(stylewalk_tuning tuning/KalmanObjective.cpp tuning/JointDataset.cpp 
 target_link_libraries(stylewalk_tuning PUBLIC stylewalk_estimation stylewalk_io Pagmo::pagmo)
 
 add_library(stylewalk_mocap mocap/Bvh.cpp mocap/SkeletonMap.cpp mocap/Retargeter.cpp mocap/Motion.cpp
-  mocap/Features.cpp mocap/DatasetBuilder.cpp)
+  mocap/Features.cpp mocap/DatasetBuilder.cpp mocap/CommandReference.cpp)
 target_link_libraries(stylewalk_mocap PUBLIC stylewalk_robot stylewalk_math stylewalk_io)

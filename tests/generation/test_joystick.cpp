@@ -2,14 +2,21 @@
 
 #include <filesystem>
 #include <fstream>
+#include <set>
 
 #include "stylewalk/generation/Joystick.hpp"
 
 namespace gen = stylewalk::generation;
 namespace io = stylewalk::io;
 
+gen::JoystickParams authors() {
+  gen::JoystickParams p;
+  p.builder = gen::JoystickBuilder::Authors;
+  return p;
+}
+
 TEST(Joystick, ForwardIsAStraightBezierAtTheAuthorsSpeed) {
-  const gen::JoystickParams p;
+  const gen::JoystickParams p = authors();
   const auto d = gen::desiredTrajectory(p, gen::joystickPreset("forward"));
   double x = 0;
   for (int i = 0; i < gen::kFuturePoints; ++i) {
@@ -26,7 +33,7 @@ TEST(Joystick, ForwardIsAStraightBezierAtTheAuthorsSpeed) {
 }
 
 TEST(Joystick, FacingIsClampedAndInterpolatedBackToAhead) {
-  const gen::JoystickParams p;
+  const gen::JoystickParams p = authors();
   const auto left = gen::desiredTrajectory(p, gen::joystickPreset("left"));
   // walking forward: at most 0.20 rad; point i is 1 - (i+1)/6 of the way from the clamped direction to (1, 0)
   const Eigen::Vector2d clamped(std::cos(p.max_facing_angle_forward), std::sin(p.max_facing_angle_forward));
@@ -45,12 +52,95 @@ TEST(Joystick, FacingIsClampedAndInterpolatedBackToAhead) {
 }
 
 TEST(Joystick, StopWantsToStayStraight) {
-  const auto d = gen::desiredTrajectory(gen::JoystickParams{}, gen::joystickPreset("stop"));
-  for (int i = 0; i < gen::kFuturePoints; ++i) {
-    EXPECT_EQ(d.position[i], Eigen::Vector2d::Zero());
-    EXPECT_EQ(d.velocity[i], Eigen::Vector2d::Zero());
-    EXPECT_EQ(d.facing[i], Eigen::Vector2d::UnitX());
+  for (const auto& p : {authors(), gen::JoystickParams{}}) {
+    const auto d = gen::desiredTrajectory(p, gen::joystickPreset("stop"));
+    for (int i = 0; i < gen::kFuturePoints; ++i) {
+      EXPECT_EQ(d.position[i], Eigen::Vector2d::Zero());
+      EXPECT_EQ(d.velocity[i], Eigen::Vector2d::Zero());
+      EXPECT_EQ(d.facing[i], Eigen::Vector2d::UnitX());
+    }
   }
+}
+
+TEST(Joystick, TheDataBuilderWalksAnArcAtTheDataSpeedAndYawRate) {
+  const gen::JoystickParams p;  // the data builder
+  const auto f = gen::desiredTrajectory(p, gen::joystickPreset("forward"));
+  for (int i = 0; i < gen::kFuturePoints; ++i) {  // 0.2 s apart at forward_speed, facing ahead
+    EXPECT_NEAR(f.position[i].x(), p.forward_speed * 0.2 * (i + 1), 1e-12);
+    EXPECT_NEAR(f.velocity[i].x(), p.forward_speed, 1e-12);
+    EXPECT_EQ(f.facing[i], Eigen::Vector2d::UnitX());
+  }
+  const auto b = gen::desiredTrajectory(p, gen::joystickPreset("backward"));
+  EXPECT_NEAR(b.position.back().x(), -p.backward_speed * 1.2, 1e-12);
+  // turning left: the facing grows steadily (as in the walk + turn clips), the path bends left, the
+  // velocities keep the speed and turn with the facing
+  const auto l = gen::desiredTrajectory(p, gen::joystickPreset("left"));
+  for (int i = 0; i < gen::kFuturePoints; ++i) {
+    const double t = 0.2 * (i + 1);
+    EXPECT_NEAR(std::atan2(l.facing[i].y(), l.facing[i].x()), p.turn_yaw_rate * t, 1e-12);
+    EXPECT_NEAR(l.velocity[i].norm(), p.forward_speed, 1e-12);
+    EXPECT_NEAR(std::atan2(l.velocity[i].y(), l.velocity[i].x()), p.turn_yaw_rate * t, 1e-12);
+    EXPECT_GT(l.position[i].y(), 0.0);
+    // on the circle of radius v / w through the origin, centred on the left
+    const double r = p.forward_speed / p.turn_yaw_rate;
+    EXPECT_NEAR((l.position[i] - Eigen::Vector2d(0, r)).norm(), r, 1e-9);
+  }
+  const auto r = gen::desiredTrajectory(p, gen::joystickPreset("right"));
+  EXPECT_NEAR(r.position.back().y(), -l.position.back().y(), 1e-12);
+  // on the spot: the facing turns, the base stays
+  const auto s = gen::desiredTrajectory(p, gen::joystickPreset("spot-left"));
+  EXPECT_EQ(s.position.back(), Eigen::Vector2d::Zero());
+  EXPECT_NEAR(std::atan2(s.facing.back().y(), s.facing.back().x()), p.spot_yaw_rate * 1.2, 1e-12);
+  // half the deflection, half the speed; a facing 45 deg aside, half the yaw rate
+  gen::JoystickInput half;
+  half.motion = {0.5, 0};
+  half.facing = {1, 1};
+  const auto h = gen::desiredTrajectory(p, half);
+  EXPECT_NEAR(h.velocity[0].norm(), 0.5 * p.forward_speed, 1e-12);
+  EXPECT_NEAR(std::atan2(h.facing[0].y(), h.facing[0].x()), 0.5 * p.turn_yaw_rate * 0.2, 1e-12);
+}
+
+TEST(Joystick, MotionTypes) {
+  EXPECT_EQ(gen::motionType(gen::joystickPreset("forward")), "forward");
+  EXPECT_EQ(gen::motionType(gen::joystickPreset("backward")), "backward");
+  EXPECT_EQ(gen::motionType(gen::joystickPreset("left")), "turn_left");
+  EXPECT_EQ(gen::motionType(gen::joystickPreset("right")), "turn_right");
+  EXPECT_EQ(gen::motionType(gen::joystickPreset("spot-left")), "spot_left");
+  EXPECT_EQ(gen::motionType(gen::joystickPreset("spot-right")), "spot_right");
+  EXPECT_EQ(gen::motionType(gen::joystickPreset("stop")), "stop");
+  gen::JoystickInput side;
+  side.motion = {0.1, 1};
+  EXPECT_EQ(gen::motionType(side), "lateral");
+}
+
+TEST(Joystick, RandomSchedulesAreSeededSegmentsWithRamps) {
+  const auto a = gen::JoystickSchedule::parse("random:7"), b = gen::JoystickSchedule::parse("random:7");
+  const auto c = gen::JoystickSchedule::parse("random:8");
+  EXPECT_EQ(a.toJson(600), b.toJson(600));
+  EXPECT_NE(a.toJson(600), c.toJson(600));
+  std::set<std::string> types;
+  const auto& k = a.commands();
+  ASSERT_GT(k.size(), 60u);  // 2-10 s segments over 600 s and more
+  for (size_t i = 0; i < k.size(); ++i) {
+    types.insert(gen::motionType(k[i].input));
+    if (i == 0) continue;
+    EXPECT_GE(k[i].t - k[i - 1].t, 2.0 - 1e-9);
+    EXPECT_LE(k[i].t - k[i - 1].t, 10.0 + 1e-9);
+    EXPECT_GE(k[i].ramp, 0.5);
+    EXPECT_LE(k[i].ramp, 1.0);
+    EXPECT_NE(k[i].input, k[i - 1].input);
+  }
+  EXPECT_EQ(types.size(), 7u);  // every kind of command
+  // within a ramp the input goes from one command to the next: motion linearly, facing by its angle
+  const auto angle = [](const Eigen::Vector2d& f) { return f.isZero() ? 0.0 : std::atan2(f.y(), f.x()); };
+  for (size_t i = 1; i < 10; ++i) {
+    const auto mid = a.at(k[i].t + 0.5 * k[i].ramp);
+    EXPECT_NEAR((mid.motion - 0.5 * (k[i - 1].input.motion + k[i].input.motion)).norm(), 0, 1e-9);
+    EXPECT_NEAR(angle(mid.facing), 0.5 * (angle(k[i - 1].input.facing) + angle(k[i].input.facing)), 1e-9);
+  }
+  EXPECT_EQ(a.at(k[1].t + k[1].ramp), k[1].input);
+  for (const char* bad : {"random:", "random:x1", "random:-3", "random:1234567890"})
+    EXPECT_THROW(gen::JoystickSchedule::parse(bad), io::InputError) << bad;
 }
 
 TEST(Joystick, ScheduleFileAndItsErrors) {

@@ -64,9 +64,12 @@ TEST_P(MannDefault, ForwardWalksWithAlternatingStepsWithinTheJointLimits) {
   }
 }
 
+// the tracked yaw rate (unwrapped: at eta 1 a 10 s turn goes past 180 deg)
+double yawRate(const Json& s) { return s["tracking"]["segments"][0]["yaw_rate_deg_s"].get<double>(); }
+
 TEST_P(MannDefault, LeftTurnsLeftAndRightTurnsRight) {
-  EXPECT_GT(runGenerate(GetParam(), "left")["yaw_change_deg"].get<double>(), 20.0);
-  EXPECT_LT(runGenerate(GetParam(), "right")["yaw_change_deg"].get<double>(), -20.0);
+  EXPECT_GT(yawRate(runGenerate(GetParam(), "left")), 5.0);
+  EXPECT_LT(yawRate(runGenerate(GetParam(), "right")), -5.0);
 }
 
 TEST_P(MannDefault, StopStaysInDoubleSupport) {
@@ -84,6 +87,24 @@ TEST_P(MannDefault, WalkingThenStopEndsInDoubleSupport) {
   EXPECT_TRUE(s["ends_in_double_support"].get<bool>());
   ASSERT_FALSE(s["landings"].empty());
   EXPECT_LT(s["landings"].back()["t_s"].get<double>(), 8.0);  // standing still for the last 2 s
+}
+
+// The shipped default at the paper's eta 3 follows the joystick: the achieved / reference (training set) ratio of
+// the forward speed and of the turning yaw rate lies within 0.75-1.25 (20 s from standing; the first 2 s of
+// each command left out).
+TEST(MannDefaultTracking, ForwardAndTurnsFollowTheDataReference) {
+  for (const char* joystick : {"forward", "left", "right"}) {
+    const auto out = kTmp / "tracking" / joystick;
+    fs::create_directories(out);
+    const std::string cmd = std::string(STYLEWALK_BINARY) + " generate --joystick " + joystick +
+                            " --duration 20 --no-render --out " + out.string() + " > " + (out / "output.txt").string() + " 2>&1";
+    ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+    const Json seg = Json::parse(std::ifstream(out / "summary.json"))["tracking"]["segments"][0];
+    const char* ratio = std::string(joystick) == "forward" ? "velocity_ratio" : "yaw_rate_ratio";
+    EXPECT_GE(seg[ratio].get<double>(), 0.75) << joystick << ": " << seg.dump();
+    EXPECT_LE(seg[ratio].get<double>(), 1.25) << joystick << ": " << seg.dump();
+    EXPECT_GE(seg["velocity_ratio"].get<double>(), 0.75) << joystick << ": walks on while turning";
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(Shipped, MannDefault, ::testing::Values("default.mann", "mann512.mann"),

@@ -5,6 +5,7 @@
 #include <random>
 
 #include "MocapTestData.hpp"
+#include "stylewalk/mocap/CommandReference.hpp"
 #include "stylewalk/mocap/DatasetBuilder.hpp"
 #include "stylewalk/mocap/Features.hpp"
 #include "stylewalk/robot/MujocoModel.hpp"
@@ -202,4 +203,41 @@ TEST(RealClips, MirroredStraightWalkIsSymmetric) {
   vy /= X.rows(), vym /= X.rows();
   EXPECT_NEAR(vy, -vym, 1e-5);
   EXPECT_LT(std::abs(vy), 0.05);  // m/s sideways on average, walking at ~0.9 m/s
+}
+
+TEST(CommandReference, MotionTypesFromClipNamesAndMirroring) {
+  using stylewalk::mocap::clipMotionType;
+  EXPECT_EQ(clipMotionType("bandai/dataset-2/dataset-2_walk-turn-left_normal_001", false), "turn_left");
+  EXPECT_EQ(clipMotionType("bandai/dataset-2/dataset-2_walk-turn-left_normal_001", true), "turn_right");
+  EXPECT_EQ(clipMotionType("bandai/dataset-2/dataset-2_walk-turn-right_normal_001", true), "turn_left");
+  EXPECT_EQ(clipMotionType("bandai/dataset-1/dataset-1_walk-back_proud_001", true), "backward");
+  EXPECT_EQ(clipMotionType("bandai/dataset-1/dataset-1_walk_normal_001", false), "forward");
+  EXPECT_EQ(clipMotionType("100style/Neutral_FW", false), "forward");
+  EXPECT_EQ(clipMotionType("100style/Neutral_TR1", false), "");
+  EXPECT_EQ(clipMotionType("bandai/dataset-1/dataset-1_walk-left_normal_001", false), "");
+}
+
+TEST(CommandReference, MediansOfTheNextSecondPerTypeAndScaled) {
+  namespace mocap = stylewalk::mocap;
+  stylewalk::io::Dataset d;
+  d.X = stylewalk::io::FeatureMatrix::Zero(6, mocap::kInputSize);
+  d.Y = stylewalk::io::FeatureMatrix::Zero(6, mocap::kOutputSize);
+  d.clips = {{"x/dataset-1_walk_normal_001", "normal", 0, 3, false, false},
+             {"x/dataset-2_walk-turn-left_normal_001", "normal", 3, 3, false, true}};  // mirrored: turns right
+  const int p = mocap::kPastPoints - 1 + 5;  // the point 1 s ahead
+  for (int r = 0; r < 6; ++r) {
+    const double v = 0.5 + 0.1 * r, w = r < 3 ? 0.0 : -0.4;
+    d.X(r, 2 * p) = static_cast<float>(v);
+    d.X(r, 2 * mocap::kPoints + 2 * p) = static_cast<float>(std::cos(w));
+    d.X(r, 2 * mocap::kPoints + 2 * p + 1) = static_cast<float>(std::sin(w));
+  }
+  const auto j = mocap::commandReference(d, 0.6, 3.0);
+  const auto& f = j["motion_types"]["forward"];
+  EXPECT_EQ(f["clips"], 1);
+  EXPECT_NEAR(f["forward_velocity_mps"].get<double>(), 0.6, 1e-6);  // median of 0.5, 0.6, 0.7
+  EXPECT_NEAR(f["scaled"]["forward_velocity_mps"].get<double>(), 0.6 * 0.6 / 3, 1e-6);
+  const auto& t = j["motion_types"]["turn_right"];
+  EXPECT_NEAR(t["yaw_rate_rad_s"].get<double>(), -0.4, 1e-6);
+  EXPECT_NEAR(t["scaled"]["yaw_rate_rad_s"].get<double>(), -0.4 / 3, 1e-6);
+  EXPECT_FALSE(j["motion_types"].contains("turn_left"));
 }

@@ -1,12 +1,22 @@
 #include "stylewalk/generation/Joystick.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <random>
 
 namespace stylewalk::generation {
 
 JoystickParams JoystickParams::fromConfig(io::Config& c) {
   JoystickParams p;
   const std::string k = "generation.joystick.";
+  const std::string builder = c.string(k + "builder", "data");
+  if (builder == "authors") p.builder = JoystickBuilder::Authors;
+  else if (builder != "data") throw io::InputError(k + "builder: '" + builder + "' is neither \"data\" nor \"authors\"");
+  p.forward_speed = c.number(k + "forward_speed", p.forward_speed, 0, 3);
+  p.backward_speed = c.number(k + "backward_speed", p.backward_speed, 0, 3);
+  p.lateral_speed = c.number(k + "lateral_speed", p.lateral_speed, 0, 3);
+  p.turn_yaw_rate = c.number(k + "turn_yaw_rate", p.turn_yaw_rate, 0, 3);
+  p.spot_yaw_rate = c.number(k + "spot_yaw_rate", p.spot_yaw_rate, 0, 3);
   p.base_vel_norm = c.number(k + "base_vel_norm", p.base_vel_norm, 0, 3);
   p.ellipsoid_forward_axis = c.number(k + "ellipsoid_forward_axis", p.ellipsoid_forward_axis, 0, 10);
   p.ellipsoid_side_axis = c.number(k + "ellipsoid_side_axis", p.ellipsoid_side_axis, 0, 10);
@@ -22,8 +32,19 @@ JoystickParams JoystickParams::fromConfig(io::Config& c) {
   return p;
 }
 
+namespace {
+
+constexpr double kTiny = 1e-4;  // a direction with every component below this is "none"
+constexpr double kTurning = 0.1;  // rad: a facing further than this from ahead asks for a turn
+const char* const kPresets = "forward, backward, left, right, stop, spot-left, spot-right, random:SEED";
+
+bool none(const Eigen::Vector2d& v) { return (v.array().abs() <= kTiny).all(); }
+double facingAngle(const Eigen::Vector2d& f) { return none(f) ? 0.0 : std::atan2(f.y(), f.x()); }
+
+}  // namespace
+
 bool isJoystickPreset(const std::string& name) {
-  for (const char* preset : {"forward", "backward", "left", "right", "stop"})
+  for (const char* preset : {"forward", "backward", "left", "right", "stop", "spot-left", "spot-right"})
     if (name == preset) return true;
   return false;
 }
@@ -34,13 +55,22 @@ JoystickInput joystickPreset(const std::string& name) {
   else if (name == "backward") in.motion = {-1, 0};
   else if (name == "left") in.motion = {1, 0}, in.facing = {0, 1};
   else if (name == "right") in.motion = {1, 0}, in.facing = {0, -1};
-  else if (name != "stop") throw io::InputError("joystick: unknown preset '" + name + "' (forward, backward, left, right, stop)");
+  else if (name == "spot-left") in.facing = {0, 1};
+  else if (name == "spot-right") in.facing = {0, -1};
+  else if (name != "stop") throw io::InputError("joystick: unknown preset '" + name + "' (" + kPresets + ")");
   return in;
 }
 
-namespace {
+std::string motionType(const JoystickInput& in) {
+  const double a = facingAngle(in.facing);
+  const char* side = a > 0 ? "left" : "right";
+  if (none(in.motion)) return std::abs(a) > kTurning ? std::string("spot_") + side : "stop";
+  if (std::abs(in.motion.y()) > std::abs(in.motion.x())) return "lateral";
+  if (in.motion.x() < 0) return "backward";
+  return std::abs(a) > kTurning ? std::string("turn_") + side : "forward";
+}
 
-constexpr double kTiny = 1e-4;  // a direction with every component below this is "none"
+namespace {
 
 double maxFacingAngle(const JoystickParams& p, const Eigen::Vector2d& motion, const Eigen::Vector2d& facing) {
   if (motion.x() < p.forward_direction_threshold) return p.max_facing_angle_backward;
@@ -63,9 +93,37 @@ Eigen::Vector2d bezier(const Eigen::Vector2d& control, const Eigen::Vector2d& en
   return 2 * (1 - t) * t * control + t * t * end;  // the start point is the origin
 }
 
-}  // namespace
+// Where a base moving at v (in the frame of its start) while turning at w is after t: the integral of R(w s) v.
+Eigen::Vector2d arc(const Eigen::Vector2d& v, double w, double t) {
+  if (std::abs(w * t) < 1e-9) return v * t;
+  const double s = std::sin(w * t) / w, c = (1 - std::cos(w * t)) / w;
+  return {s * v.x() - c * v.y(), c * v.x() + s * v.y()};
+}
 
-DesiredTrajectory desiredTrajectory(const JoystickParams& p, const JoystickInput& in) {
+Eigen::Vector2d rotated(const Eigen::Vector2d& v, double a) {
+  return {std::cos(a) * v.x() - std::sin(a) * v.y(), std::sin(a) * v.x() + std::cos(a) * v.y()};
+}
+
+DesiredTrajectory dataTrajectory(const JoystickParams& p, const JoystickInput& in) {
+  const double deflection = std::min(in.motion.norm(), 1.0);
+  Eigen::Vector2d v = Eigen::Vector2d::Zero();  // m/s in the facing frame of now
+  if (!none(in.motion)) {
+    const Eigen::Vector2d u = in.motion.normalized() * deflection;
+    v = {u.x() * (u.x() >= 0 ? p.forward_speed : p.backward_speed), u.y() * p.lateral_speed};
+  }
+  const double share = std::clamp(facingAngle(in.facing) / (M_PI / 2), -1.0, 1.0);
+  const double w = share * (none(in.motion) ? p.spot_yaw_rate : p.turn_yaw_rate);
+  DesiredTrajectory d;
+  for (int i = 0; i < kFuturePoints; ++i) {
+    const double t = (i + 1) * kPointStep * kNetworkPeriod;  // 0.2 s apart
+    d.position[i] = arc(v, w, t);
+    d.facing[i] = {std::cos(w * t), std::sin(w * t)};
+    d.velocity[i] = rotated(v, w * t);
+  }
+  return d;
+}
+
+DesiredTrajectory authorsTrajectory(const JoystickParams& p, const JoystickInput& in) {
   const Eigen::Vector2d m = (in.motion.array().abs() <= kTiny).all() ? Eigen::Vector2d::Zero() : in.motion.normalized();
   const double s = p.ellipsoid_scaling_factor;
   const Eigen::Vector2d control(m.x() >= 0 ? s * std::min(p.ellipsoid_forward_axis, m.x())
@@ -88,7 +146,13 @@ DesiredTrajectory desiredTrajectory(const JoystickParams& p, const JoystickInput
   return d;
 }
 
-JoystickSchedule::JoystickSchedule(JoystickInput constant) : commands_{{0.0, constant}} {}
+}  // namespace
+
+DesiredTrajectory desiredTrajectory(const JoystickParams& p, const JoystickInput& in) {
+  return p.builder == JoystickBuilder::Data ? dataTrajectory(p, in) : authorsTrajectory(p, in);
+}
+
+JoystickSchedule::JoystickSchedule(JoystickInput constant) : commands_{{0.0, 0.0, constant}} {}
 
 JoystickSchedule JoystickSchedule::fromFile(const std::filesystem::path& file) {
   toml::table t;
@@ -119,12 +183,15 @@ JoystickSchedule JoystickSchedule::fromFile(const std::filesystem::path& file) {
       return Eigen::Vector2d((*a)[0].value<double>().value(), (*a)[1].value<double>().value());
     };
     for (const auto& [key, v] : *c) {
-      if (key != "t" && key != "preset" && key != "motion" && key != "facing") fail(i, "unknown key '" + std::string(key.str()) + "'");
+      if (key != "t" && key != "preset" && key != "motion" && key != "facing" && key != "ramp")
+        fail(i, "unknown key '" + std::string(key.str()) + "'");
     }
     const auto time = (*c)["t"].value<double>();
-    if (!time || *time < 0 || (!s.commands_.empty() && *time <= s.commands_.back().first)) {
+    if (!time || *time < 0 || (!s.commands_.empty() && *time <= s.commands_.back().t)) {
       fail(i, "t must be a number >= 0, increasing");
     }
+    const double ramp = (*c)["ramp"].value<double>().value_or(0.0);
+    if (ramp < 0 || ramp > 10 || ((*c).contains("ramp") && !(*c)["ramp"].is_number())) fail(i, "ramp must be 0..10 s");
     JoystickInput in;
     if (const auto preset = (*c)["preset"].value<std::string>()) {
       if ((*c).contains("motion") || (*c).contains("facing")) fail(i, "preset or motion/facing, not both");
@@ -138,25 +205,79 @@ JoystickSchedule JoystickSchedule::fromFile(const std::filesystem::path& file) {
       in.motion = vec2("motion", in.motion);
       in.facing = vec2("facing", in.facing);
     }
-    s.commands_.push_back({*time, in});
+    s.commands_.push_back({*time, ramp, in});
     ++i;
   }
-  if (s.commands_.front().first > 0) s.commands_.insert(s.commands_.begin(), {0.0, JoystickInput{}});
+  if (s.commands_.front().t > 0) s.commands_.insert(s.commands_.begin(), {0.0, 0.0, JoystickInput{}});
   return s;
 }
 
-JoystickSchedule JoystickSchedule::parse(const std::string& preset_or_file) {
-  if (isJoystickPreset(preset_or_file)) return JoystickSchedule(joystickPreset(preset_or_file));
-  if (!std::filesystem::exists(preset_or_file)) {
-    throw io::InputError("--joystick: '" + preset_or_file + "' is neither a preset (forward, backward, left, right, stop) nor a file");
+JoystickSchedule JoystickSchedule::random(unsigned seed, double until) {
+  // the types and their weights: walking most of the time, every kind of command often
+  const std::pair<const char*, double> kinds[] = {{"forward", 3},   {"backward", 1},  {"left", 1.5}, {"right", 1.5},
+                                                  {"spot-left", 1}, {"spot-right", 1}, {"stop", 1.5}};
+  std::vector<double> weights;
+  for (const auto& k : kinds) weights.push_back(k.second);
+  std::mt19937 rng(seed);
+  std::discrete_distribution<int> kind(weights.begin(), weights.end());
+  std::uniform_real_distribution<double> length(2.0, 10.0), ramp(0.5, 1.0);
+  JoystickSchedule s;
+  s.commands_.clear();
+  int last = -1;
+  for (double t = 0; t < until;) {
+    int k;
+    do k = kind(rng);
+    while (k == last);  // each segment changes the command
+    s.commands_.push_back({t, t > 0 ? ramp(rng) : 0.0, joystickPreset(kinds[k].first)});
+    last = k;
+    t += length(rng);
   }
-  return fromFile(preset_or_file);
+  return s;
 }
 
-const JoystickInput& JoystickSchedule::at(double t) const {
+bool JoystickSchedule::isSpec(const std::string& spec) { return isJoystickPreset(spec) || spec.rfind("random:", 0) == 0; }
+
+JoystickSchedule JoystickSchedule::parse(const std::string& spec) {
+  if (isJoystickPreset(spec)) return JoystickSchedule(joystickPreset(spec));
+  if (spec.rfind("random:", 0) == 0) {
+    const std::string seed = spec.substr(7);
+    if (seed.empty() || seed.size() > 9 || seed.find_first_not_of("0123456789") != std::string::npos) {
+      throw io::InputError("--joystick: '" + spec + "': random:SEED takes a seed of 1 to 9 digits");
+    }
+    return random(static_cast<unsigned>(std::stoul(seed)));
+  }
+  if (!std::filesystem::exists(spec)) {
+    throw io::InputError("--joystick: '" + spec + "' is neither a preset (" + kPresets + ") nor a file");
+  }
+  return fromFile(spec);
+}
+
+JoystickInput JoystickSchedule::at(double t) const {
   size_t i = 0;
-  while (i + 1 < commands_.size() && commands_[i + 1].first <= t) ++i;
-  return commands_[i].second;
+  while (i + 1 < commands_.size() && commands_[i + 1].t <= t) ++i;
+  const JoystickCommand& c = commands_[i];
+  if (i == 0 || t >= c.t + c.ramp) return c.input;
+  const JoystickInput& from = commands_[i - 1].input;
+  const double a = (t - c.t) / c.ramp;
+  const double fa = facingAngle(from.facing), fb = facingAngle(c.input.facing);
+  const double angle = fa + a * (fb - fa);
+  JoystickInput in;
+  in.motion = (1 - a) * from.motion + a * c.input.motion;
+  in.facing = {std::cos(angle), std::sin(angle)};
+  return in;
+}
+
+nlohmann::json JoystickSchedule::toJson(double until) const {
+  nlohmann::json a = nlohmann::json::array();
+  for (const auto& c : commands_) {
+    if (c.t >= until && !a.empty()) break;
+    a.push_back({{"t_s", c.t},
+                 {"ramp_s", c.ramp},
+                 {"type", motionType(c.input)},
+                 {"motion", {c.input.motion.x(), c.input.motion.y()}},
+                 {"facing", {c.input.facing.x(), c.input.facing.y()}}});
+  }
+  return a;
 }
 
 }  // namespace stylewalk::generation

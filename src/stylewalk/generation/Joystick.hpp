@@ -1,22 +1,41 @@
 #pragma once
-// The user's joystick turned into the desired future base trajectory the autoregression blends in
-// (the authors' MANNAutoregressiveInputBuilder, reference-implementation.md sect. 1 "mann.ini" and sect. 2):
-// a quadratic Bezier from the base to an end point on an ellipse scaled by the motion direction, velocities
-// of constant norm along it, and a facing direction clamped to a maximum angle and interpolated linearly
-// back to straight ahead. Everything is in the current facing-direction frame (x forward, y left).
+// The user's joystick turned into the desired future base trajectory the autoregression blends in, in the
+// current facing-direction frame (x forward, y left). Two builders:
+//  "data" (default): the window the network saw in training for that command, a base moving at the
+//     training set's speed for the motion type and turning at its yaw rate (a unicycle arc: the facing grows
+//     steadily along the window, as in the walk + turn clips); the speeds are in network (mocap) units;
+//  "authors": the authors' MANNAutoregressiveInputBuilder (reference-implementation.md sect. 1 "mann.ini" and
+//     sect. 2): a quadratic Bezier from the base to an end point on an ellipse scaled by the motion
+//     direction, velocities of constant norm along it, and a facing direction clamped to a maximum angle and
+//     interpolated linearly back to straight ahead.
 #include <array>
 #include <filesystem>
 #include <string>
 #include <vector>
 
 #include <Eigen/Core>
+#include <nlohmann/json.hpp>
 
 #include "stylewalk/generation/MannFeatures.hpp"
 #include "stylewalk/io/Config.hpp"
 
 namespace stylewalk::generation {
 
+enum class JoystickBuilder { Data, Authors };
+
 struct JoystickParams {
+  JoystickBuilder builder = JoystickBuilder::Data;  // generation.joystick.builder: "data" | "authors"
+  // data: network time, robot scale; the training set's medians (models/mann/command_reference.json, which
+  // `stylewalk dataset` writes) unless noted
+  double forward_speed = 0.66;   // m/s, walking forward (and turning)
+  double backward_speed = 0.34;  // m/s, walking backward
+  double lateral_speed = 0.30;   // m/s, sideways component of the motion (no clip of the set walks sideways)
+  // rad/s, walking with the facing held 90 deg aside. The walk + turn clips' median is 0.46; asked for that the
+  // shipped network turns its base but stops stepping (8 steps in 20 s); at 0.36 it walks at 0.91-0.94 of the
+  // reference speed and turns at 0.89-0.99 of the reference yaw rate
+  double turn_yaw_rate = 0.36;
+  double spot_yaw_rate = 0.55;   // rad/s, turning on the spot (no motion, facing aside; no such clip)
+  // authors
   double base_vel_norm = 0.4;                 // m/s, norm of the desired base velocities
   double ellipsoid_forward_axis = 3.0;        // end point of the Bezier: motion x * scaling * axis (x >= 0)
   double ellipsoid_side_axis = 0.3;           //   motion y * scaling * side axis
@@ -31,16 +50,21 @@ struct JoystickParams {
   static JoystickParams fromConfig(io::Config& c);  // keys generation.joystick.*
 };
 
-// Motion and facing directions in the facing frame; only their directions count (0: stop / straight ahead).
+// Motion and facing directions in the facing frame (0: stop / straight ahead). The authors' builder takes
+// their directions only; the data builder takes the motion's length (clamped to 1) as the stick's deflection
+// and the facing's angle from ahead (clamped to 90 deg) as the share of the turning yaw rate.
 struct JoystickInput {
   Eigen::Vector2d motion = Eigen::Vector2d::Zero();
   Eigen::Vector2d facing = Eigen::Vector2d::UnitX();
   bool operator==(const JoystickInput&) const = default;
 };
 
-// The named inputs of `generate --joystick`: forward, backward, left (walk forward turning left), right, stop.
+// The named inputs of `generate --joystick`: forward, backward, left (walk forward turning left), right, stop,
+// spot-left and spot-right (turn on the spot).
 JoystickInput joystickPreset(const std::string& name);  // throws io::InputError for another name
 bool isJoystickPreset(const std::string& name);          // one of those names
+// The motion type of an input: stop, forward, backward, turn_left, turn_right, spot_left, spot_right, lateral.
+std::string motionType(const JoystickInput& in);
 
 // The 6 future points of the network's window (0.2 s apart), desired by the user.
 struct DesiredTrajectory {
@@ -48,18 +72,33 @@ struct DesiredTrajectory {
 };
 DesiredTrajectory desiredTrajectory(const JoystickParams& p, const JoystickInput& in);
 
+// One command of a schedule: from t on, reached from the previous command over `ramp` seconds (motion
+// linearly, the facing by its angle).
+struct JoystickCommand {
+  double t = 0, ramp = 0;  // s
+  JoystickInput input;
+};
+
 // Joystick inputs over time: each holds from its start time (robot time, s) to the next one's.
 class JoystickSchedule {
  public:
   explicit JoystickSchedule(JoystickInput constant = {});
-  // A TOML file of [[command]] tables: t = S, then preset = "NAME" or motion = [x, y] (and facing = [x, y]).
+  // A TOML file of [[command]] tables: t = S, then preset = "NAME" or motion = [x, y] (and facing = [x, y]),
+  // and optionally ramp = S.
   static JoystickSchedule fromFile(const std::filesystem::path& file);
-  // "forward" etc. or a path to a schedule file.
-  static JoystickSchedule parse(const std::string& preset_or_file);
-  const JoystickInput& at(double t) const;
+  // Seeded random commands: segments of 2-10 s (forward, backward, turn left/right while walking, turn on the
+  // spot, stop), each reached over a 0.5-1 s ramp, up to `until` seconds.
+  static JoystickSchedule random(unsigned seed, double until = 7200);
+  // "forward" etc., "random:SEED" or a path to a schedule file.
+  static JoystickSchedule parse(const std::string& spec);
+  static bool isSpec(const std::string& spec);  // a preset or random:SEED (not a file)
+  JoystickInput at(double t) const;
+  const std::vector<JoystickCommand>& commands() const { return commands_; }
+  // The commands that start before `until` (t, ramp, type, motion, facing), for summary.json.
+  nlohmann::json toJson(double until) const;
 
  private:
-  std::vector<std::pair<double, JoystickInput>> commands_;
+  std::vector<JoystickCommand> commands_;
 };
 
 }  // namespace stylewalk::generation

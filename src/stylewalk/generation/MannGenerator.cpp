@@ -25,6 +25,10 @@ MannGeneratorParams MannGeneratorParams::fromConfig(io::Config& c) {
   p.contacts.switch_on_after = c.number(k + "switch_on_after", p.contacts.switch_on_after, 0, 1);
   p.contacts.switch_off_after = c.number(k + "switch_off_after", p.contacts.switch_off_after, 0, 1);
   p.joystick = JoystickParams::fromConfig(c);
+  if (c.contains(k + "command_reference")) {
+    const std::string ref = c.string(k + "command_reference", "");
+    p.command_reference = ref.empty() ? std::filesystem::path() : c.path(k + "command_reference", {});
+  }
   p.validate();
   return p;
 }

@@ -17,6 +17,7 @@
 
 #include "stylewalk/control/Plan.hpp"
 #include "stylewalk/generation/Autoregression.hpp"
+#include "stylewalk/generation/CommandTracking.hpp"
 #include "stylewalk/generation/MannSchedule.hpp"
 
 namespace stylewalk::generation {
@@ -31,6 +32,8 @@ struct MannGeneratorParams {
   // ground by 1-3 cm, with a dip to about 1 cm mid-swing. 2 mm to land, 15 mm to lift, held 0.04 s each.
   ContactTriggerParams contacts{0.002, 0.015, 0.04, 0.04};
   JoystickParams joystick;
+  // what each command should give (the tracking's reference: `stylewalk dataset` writes it); empty: none
+  std::filesystem::path command_reference = defaultCommandReferencePath();
   static MannGeneratorParams fromConfig(io::Config& c);  // keys generation.*
   void validate() const;                                 // throws io::InputError naming the key
   double knotPeriod() const { return time_scaling * kNetworkPeriod; }  // s of robot time

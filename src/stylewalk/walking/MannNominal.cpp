@@ -21,7 +21,7 @@ MannPlannerParams MannPlannerParams::fromConfig(io::Config& c) {
   MannPlannerParams p;
   if (!c.string("planner.mann.model", "").empty()) p.model = c.path("planner.mann.model", {});  // empty: shipped
   p.joystick = c.string("planner.mann.joystick", p.joystick);
-  if (!generation::isJoystickPreset(p.joystick)) p.joystick = c.path("planner.mann.joystick", {}).string();  // a schedule file, relative to the config
+  if (!generation::JoystickSchedule::isSpec(p.joystick)) p.joystick = c.path("planner.mann.joystick", {}).string();  // a schedule file, relative to the config
   p.start_time = c.number("planner.mann.start_time", p.start_time, 0.5, 60);
   p.duration = c.number("planner.mann.duration", p.duration, 0.1, 3600);
   p.com_height = c.number("planner.mann.com_height", p.com_height, 0.5, 0.8);

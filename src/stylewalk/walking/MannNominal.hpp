@@ -52,6 +52,7 @@ class MannNominal {
   const io::TimingStats& timing() const { return timing_; }
   double period() const { return schedule_.period; }
   int regenerations() const { return regenerations_; }
+  const generation::JoystickSchedule& joystick() const { return joystick_; }
   // The generated base position at t (from the latest trajectory; held beyond it).
   Eigen::Vector3d baseAt(double t) const;
 

@@ -117,6 +117,62 @@ void writePosture(const std::filesystem::path& png, const io::LogTable& log, con
   io::writeLinePlot(png, all, {title + " (solid: measured; dashed: nominal posture)", "t (s)", "rad", false, 900, 540});
 }
 
+std::string number(const Json& j, int precision = 3);
+
+// Commanded (the reference of each joystick segment) against achieved (the true base over 1 s windows) forward
+// velocity and yaw rate. False without a tracking summary.
+bool writeTracking(const std::filesystem::path& png, const Json& s, const io::LogTable& log) {
+  if (!s.contains("tracking")) return false;
+  const double t0 = s.at("mann").at("start_time_s").get<double>();
+  auto v_ref = series("commanded forward velocity (reference, m/s)", {230, 140, 20});
+  auto w_ref = series("commanded yaw rate (reference, rad/s)", {150, 60, 200});
+  for (const auto& g : s.at("tracking").at("segments")) {
+    const double a = t0 + g.at("t_s").get<double>(), b = a + g.at("duration_s").get<double>();
+    const Json ref = g.value("reference", Json::object());
+    const bool stop = g.at("type") == "stop";
+    const double v = ref.contains("forward_velocity_mps") ? ref["forward_velocity_mps"].get<double>() : stop ? 0.0 : kGap;
+    const double w = ref.contains("yaw_rate_deg_s") ? ref["yaw_rate_deg_s"].get<double>() * M_PI / 180 : stop ? 0.0 : kGap;
+    v_ref.x.insert(v_ref.x.end(), {a, b, kGap}), v_ref.y.insert(v_ref.y.end(), {v, v, kGap});
+    w_ref.x.insert(w_ref.x.end(), {a, b, kGap}), w_ref.y.insert(w_ref.y.end(), {w, w, kGap});
+  }
+  auto v = series("achieved forward velocity (1 s mean, m/s)", {20, 20, 20});
+  auto w = series("achieved yaw rate (1 s mean, rad/s)", {30, 90, 200});
+  const int t = log.column("t"), x = log.column("base_x"), y = log.column("base_y"), qw = log.column("base_qw"),
+            qz = log.column("base_qz");
+  const auto yaw = [&](size_t i) { return 2 * std::atan2(log.rows[i][qz], log.rows[i][qw]); };  // the tilt is small
+  constexpr size_t kWindow = 500;  // ticks: 1 s at 500 Hz
+  for (size_t i = kWindow; i < log.rows.size(); i += 25) {
+    const size_t j = i - kWindow;
+    const double dt = log.rows[i][t] - log.rows[j][t], h = yaw(j) + 0.5 * std::remainder(yaw(i) - yaw(j), 2 * M_PI);
+    const double dx = log.rows[i][x] - log.rows[j][x], dy = log.rows[i][y] - log.rows[j][y];
+    v.x.push_back(log.rows[i][t] - 0.5 * dt), v.y.push_back((std::cos(h) * dx + std::sin(h) * dy) / dt);
+    w.x.push_back(log.rows[i][t] - 0.5 * dt), w.y.push_back(std::remainder(yaw(i) - yaw(j), 2 * M_PI) / dt);
+  }
+  io::writeLinePlot(png, {v_ref, v, w_ref, w}, {"joystick tracking", "t (s)", "m/s, rad/s", false, 900, 540});
+  return true;
+}
+
+std::string trackingTable(const Json& s) {
+  std::ostringstream md;
+  md << "\n## Joystick tracking\n\nPer command: the true base's mean velocity in its facing frame and yaw rate after "
+     << "the first " << number(s["tracking"].at("settle_s"), 1) << " s, against the training set's reference for the "
+     << "motion type (scaled by gamma and eta); start latency: command to the first lift-off; stop latency: stop "
+     << "command to the last touchdown, both feet down from then on.\n\n| t (s) | command | duration (s) | forward "
+     << "(m/s) | reference | ratio | yaw rate (deg/s) | reference | ratio | start latency (s) | stop latency (s) |\n"
+     << "|---|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const auto& g : s["tracking"].at("segments")) {
+    const Json ref = g.value("reference", Json::object());
+    md << "| " << number(g.at("t_s"), 1) << " | " << g.at("type").get<std::string>() << " | "
+       << number(g.at("duration_s"), 1) << " | " << number(g.at("forward_velocity_mps")) << " | "
+       << number(ref.value("forward_velocity_mps", Json())) << " | " << number(g.value("velocity_ratio", Json()), 2)
+       << " | " << number(g.at("yaw_rate_deg_s"), 1) << " | " << number(ref.value("yaw_rate_deg_s", Json()), 1) << " | "
+       << number(g.value("yaw_rate_ratio", Json()), 2) << " | " << number(g.at("start_latency_s"), 2) << " | "
+       << number(g.at("stop_latency_s"), 2) << " |\n";
+  }
+  md << "\n![tracking](tracking.png)\n";
+  return md.str();
+}
+
 // The GA convergence of the Kalman filter tuning the run used (tune-kf's history.csv: best objective G per
 // generation per joint): the left-leg joints, as the paper's figure. False if the summary names no history or
 // the file is gone or not tune-kf's.
@@ -148,7 +204,7 @@ bool writeKalmanHistory(const std::filesystem::path& png, const Json& s) {
   return true;
 }
 
-std::string number(const Json& j, int precision = 3) {
+std::string number(const Json& j, int precision) {
   if (!j.is_number()) return "—";
   std::ostringstream o;
   o.precision(precision);
@@ -188,7 +244,7 @@ std::string outcome(const Json& s) {
   return md.str() + "\n\n";
 }
 
-std::string markdown(const Json& s, bool kalman_figure) {
+std::string markdown(const Json& s, bool kalman_figure, bool tracking_figure) {
   std::ostringstream md;
   if (s.value("command", "") == "demo") {
     md << "# Experiment `" << s.value("experiment", "?") << "`: " << s.value("planner", "?") << " plan, adjustment "
@@ -222,6 +278,7 @@ std::string markdown(const Json& s, bool kalman_figure) {
                                 number(next.at("t_on"), 2) + " s)")
        << " |\n";
   }
+  if (tracking_figure) md << trackingTable(s);
   md << "\n## Timing per layer (ms)\n\n| layer | calls | total (s) | median | p99 | max | deadline misses |\n"
         "|---|---|---|---|---|---|---|\n";
   for (const auto& [layer, t] : s.at("timing").items()) {
@@ -267,7 +324,8 @@ void writeWalkReport(const std::filesystem::path& dir) {
   writePosture(dir / "posture_torso.png", log, {"torso_pitch", "torso_roll", "torso_yaw"}, "torso");
   writePosture(dir / "posture_arms.png", log, {"l_shoulder_pitch", "r_shoulder_pitch", "l_elbow", "r_elbow"}, "arms");
   const bool kalman_figure = writeKalmanHistory(dir / "kf_ga.png", s);
-  io::writeFileAtomically(dir / "report.md", markdown(s, kalman_figure));
+  const bool tracking_figure = writeTracking(dir / "tracking.png", s, log);
+  io::writeFileAtomically(dir / "report.md", markdown(s, kalman_figure, tracking_figure));
 }
 
 }  // namespace stylewalk::walking

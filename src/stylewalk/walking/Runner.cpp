@@ -149,6 +149,7 @@ nlohmann::json run(sim::Plant& plant, Controller& controller, const RunOptions& 
     plant.step(ref, ref_vel);
     fillRow(plant, ref, row);
     const sim::TrueState& t = plant.truth();
+    controller.observe(t);
     slip.update(t, row.data() + sole_columns, !plant.fallen());
     controller.logValues(row.data() + own_columns);
     log.row(row);

@@ -100,6 +100,12 @@ Walking::Walking(robot::MjModelPtr model, const WalkingParams& p, double control
     }
     mann_ = std::make_unique<MannNominal>(p.mann, model, plan_.plan.posture, plan_.start_base, plan_.plan);
     mann_->setWaiting(!p.threaded);
+    generation::TrackingParams tp;
+    tp.spatial_scaling = p.mann.generator.spatial_scaling;
+    tp.time_scaling = p.mann.generator.time_scaling;
+    if (!p.mann.generator.command_reference.empty())
+      tp.reference = generation::readCommandReference(p.mann.generator.command_reference);
+    tracking_ = std::make_unique<generation::CommandTracker>(mann_->joystick(), p.mann.start_time, tp);
     const double covered = p.mann.generator.horizon - mann_->period() - p.mpc.knots * p.mpc.sampling_time;
     if (p.adjust != AdjustMode::None && covered < -1e-9) {
       throw io::InputError("generation.horizon must cover the regeneration period plus the NMPC horizon (" +
@@ -376,6 +382,15 @@ void Walking::logValues(double* v) const {
   std::copy(posture_.data(), posture_.data() + robot::kJoints, v);
 }
 
+void Walking::observe(const sim::TrueState& truth) {
+  constexpr long kEvery = 10;          // ticks between tracking samples (50 Hz at the 500 Hz control)
+  constexpr double kFootDown = 20.0;   // N: a foot carrying at least this is on the ground
+  if (!tracking_ || tick_ % kEvery != 0) return;
+  tracking_->add(truth.t, truth.base_pos.head<2>(), math::yawOf(truth.base_quat.toRotationMatrix()),
+                 truth.l_contacts > 0 && truth.l_contact_force.z() > kFootDown,
+                 truth.r_contacts > 0 && truth.r_contact_force.z() > kFootDown);
+}
+
 void Walking::addSummary(nlohmann::json& s, const sim::TrueState& end) const {
   s["planner"] = mann_ ? "mann" : "simple";
   s["adjust"] = adjustModeName(p_.adjust);
@@ -389,6 +404,8 @@ void Walking::addSummary(nlohmann::json& s, const sim::TrueState& end) const {
                  {"start_time_s", p_.mann.start_time}, {"time_scaling", p_.mann.generator.time_scaling},
                  {"spatial_scaling", p_.mann.generator.spatial_scaling},
                  {"regeneration_period_s", mann_->period()}, {"regenerations", mann_->regenerations()}};
+    s["joystick_schedule"] = mann_->joystick().toJson(end.t - p_.mann.start_time);
+    s["tracking"] = tracking_->summary();
   }
   s["ik_failures"] = control_.ik().failures();
   s["ik_fallbacks"] = control_.ik().fallbacks();
