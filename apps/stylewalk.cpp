@@ -26,6 +26,7 @@ struct RunArgs {
   std::string config, out;
   std::vector<std::string> pushes, retimed;
   double duration = 10;
+  double log_rate_hz = 500;
 };
 
 void addRunOptions(CLI::App* cmd, RunArgs& a, double default_duration) {
@@ -36,6 +37,8 @@ void addRunOptions(CLI::App* cmd, RunArgs& a, double default_duration) {
       ->check(CLI::NonNegativeNumber);
   cmd->add_option("--push", a.pushes, "t=S,f=N,dur=S,dir=left|right|forward|backward|DEG,body=NAME (repeatable)");
   cmd->add_option("--retime-push", a.retimed, "LABEL=S: the config's push LABEL starts at S s instead (repeatable)");
+  cmd->add_option("--log-rate", a.log_rate_hz, "rows of log.csv per simulated second (500: every tick; 50: 1/10 the size)")
+      ->check(CLI::Range(1.0, 500.0));
 }
 
 // Everything a closed-loop run needs, read and validated before any output is written.
@@ -72,6 +75,7 @@ int stand(const RunArgs& a) {
   o.duration_s = a.duration;
   o.pushes = s.pushes;
   o.out = a.out;
+  o.log_rate_hz = a.log_rate_hz;
   const auto summary = sw::walking::run(plant, controller, o);
   std::cout << "stand: " << (summary["fell"].get<bool>() ? "FELL" : "no fall") << ", "
             << summary["sim_time_s"].get<double>() << " s simulated, summary in " << a.out << "/summary.json\n";
@@ -106,6 +110,7 @@ nlohmann::json walkAndReport(const WalkArgs& a, const std::string& command, cons
   o.duration_s = a.run.duration > 0 ? a.run.duration : controller.duration();
   o.pushes = s.pushes;
   o.out = a.run.out;
+  o.log_rate_hz = a.run.log_rate_hz;
   o.realtime = a.realtime;
   o.extra = extra;
   o.extra["config"] = a.run.config.empty() ? nlohmann::json(nullptr)

@@ -86,6 +86,26 @@ TEST(MannAutoregression, SupportCornerStaysPutAndJointsAreFedBack) {
   }
 }
 
+TEST(MannAutoregression, WithTheSupportFootYawTheSupportSoleDoesNotTurn) {
+  gen::AutoregressionParams p;
+  p.base_yaw = gen::BaseYaw::SupportFoot;
+  gen::MannAutoregression net(test::testMannWeights(), model(), p);
+  auto x = net.initialState(robot::initialPosture(), standingBase());
+  const auto d = gen::desiredTrajectory({}, gen::joystickPreset("left"));
+  const auto yaw = [](const Eigen::Isometry3d& H) { return stylewalk::math::yawOf(H.linear()); };
+  int held = 0;
+  for (int k = 0; k < 60; ++k) {
+    const int foot = x.support_foot;
+    const double before = yaw(x.posture.sole[foot]);
+    net.step(x, d);
+    if (x.support_foot != foot) continue;
+    EXPECT_NEAR(yaw(x.posture.sole[foot]), before, 1e-9) << k;
+    EXPECT_NEAR(yaw(x.posture.sole[foot]), x.anchor_yaw, 1e-9) << k;
+    ++held;
+  }
+  EXPECT_GT(held, 30);
+}
+
 TEST(MannAutoregression, InputBlendsThePredictedFutureIntoTheDesiredOne) {
   gen::MannAutoregression net(test::testMannWeights(), model(), {});
   auto x = net.initialState(robot::initialPosture(), standingBase());

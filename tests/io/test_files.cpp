@@ -63,6 +63,26 @@ TEST(TickLog, MalformedLogNamesTheLine) {
   }
 }
 
+TEST(TickLog, ThinnedReadKeepsTheColumnsAndRowsAsked) {
+  const auto d = freshDir("stylewalk_thinlog");
+  {
+    io::TickLog log(d / "log.csv", {"t", "a", "b", "c"});
+    for (int k = 0; k < 100; ++k) {
+      const double r[] = {0.002 * k, 1.0 * k, 2.0 * k, 3.0 * k};
+      log.row(r);
+    }
+    log.commit();
+  }
+  const auto t = io::readLog(d / "log.csv", {"c", "t"}, 0.02);  // every 10th row, the file's column order
+  ASSERT_EQ(t.columns, (std::vector<std::string>{"t", "c"}));
+  ASSERT_EQ(t.rows.size(), 10u);
+  EXPECT_NEAR(t.rows[3][0], 0.06, 1e-12);
+  EXPECT_DOUBLE_EQ(t.rows[3][1], 90.0);
+  EXPECT_THROW(io::readLog(d / "log.csv", {"t", "nope"}, 0.02), io::InputError);
+  std::ofstream(d / "bad.csv") << "t,a\n0,1\n0.1\n";  // a short row is an error even when not kept
+  EXPECT_THROW(io::readLog(d / "bad.csv", {"t"}, 1.0), io::InputError);
+}
+
 TEST(TimingStats, QuantilesAndDeadlineMisses) {
   io::TimingStats s(2.0);
   for (int i = 1; i <= 100; ++i) s.add(i * 0.1);  // 0.1 .. 10 ms

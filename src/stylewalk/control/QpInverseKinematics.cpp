@@ -18,6 +18,7 @@ IkParams IkParams::fromConfig(io::Config& c) {
   p.chest_weight = c.number(k + "chest_weight", p.chest_weight, 0, 1e6);
   p.chest_tilt_weight = c.number(k + "chest_tilt_weight", p.chest_tilt_weight, 0, 1e6);
   p.root_tilt_weight = c.number(k + "root_tilt_weight", p.root_tilt_weight, 0, 1e6);
+  p.root_yaw_weight = c.number(k + "root_yaw_weight", p.root_yaw_weight, 0, 1e6);
   p.angular_momentum_weight = c.number(k + "angular_momentum_weight", p.angular_momentum_weight, 0, 1e6);
   p.joint_kp = c.number(k + "joint_kp", p.joint_kp, 0, 1e3);
   p.joint_weight = c.number(k + "joint_weight", p.joint_weight, 1e-6, 1e6);
@@ -61,9 +62,9 @@ void QpInverseKinematics::addOrientationTask(robot::Frame f, const Eigen::Matrix
 void QpInverseKinematics::buildCost(const IkTargets& t) {
   qp_.H.setZero();
   qp_.g.setZero();
-  // chest: yaw (world z, the authors' task) and tilt (world x, y) weighted apart; root: tilt only
+  // chest: yaw (world z, the authors' task) and tilt (world x, y) weighted apart; root: tilt and yaw apart
   addOrientationTask(chest_, t.chest, Eigen::Vector3d(p_.chest_tilt_weight, p_.chest_tilt_weight, p_.chest_weight));
-  addOrientationTask(root_, t.root, Eigen::Vector3d(p_.root_tilt_weight, p_.root_tilt_weight, 0.0));
+  addOrientationTask(root_, t.root, Eigen::Vector3d(p_.root_tilt_weight, p_.root_tilt_weight, p_.root_yaw_weight));
   // centroidal angular momentum: A_ang nu = L_des
   model_.centroidalMomentumMatrix(J_);
   const auto Al = J_.bottomRows<3>();

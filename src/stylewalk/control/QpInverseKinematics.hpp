@@ -19,6 +19,10 @@ struct IkParams {
   double chest_kp = 5, chest_weight = 50;            // chest yaw (the authors' task)
   double chest_tilt_weight = 50;                      // chest roll and pitch (0 = the authors' yaw-only task)
   double root_tilt_weight = 50;                       // root_link roll and pitch (0 = free, as the authors)
+  // root_link yaw towards the feet's mean yaw (0 = free, as the authors: the pelvis then turns about the stance
+  // leg by up to 45 deg in a single support of the network's plan; 50 holds it within 15 deg but, with the
+  // network's predicted base yaw, the plan's forward walk falls at 20-25 s, docs/results.md)
+  double root_yaw_weight = 0;
   double angular_momentum_weight = 10;                // centroidal angular momentum (x, y, z) towards the plan's
   double joint_kp = 5, joint_weight = 1, arm_joint_weight = 2;
   double limit_gain = 1;                              // share of the distance to a limit allowed per tick

@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "stylewalk/math/SO3.hpp"
+
 
 namespace stylewalk::generation {
 
@@ -14,6 +16,9 @@ AutoregressionParams AutoregressionParams::fromConfig(io::Config& c) {
   p.position_blending = c.number(k + "position_blending", p.position_blending, 0.1, 10);
   p.direction_blending = c.number(k + "direction_blending", p.direction_blending, 0.1, 10);
   p.inference_threads = c.integer(k + "inference_threads", p.inference_threads, 1, Mann::kMaxThreads);
+  const std::string yaw = c.string(k + "base_yaw", "predicted");
+  if (yaw == "predicted") p.base_yaw = BaseYaw::Predicted;
+  else if (yaw != "support_foot") throw io::InputError(k + "base_yaw: '" + yaw + "' is neither \"support_foot\" nor \"predicted\"");
   return p;
 }
 
@@ -104,17 +109,20 @@ void MannAutoregression::step(AutoregressiveState& x, const DesiredTrajectory& d
   P.s = s.cwiseMax(model_.jointLower()).cwiseMin(model_.jointUpper());
   P.joint_limit_excess = (s - P.s).cwiseAbs().maxCoeff();
   P.ds = y.segment<robot::kJoints>(kOutJoints + robot::kJoints).cast<double>();
-  P.yaw_rate = x.stopped ? 0.0 : static_cast<double>(y[kOutBaseVelocity + 2]);
-  P.base_orientation =
-      Eigen::Quaterniond(Eigen::AngleAxisd(P.yaw_rate * kNetworkPeriod, Eigen::Vector3d::UnitZ()) * P.base_orientation)
-          .normalized();
+  const double yaw_before = math::yawOf(P.base_orientation.toRotationMatrix());
+  if (p_.base_yaw == BaseYaw::Predicted) {
+    P.yaw_rate = x.stopped ? 0.0 : static_cast<double>(y[kOutBaseVelocity + 2]);
+    P.base_orientation =
+        Eigen::Quaterniond(Eigen::AngleAxisd(P.yaw_rate * kNetworkPeriod, Eigen::Vector3d::UnitZ()) * P.base_orientation)
+            .normalized();
+  }
   P.base_velocity.setZero();
-  solveKinematics(x);
+  solveKinematics(x, yaw_before);
   pushPast(x);
   ++x.steps;
 }
 
-void MannAutoregression::solveKinematics(AutoregressiveState& x) {
+void MannAutoregression::solveKinematics(AutoregressiveState& x, double yaw_before) {
   MannPosture& P = x.posture;
   model_.setState(P.base_position, P.base_orientation, P.s);
   // the support corner: the lowest of the 8
@@ -128,10 +136,29 @@ void MannAutoregression::solveKinematics(AutoregressiveState& x) {
     }
   }
   const int foot = low[0].z() <= low[1].z() ? 0 : 1;
-  if (foot != x.support_foot || low_index[foot] != x.support_corner) {  // a new support: it stays where it is
+  const bool new_foot = foot != x.support_foot;
+  if (new_foot || low_index[foot] != x.support_corner) {  // a new support: it stays where it is
     x.support_foot = foot;
     x.support_corner = low_index[foot];
     x.anchor = low[foot].head<2>();
+  }
+  if (new_foot) x.anchor_yaw = math::yawOf(P.sole[foot].linear());
+  if (p_.base_yaw == BaseYaw::SupportFoot) {  // turn the robot about its support corner until the sole has its yaw
+    const double turn = math::wrapAngle(x.anchor_yaw - math::yawOf(P.sole[foot].linear()));
+    if (std::abs(turn) > 0) {
+      const Eigen::Matrix3d Rz = Eigen::AngleAxisd(turn, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+      const Eigen::Vector3d pivot = low[foot];
+      P.base_orientation = Eigen::Quaterniond(Rz * P.base_orientation.toRotationMatrix()).normalized();
+      P.base_position = pivot + Rz * (P.base_position - pivot);
+      model_.setState(P.base_position, P.base_orientation, P.s);
+      for (int f = 0; f < 2; ++f) {
+        P.sole[f] = model_.framePose(sole_[f]);
+        for (int c = 0; c < 4; ++c) {
+          const Eigen::Vector3d w = P.sole[f] * corners_[c];
+          if (c == low_index[f]) low[f] = w;
+        }
+      }
+    }
   }
   // translate the robot so that the support corner is at the anchor, on the ground
   const Eigen::Vector3d shift(x.anchor.x() - low[foot].x(), x.anchor.y() - low[foot].y(), -low[foot].z());
@@ -141,6 +168,9 @@ void MannAutoregression::solveKinematics(AutoregressiveState& x) {
     P.lowest_corner[f] = low[f].z() + shift.z();
   }
   x.facing = facingDirection(model_.framePose(chest_).linear(), model_.framePose(root_).linear());
+  if (p_.base_yaw == BaseYaw::SupportFoot && std::isfinite(yaw_before)) {  // the turn the hold gave the base
+    P.yaw_rate = math::wrapAngle(math::yawOf(P.base_orientation.toRotationMatrix()) - yaw_before) / kNetworkPeriod;
+  }
 
   // base velocity with the support corner at rest: v_c = v_B + J_w w_B + J_s ds = 0 (mixed velocity)
   const Eigen::Vector3d w_B(0, 0, P.yaw_rate);

@@ -6,13 +6,16 @@
 //     prediction to the user's desired trajectory with T_i = ((i+1)/6)^tau (tau 1.5 positions, 1.3 facing
 //     and velocities); the previous predicted joint positions and velocities fed back;
 //  2. the network's prediction;
-//  3. the new base: yaw integrated from the predicted yaw rate (0 while "stopped": the input did not change),
-//     position by kinematics of the predicted posture with the support corner (the lowest of the 8 foot
-//     corners) held where it was when it became the support, on the ground; base velocity from that corner's
-//     Jacobian (zero corner velocity);
+//  3. the new base: position by kinematics of the predicted posture with the support corner (the lowest of the
+//     8 foot corners) held where it was when it became the support, on the ground; yaw (base_yaw) either by
+//     kinematics too, the support foot keeping its yaw (as the retargeted stance feet do: the base turns through
+//     the legs' joints, so turning takes steps), or, as the authors, integrated from the predicted yaw rate (0
+//     while "stopped": the input did not change), which turns the whole robot about its support corner; base
+//     velocity from that corner's Jacobian (zero corner velocity);
 //  4. C1's centroidal quantities by kinematics of that posture: CoM, its velocity, angular momentum.
 // The whole state between steps is AutoregressiveState (fixed size, copyable): C2 restarts from a copy.
 #include <array>
+#include <limits>
 
 #include <Eigen/Geometry>
 
@@ -24,6 +27,8 @@
 
 namespace stylewalk::generation {
 
+enum class BaseYaw { SupportFoot, Predicted };
+
 struct AutoregressionParams {
   double foot_corner_x = 0.08;       // m, corners at (+-x, +-y, 0) in the sole frame (the authors' mann.ini)
   double foot_corner_y = 0.03;       // m
@@ -31,6 +36,7 @@ struct AutoregressionParams {
   double position_blending = 1.5;    // tau of the future base positions
   double direction_blending = 1.3;   // tau of the future facing directions and velocities
   int inference_threads = 1;         // threads of one network inference (Mann), the generation's included
+  BaseYaw base_yaw = BaseYaw::Predicted;  // generation.base_yaw: "predicted" (the authors') | "support_foot"
   static AutoregressionParams fromConfig(io::Config& c);  // keys generation.*
 };
 
@@ -59,6 +65,7 @@ struct AutoregressiveState {
   Eigen::Vector2d facing = Eigen::Vector2d::UnitX();  // world
   int support_foot = -1, support_corner = -1;
   Eigen::Vector2d anchor = Eigen::Vector2d::Zero();  // world xy of the support corner
+  double anchor_yaw = 0;                              // world yaw of the support sole (base_yaw support_foot)
   MannPosture posture;
   long steps = 0;
 };
@@ -78,8 +85,9 @@ class MannAutoregression {
 
  private:
   void buildInput(const AutoregressiveState& x, const DesiredTrajectory& d);
-  // Kinematics of x.posture (joints, orientation set): support corner, base position, C1 quantities.
-  void solveKinematics(AutoregressiveState& x);
+  // Kinematics of x.posture (joints, orientation set): support corner, base position (and yaw: base_yaw
+  // support_foot, its rate from `yaw_before`, the yaw of the step before; NaN: none), C1 quantities.
+  void solveKinematics(AutoregressiveState& x, double yaw_before = std::numeric_limits<double>::quiet_NaN());
   void pushPast(AutoregressiveState& x) const;
 
   Mann mann_;

@@ -1,5 +1,6 @@
 #include "stylewalk/io/TickLog.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <fstream>
 #include <sstream>
@@ -34,35 +35,82 @@ int LogTable::column(const std::string& name) const {
   throw InputError("log has no column '" + name + "'");
 }
 
-LogTable readLog(const std::filesystem::path& file) {
+namespace {
+
+// Parses one CSV row of numbers into r (cleared first).
+void parseRow(const std::string& line, std::vector<double>& r, const std::filesystem::path& file, size_t lineno,
+              size_t expected) {
+  r.clear();
+  const char* p = line.data();
+  const char* end = p + line.size();
+  while (p < end) {
+    double v;
+    auto res = std::from_chars(p, end, v);
+    if (res.ec != std::errc()) throw InputError("log " + file.string() + ":" + std::to_string(lineno) + ": expected a number");
+    r.push_back(v);
+    p = res.ptr;
+    if (p < end && *p == ',') ++p;
+  }
+  if (r.size() != expected) {
+    throw InputError("log " + file.string() + ":" + std::to_string(lineno) + ": expected " + std::to_string(expected) +
+                     " values, got " + std::to_string(r.size()));
+  }
+}
+
+// Streams the log: `header(columns)` once, then `row(values)` for every row.
+template <typename Header, typename Row>
+void streamLog(const std::filesystem::path& file, Header header, Row row) {
   std::ifstream in(file);
   if (!in) throw InputError("cannot read log " + file.string());
-  LogTable t;
   std::string line;
   if (!std::getline(in, line)) throw InputError("log " + file.string() + " is empty");
-  std::stringstream header(line);
-  for (std::string c; std::getline(header, c, ',');) t.columns.push_back(c);
+  std::vector<std::string> columns;
+  std::stringstream names(line);
+  for (std::string c; std::getline(names, c, ',');) columns.push_back(c);
+  header(columns);
+  std::vector<double> r;
+  r.reserve(columns.size());
   for (size_t lineno = 2; std::getline(in, line); ++lineno) {
-    std::vector<double> r;
-    r.reserve(t.columns.size());
-    const char* p = line.data();
-    const char* end = p + line.size();
-    while (p < end) {
-      double v;
-      auto res = std::from_chars(p, end, v);
-      if (res.ec != std::errc()) {
-        throw InputError("log " + file.string() + ":" + std::to_string(lineno) + ": expected a number");
-      }
-      r.push_back(v);
-      p = res.ptr;
-      if (p < end && *p == ',') ++p;
-    }
-    if (r.size() != t.columns.size()) {
-      throw InputError("log " + file.string() + ":" + std::to_string(lineno) + ": expected " +
-                       std::to_string(t.columns.size()) + " values, got " + std::to_string(r.size()));
-    }
-    t.rows.push_back(std::move(r));
+    parseRow(line, r, file, lineno, columns.size());
+    row(r);
   }
+}
+
+}  // namespace
+
+LogTable readLog(const std::filesystem::path& file) {
+  LogTable t;
+  streamLog(file, [&](const std::vector<std::string>& c) { t.columns = c; },
+            [&](const std::vector<double>& r) { t.rows.push_back(r); });
+  return t;
+}
+
+LogTable readLog(const std::filesystem::path& file, const std::vector<std::string>& columns, double min_dt) {
+  LogTable t;
+  std::vector<size_t> index;
+  size_t time = 0;
+  double last = -1e300;
+  const auto header = [&](const std::vector<std::string>& all) {
+    for (const auto& c : columns)
+      if (std::find(all.begin(), all.end(), c) == all.end()) throw InputError("log " + file.string() + " has no column '" + c + "'");
+    const auto t_column = std::find(all.begin(), all.end(), "t");
+    if (t_column == all.end()) throw InputError("log " + file.string() + " has no column 't'");
+    time = static_cast<size_t>(t_column - all.begin());
+    for (size_t i = 0; i < all.size(); ++i) {
+      if (std::find(columns.begin(), columns.end(), all[i]) == columns.end()) continue;
+      index.push_back(i);
+      t.columns.push_back(all[i]);
+    }
+  };
+  const auto row = [&](const std::vector<double>& r) {
+    if (r[time] < last + min_dt - 1e-9) return;
+    last = r[time];
+    std::vector<double> kept;
+    kept.reserve(index.size());
+    for (size_t i : index) kept.push_back(r[i]);
+    t.rows.push_back(std::move(kept));
+  };
+  streamLog(file, header, row);
   return t;
 }
 

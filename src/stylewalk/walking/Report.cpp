@@ -1,6 +1,7 @@
 #include "stylewalk/walking/Report.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <fstream>
 #include <limits>
@@ -19,6 +20,10 @@ namespace {
 using Json = nlohmann::json;
 constexpr double kGap = std::numeric_limits<double>::quiet_NaN();  // breaks a plotted line
 constexpr double kFootLength = 0.233, kFootWidth = 0.097;          // m, the NMPC's contact rectangle
+constexpr double kFigurePeriod = 0.02;                             // s between the log rows the figures use
+// the joints of the posture figures: torso, then arms
+constexpr std::array<const char*, 7> kPostureJoints = {"torso_pitch", "torso_roll", "torso_yaw", "l_shoulder_pitch",
+                                                       "r_shoulder_pitch", "l_elbow", "r_elbow"};
 
 // Appends the outline of a foot (sole origin x, y, heading yaw) to a series.
 void addFoot(io::PlotSeries& s, double x, double y, double yaw) {
@@ -74,7 +79,7 @@ void writeTopView(const std::filesystem::path& dir, const Json& s, const io::Log
   const int rx = log.column("com_ref_x"), ry = log.column("com_ref_y"), tx = log.column("com_x"), ty = log.column("com_y");
   const int t = log.column("t");
   const double until = s.at("fell").get<bool>() ? s.at("fall_time_s").get<double>() : 1e300;  // not the fall itself
-  for (size_t i = 0; i < log.rows.size() && log.rows[i][t] <= until; i += 10) {
+  for (size_t i = 0; i < log.rows.size() && log.rows[i][t] <= until; ++i) {
     ref.x.push_back(log.rows[i][rx]), ref.y.push_back(log.rows[i][ry]);
     truth.x.push_back(log.rows[i][tx]), truth.y.push_back(log.rows[i][ty]);
   }
@@ -106,7 +111,7 @@ void writePosture(const std::filesystem::path& png, const io::LogTable& log, con
     auto measured = series(joints[j], io::plotColor(static_cast<int>(j)));
     auto nominal = series("", io::plotColor(static_cast<int>(j)));
     const int m = log.column("s_" + joints[j]), n = log.column("posture_" + joints[j]);
-    for (size_t i = 0; i < log.rows.size(); i += 10) {
+    for (size_t i = 0; i < log.rows.size(); ++i) {
       measured.x.push_back(log.rows[i][t]), measured.y.push_back(log.rows[i][m]);
       // the nominal dashed: every other 0.1 s
       const bool on = static_cast<long>(log.rows[i][t] / 0.1) % 2 == 0;
@@ -140,9 +145,10 @@ bool writeTracking(const std::filesystem::path& png, const Json& s, const io::Lo
   const int t = log.column("t"), x = log.column("base_x"), y = log.column("base_y"), qw = log.column("base_qw"),
             qz = log.column("base_qz");
   const auto yaw = [&](size_t i) { return 2 * std::atan2(log.rows[i][qz], log.rows[i][qw]); };  // the tilt is small
-  constexpr size_t kWindow = 500;  // ticks: 1 s at 500 Hz
-  for (size_t i = kWindow; i < log.rows.size(); i += 25) {
-    const size_t j = i - kWindow;
+  constexpr double kWindow = 1.0;  // s
+  for (size_t i = 0, j = 0; i < log.rows.size(); ++i) {
+    while (j < i && log.rows[j + 1][t] <= log.rows[i][t] - kWindow) ++j;
+    if (log.rows[i][t] - log.rows[j][t] < kWindow - 1e-9) continue;
     const double dt = log.rows[i][t] - log.rows[j][t], h = yaw(j) + 0.5 * std::remainder(yaw(i) - yaw(j), 2 * M_PI);
     const double dx = log.rows[i][x] - log.rows[j][x], dy = log.rows[i][y] - log.rows[j][y];
     v.x.push_back(log.rows[i][t] - 0.5 * dt), v.y.push_back((std::cos(h) * dx + std::sin(h) * dy) / dt);
@@ -319,10 +325,14 @@ void writeWalkReport(const std::filesystem::path& dir) {
   if ((command != "walk" && command != "demo") || !s.contains("footsteps")) {
     throw io::InputError("report: " + (dir / "summary.json").string() + " is not the summary of a walk");
   }
-  const io::LogTable log = io::readLog(dir / "log.csv");
+  // the columns the figures draw, at 50 Hz: the memory stays small however long the run was
+  std::vector<std::string> columns = {"t", "base_x", "base_y", "base_qw", "base_qx", "base_qy", "base_qz",
+                                      "com_x", "com_y", "com_ref_x", "com_ref_y"};
+  for (const auto& j : kPostureJoints) columns.insert(columns.end(), {"s_" + std::string(j), "posture_" + std::string(j)});
+  const io::LogTable log = io::readLog(dir / "log.csv", columns, kFigurePeriod);
   writeTopView(dir, s, log);
-  writePosture(dir / "posture_torso.png", log, {"torso_pitch", "torso_roll", "torso_yaw"}, "torso");
-  writePosture(dir / "posture_arms.png", log, {"l_shoulder_pitch", "r_shoulder_pitch", "l_elbow", "r_elbow"}, "arms");
+  writePosture(dir / "posture_torso.png", log, {kPostureJoints.begin(), kPostureJoints.begin() + 3}, "torso");
+  writePosture(dir / "posture_arms.png", log, {kPostureJoints.begin() + 3, kPostureJoints.end()}, "arms");
   const bool kalman_figure = writeKalmanHistory(dir / "kf_ga.png", s);
   const bool tracking_figure = writeTracking(dir / "tracking.png", s, log);
   io::writeFileAtomically(dir / "report.md", markdown(s, kalman_figure, tracking_figure));

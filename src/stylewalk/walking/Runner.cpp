@@ -5,6 +5,7 @@
 #include <cmath>
 #include <thread>
 
+#include "stylewalk/control/ComZmpController.hpp"
 #include "stylewalk/io/Files.hpp"
 #include "stylewalk/io/TickLog.hpp"
 
@@ -54,39 +55,57 @@ void fillRow(const sim::Plant& plant, const robot::JointVector& ref, std::vector
   r[i++] = plant.fallen() ? 1.0 : 0.0;
 }
 
-// Slip of each foot while it carries weight (true state): the largest horizontal distance of the sole from
-// where it was when the stance began.
+// Slip of each foot while it carries weight (true state), over every stance, also one on an edge or a corner:
+// the largest horizontal distance the sole's lowest corner has moved from where that corner was when the stance
+// began (a foot rolling onto its toe or heel edge keeps that edge's corners, so rolling is not slip; a pivot
+// or a slide moves them), and the largest turn of the sole's yaw within a stance.
 class SlipMeter {
  public:
-  explicit SlipMeter(robot::RobotModel& kin) : kin_(kin), soles_{kin_.frame("l_sole"), kin_.frame("r_sole")} {}
+  explicit SlipMeter(robot::RobotModel& kin) : kin_(kin), soles_{kin_.frame("l_sole"), kin_.frame("r_sole")} {
+    const control::FootRectangle r;
+    for (int c = 0; c < 4; ++c) corner_[c] = {(c & 1 ? -1 : 1) * r.half_length, (c & 2 ? -1 : 1) * r.half_width, 0};
+  }
   // Writes x, y, z, yaw, tilt (angle of the sole normal from vertical) of both true soles.
   void update(const sim::TrueState& t, double* out, bool measure) {
     kin_.setState(t.base_pos, t.base_quat, t.s);
-    for (int k = 0; k < 2; ++k) {
-      const Eigen::Isometry3d H = kin_.framePose(soles_[k]);
-      out[5 * k] = H.translation().x(), out[5 * k + 1] = H.translation().y(), out[5 * k + 2] = H.translation().z();
-      out[5 * k + 3] = std::atan2(H.linear()(1, 0), H.linear()(0, 0));
-      out[5 * k + 4] = std::acos(std::clamp(H.linear()(2, 2), -1.0, 1.0));
-    }
     const int contacts[2] = {t.l_contacts, t.r_contacts};
     const double fz[2] = {t.l_contact_force.z(), t.r_contact_force.z()};
-    for (int k = 0; k < 2 && measure; ++k) {
-      const Eigen::Vector2d xy(out[5 * k], out[5 * k + 1]);
-      const bool stance = contacts[k] >= 3 && fz[k] > kMinStanceForce;
-      if (stance && !in_stance_[k]) start_[k] = xy;
-      if (stance) max_slip_ = std::max(max_slip_, (xy - start_[k]).norm());
+    for (int k = 0; k < 2; ++k) {
+      const Eigen::Isometry3d H = kin_.framePose(soles_[k]);
+      const double yaw = std::atan2(H.linear()(1, 0), H.linear()(0, 0));
+      out[5 * k] = H.translation().x(), out[5 * k + 1] = H.translation().y(), out[5 * k + 2] = H.translation().z();
+      out[5 * k + 3] = yaw;
+      out[5 * k + 4] = std::acos(std::clamp(H.linear()(2, 2), -1.0, 1.0));
+      const bool stance = measure && contacts[k] >= 1 && fz[k] > kMinStanceForce;
+      int low = 0;
+      Eigen::Vector3d w[4];
+      for (int c = 0; c < 4; ++c) {
+        w[c] = H * corner_[c];
+        if (w[c].z() < w[low].z()) low = c;
+      }
+      if (stance && !in_stance_[k]) {
+        for (int c = 0; c < 4; ++c) start_[k][c] = w[c].head<2>();
+        start_yaw_[k] = yaw;
+      }
+      if (stance) {
+        max_slip_ = std::max(max_slip_, (w[low].head<2>() - start_[k][low]).norm());
+        max_yaw_slip_ = std::max(max_yaw_slip_, std::abs(std::remainder(yaw - start_yaw_[k], 2 * M_PI)));
+      }
       in_stance_[k] = stance;
     }
   }
   double maxSlip() const { return max_slip_; }
+  double maxYawSlip() const { return max_yaw_slip_; }  // rad
 
  private:
   static constexpr double kMinStanceForce = 50.0;  // N
   robot::RobotModel& kin_;  // kinematics of the true state
   robot::Frame soles_[2];
+  Eigen::Vector3d corner_[4];  // the sole's corners in its frame
   bool in_stance_[2] = {false, false};
-  Eigen::Vector2d start_[2];
-  double max_slip_ = 0;
+  Eigen::Vector2d start_[2][4];
+  double start_yaw_[2] = {0, 0};
+  double max_slip_ = 0, max_yaw_slip_ = 0;
 };
 
 // The first landing after a push (either foot) and how far its adjustment (adjusted - nominal) went along the
@@ -131,6 +150,7 @@ nlohmann::json run(sim::Plant& plant, Controller& controller, const RunOptions& 
   int min_contacts[2] = {1 << 20, 1 << 20};
   const auto wall0 = std::chrono::steady_clock::now();
   const long ticks = std::lround(o.duration_s / dt);
+  const long log_every = std::max(1L, std::lround(1.0 / (o.log_rate_hz * dt)));
   double velocity_sq[2] = {0, 0};  // squared joint velocity errors of the estimates (kalman, finite differences)
   long velocity_samples = 0;
   double max_lag_ms = 0;  // realtime: how far a tick ended after its wall-clock slot
@@ -151,8 +171,10 @@ nlohmann::json run(sim::Plant& plant, Controller& controller, const RunOptions& 
     const sim::TrueState& t = plant.truth();
     controller.observe(t);
     slip.update(t, row.data() + sole_columns, !plant.fallen());
-    controller.logValues(row.data() + own_columns);
-    log.row(row);
+    if (k % log_every == 0) {
+      controller.logValues(row.data() + own_columns);
+      log.row(row);
+    }
     limit_violations += ((ref - truth_kinematics.jointLower()).minCoeff() < -1e-9 ||
                          (truth_kinematics.jointUpper() - ref).minCoeff() < -1e-9);
     max_com_drift = std::max(max_com_drift, (t.com - com0).head<2>().norm());
@@ -206,12 +228,17 @@ nlohmann::json run(sim::Plant& plant, Controller& controller, const RunOptions& 
       {"min_foot_contacts", {{"left", min_contacts[0] == (1 << 20) ? 0 : min_contacts[0]},
                              {"right", min_contacts[1] == (1 << 20) ? 0 : min_contacts[1]}}},
       {"max_stance_slip_m", slip.maxSlip()},
+      {"max_stance_yaw_slip_deg", slip.maxYawSlip() * 180 / M_PI},
       {"joint_limit_violations", limit_violations},
       {"pushes", pushes},
       {"timing", timings},
       {"deadline_misses", misses},
       {"realtime", o.realtime},
       {"log", "log.csv"},
+      {"log_rate_hz", 1.0 / (static_cast<double>(log_every) * dt)},
+      {"log_mb_per_min", sim_time > 0 ? static_cast<double>(std::filesystem::file_size(o.out / "log.csv")) / 1e6 /
+                                            (sim_time / 60.0)
+                                      : 0.0},
   };
   if (o.realtime) s["realtime_lag"] = {{"late_ticks", late_ticks}, {"max_ms", max_lag_ms}};
   if (velocity_samples > 0) {

@@ -46,6 +46,7 @@ struct RunOptions {
   // false (default): lockstep, as fast as it computes; true: each tick starts at its wall-clock time (real-time
   // factor 1; a late tick is followed by the next one at once, so the run catches up)
   bool realtime = false;
+  double log_rate_hz = 500;       // rows of log.csv per simulated second (at most one per control tick)
   nlohmann::json extra = nlohmann::json::object();  // merged into summary.json
 };
 

@@ -383,9 +383,20 @@ void Walking::logValues(double* v) const {
 }
 
 void Walking::observe(const sim::TrueState& truth) {
-  constexpr long kEvery = 10;          // ticks between tracking samples (50 Hz at the 500 Hz control)
+  constexpr long kEvery = 10;          // ticks between samples (50 Hz at the 500 Hz control)
   constexpr double kFootDown = 20.0;   // N: a foot carrying at least this is on the ground
-  if (!tracking_ || tick_ % kEvery != 0) return;
+  if (tick_ % kEvery != 0) return;
+  const Eigen::Isometry3d& odom = odometry_.base();
+  last_drift_m_ = (odom.translation().head<2>() - truth.base_pos.head<2>()).norm();
+  last_drift_yaw_ = math::wrapAngle(math::yawOf(odom.linear()) - math::yawOf(truth.base_quat.toRotationMatrix()));
+  max_drift_m_ = std::max(max_drift_m_, last_drift_m_);
+  max_drift_yaw_ = std::max(max_drift_yaw_, std::abs(last_drift_yaw_));
+  const double minute = 60.0 * static_cast<double>(drift_per_minute_.size() + 1);
+  if (truth.t >= minute) {
+    drift_per_minute_.push_back(
+        {{"t_s", minute}, {"position_error_m", last_drift_m_}, {"yaw_error_deg", last_drift_yaw_ * 180 / M_PI}});
+  }
+  if (!tracking_) return;
   tracking_->add(truth.t, truth.base_pos.head<2>(), math::yawOf(truth.base_quat.toRotationMatrix()),
                  truth.l_contacts > 0 && truth.l_contact_force.z() > kFootDown,
                  truth.r_contacts > 0 && truth.r_contact_force.z() > kFootDown);
@@ -407,6 +418,11 @@ void Walking::addSummary(nlohmann::json& s, const sim::TrueState& end) const {
     s["joystick_schedule"] = mann_->joystick().toJson(end.t - p_.mann.start_time);
     s["tracking"] = tracking_->summary();
   }
+  s["odometry_drift"] = {{"per_minute", drift_per_minute_},
+                         {"final_position_error_m", last_drift_m_},
+                         {"final_yaw_error_deg", last_drift_yaw_ * 180 / M_PI},
+                         {"max_position_error_m", max_drift_m_},
+                         {"max_yaw_error_deg", max_drift_yaw_ * 180 / M_PI}};
   s["ik_failures"] = control_.ik().failures();
   s["ik_fallbacks"] = control_.ik().fallbacks();
   s["swing_replans"] = control_.swingReplans();
