@@ -1,9 +1,10 @@
 #pragma once
 // How well the walking followed each joystick command (summary.json "tracking"): one entry per command of
-// the schedule with the commanded motion and facing, the achieved mean base velocity in the facing frame
-// (the base's yaw; forward, lateral) and yaw rate over the segment after its first `settle_s`, the start
-// latency (command to the first lift-off), the steps (touchdowns) and the stop latency (a stop command to the last touchdown after
-// which both feet stay down), and the same against the training set's reference for that motion type
+// the schedule with the commanded motion and facing, the achieved mean velocity in the heading frame (the
+// heading the caller gives: generate the network's base yaw, walk the true feet's mean yaw; forward, lateral)
+// and the heading's rate, over the segment after its first `settle_s`; the start latency (command to the first
+// lift-off), the steps (touchdowns), the stop latency (a stop command to the last touchdown after which both
+// feet stay down); and the same against the training set's reference for that motion type
 // (mocap/CommandReference, scaled by the run's gamma and eta).
 #include <filesystem>
 #include <vector>
@@ -29,7 +30,7 @@ class CommandTracker {
  public:
   // `t0`: the robot time at which the schedule's time 0 is (walk: the network's start).
   CommandTracker(const JoystickSchedule& schedule, double t0, TrackingParams p);
-  // One sample of the robot (world xy, base yaw, feet on the ground), in time order; a few per step suffice.
+  // One sample of the robot (world xy, heading yaw, feet on the ground), in time order; a few per step suffice.
   void add(double t, const Eigen::Vector2d& base_xy, double yaw, bool left_down, bool right_down);
   nlohmann::json summary() const;  // the segments up to the last sample
 

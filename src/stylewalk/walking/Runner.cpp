@@ -169,7 +169,7 @@ nlohmann::json run(sim::Plant& plant, Controller& controller, const RunOptions& 
     plant.step(ref, ref_vel);
     fillRow(plant, ref, row);
     const sim::TrueState& t = plant.truth();
-    controller.observe(t);
+    if (!plant.fallen()) controller.observe(t);  // the metrics end at a fall
     slip.update(t, row.data() + sole_columns, !plant.fallen());
     if (k % log_every == 0) {
       controller.logValues(row.data() + own_columns);

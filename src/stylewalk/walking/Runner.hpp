@@ -22,7 +22,7 @@ class Controller {
   // Extra log columns (names once, values every tick after step()).
   virtual std::vector<std::string> logColumns() const { return {}; }
   virtual void logValues(double*) const {}
-  // The true state after each tick, for the summary's metrics only (never fed back to the control).
+  // The true state after each tick up to a fall, for the summary's metrics only (never fed back to the control).
   virtual void observe(const sim::TrueState&) {}
   // Extra summary keys, given the final true state.
   virtual void addSummary(nlohmann::json&, const sim::TrueState&) const {}
