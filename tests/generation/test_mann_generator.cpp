@@ -106,6 +106,16 @@ TEST(MannAutoregression, WithTheSupportFootYawTheSupportSoleDoesNotTurn) {
   EXPECT_GT(held, 30);
 }
 
+TEST(MannAutoregression, BaseYawKey) {
+  auto c = stylewalk::io::Config::fromString("[generation]\nbase_yaw = \"support_foot\"\n", "test");
+  EXPECT_EQ(gen::AutoregressionParams::fromConfig(c).base_yaw, gen::BaseYaw::SupportFoot);
+  auto d = stylewalk::io::Config::fromString("[generation]\nbase_yaw = \"predicted\"\n", "test");
+  EXPECT_EQ(gen::AutoregressionParams::fromConfig(d).base_yaw, gen::BaseYaw::Predicted);
+  EXPECT_EQ(gen::AutoregressionParams{}.base_yaw, gen::BaseYaw::Predicted);
+  auto bad = stylewalk::io::Config::fromString("[generation]\nbase_yaw = \"sideways\"\n", "test");
+  EXPECT_THROW(gen::AutoregressionParams::fromConfig(bad), stylewalk::io::InputError);
+}
+
 TEST(MannAutoregression, InputBlendsThePredictedFutureIntoTheDesiredOne) {
   gen::MannAutoregression net(test::testMannWeights(), model(), {});
   auto x = net.initialState(robot::initialPosture(), standingBase());

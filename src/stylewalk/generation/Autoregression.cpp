@@ -18,7 +18,8 @@ AutoregressionParams AutoregressionParams::fromConfig(io::Config& c) {
   p.inference_threads = c.integer(k + "inference_threads", p.inference_threads, 1, Mann::kMaxThreads);
   const std::string yaw = c.string(k + "base_yaw", "predicted");
   if (yaw == "predicted") p.base_yaw = BaseYaw::Predicted;
-  else if (yaw != "support_foot") throw io::InputError(k + "base_yaw: '" + yaw + "' is neither \"support_foot\" nor \"predicted\"");
+  else if (yaw == "support_foot") p.base_yaw = BaseYaw::SupportFoot;
+  else throw io::InputError(k + "base_yaw: '" + yaw + "' is neither \"support_foot\" nor \"predicted\"");
   return p;
 }
 
