@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include "stylewalk/control/QpInverseKinematics.hpp"
+#include "stylewalk/math/SO3.hpp"
 #include "stylewalk/robot/Posture.hpp"
 
 namespace control = stylewalk::control;
@@ -91,4 +92,31 @@ TEST_F(IkFixture, AnEstimatedBaseIsWhereTheHardTasksCorrectFrom) {
   // foot_kp_linear 10 /s over 0.2 s: the error decays to e^-2 of its start
   EXPECT_LT((pose("l_sole").translation() - targets.feet[0].pose.translation()).norm(), 0.2 * foot0);
   EXPECT_LT((pose("r_sole").translation() - targets.feet[1].pose.translation()).norm(), 0.2 * foot0);
+}
+
+// The root yaw task turns the pelvis towards its target yaw; the hip-yaw weight holds the hip yaws at the
+// postural when the pelvis is asked to turn.
+TEST_F(IkFixture, RootYawTaskAndHipYawWeight) {
+  const auto yawAfter = [&](const control::IkParams& p, double* hip) {
+    control::QpInverseKinematics q(model, p);
+    const robot::JointVector s0 = robot::initialPosture();
+    q.reset(robot::standingBasePose(kin, s0), s0);
+    control::IkTargets t = targets;
+    t.root = Eigen::AngleAxisd(0.2, Eigen::Vector3d::UnitZ()).toRotationMatrix() * targets.root;
+    for (int k = 0; k < 500; ++k) q.step(t, 0.002);
+    if (hip) *hip = std::abs(q.joints()[kin.jointIndex("l_hip_yaw")] - s0[kin.jointIndex("l_hip_yaw")]);
+    return stylewalk::math::yawOf(q.base().linear()) - stylewalk::math::yawOf(targets.root);
+  };
+  control::IkParams free;  // root yaw free (the default)
+  control::IkParams held;
+  held.root_yaw_weight = 50;
+  double hip_default = 0, hip_weighted = 0;
+  EXPECT_LT(std::abs(yawAfter(free, nullptr)), 0.01);
+  EXPECT_GT(yawAfter(held, &hip_default), 0.05);  // turned towards the 0.2 rad target, the hips yawing
+  held.hip_yaw_joint_weight = 1e3;
+  const double yaw_weighted = yawAfter(held, &hip_weighted);
+  EXPECT_LT(hip_weighted, 0.5 * hip_default);
+  control::IkParams yaw_only;
+  yaw_only.root_yaw_weight = 50;
+  EXPECT_LT(yaw_weighted, yawAfter(yaw_only, nullptr));  // stiffer hips: the pelvis turns less
 }

@@ -23,6 +23,7 @@ IkParams IkParams::fromConfig(io::Config& c) {
   p.joint_kp = c.number(k + "joint_kp", p.joint_kp, 0, 1e3);
   p.joint_weight = c.number(k + "joint_weight", p.joint_weight, 1e-6, 1e6);
   p.arm_joint_weight = c.number(k + "arm_joint_weight", p.arm_joint_weight, 1e-6, 1e6);
+  p.hip_yaw_joint_weight = c.number(k + "hip_yaw_joint_weight", p.hip_yaw_joint_weight, 0, 1e6);
   p.limit_gain = c.number(k + "limit_gain", p.limit_gain, 0, 1);
   p.max_joint_velocity = c.number(k + "max_joint_velocity", p.max_joint_velocity, 0.01, 100);
   return p;
@@ -41,6 +42,8 @@ QpInverseKinematics::QpInverseKinematics(robot::MjModelPtr model, IkParams p)
   root_ = model_.frame("root_link");
   joint_weights_.setConstant(p_.joint_weight);
   joint_weights_.tail<8>().setConstant(p_.arm_joint_weight);  // the two arms close the joint order
+  if (p_.hip_yaw_joint_weight > 0)
+    for (const char* hip : {"l_hip_yaw", "r_hip_yaw"}) joint_weights_[model_.jointIndex(hip)] = p_.hip_yaw_joint_weight;
 }
 
 void QpInverseKinematics::reset(const Eigen::Isometry3d& base, const robot::JointVector& s) {

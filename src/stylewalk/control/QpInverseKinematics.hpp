@@ -25,6 +25,7 @@ struct IkParams {
   double root_yaw_weight = 0;
   double angular_momentum_weight = 10;                // centroidal angular momentum (x, y, z) towards the plan's
   double joint_kp = 5, joint_weight = 1, arm_joint_weight = 2;
+  double hip_yaw_joint_weight = 0;  // the hip yaws' (0: joint_weight)
   double limit_gain = 1;                              // share of the distance to a limit allowed per tick
   double max_joint_velocity = 4.18879;                // rad/s (240 deg/s, ergoCub firmware)
   double base_regularisation = 1e-4;                  // keeps the Hessian positive definite
