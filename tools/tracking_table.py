@@ -4,7 +4,7 @@ turns and backward, as the data's walk + turn clips start mid-walk, with --from-
 by `stylewalk walk --planner mann --adjust MODE`, and the stop-and-go schedule; one markdown row per run.
 
   tools/tracking_table.py [--stylewalk build/apps/stylewalk] [--out /tmp/tracking] [--adjust mpc] [--duration 20]
-                          [--only generate|walk] [--config FILE]
+                          [--only generate|walk] [--config FILE] [--model FILE.mann]
 """
 import argparse
 import json
@@ -59,6 +59,7 @@ def main():
     ap.add_argument("--adjust", default="mpc")
     ap.add_argument("--duration", type=float, default=20.0)
     ap.add_argument("--only", choices=["generate", "walk"], help="one of the two tables")
+    ap.add_argument("--model", help="a MANN model file instead of the shipped default")
     ap.add_argument("--config", help="a config file for every run (e.g. generation.joystick.builder = \"authors\")")
     a = ap.parse_args()
     os.makedirs(a.out, exist_ok=True)
@@ -74,7 +75,7 @@ def main():
                 out = os.path.join(a.out, f"{tool}_{os.path.basename(sched)[:-5]}")
                 cmd = [a.stylewalk, tool, "--joystick", sched, "--duration", str(dur), "--out", out]
                 cmd += ["--no-render"] if tool == "generate" else ["--planner", "mann", "--adjust", a.adjust]
-                run(cmd + (["--config", a.config] if a.config else []))
+                run(cmd + (["--config", a.config] if a.config else []) + (["--model", a.model] if a.model else []))
                 s = json.load(open(os.path.join(out, "summary.json")))
                 if tool == "walk":  # the true base's yaw change over the last segment
                     seg = s["tracking"]["segments"][-1]
@@ -85,7 +86,7 @@ def main():
         out = os.path.join(a.out, f"{tool}_stop_and_go")
         cmd = [a.stylewalk, tool, "--joystick", sched, "--duration", "30", "--out", out]
         cmd += ["--no-render"] if tool == "generate" else ["--planner", "mann", "--adjust", a.adjust]
-        run(cmd + (["--config", a.config] if a.config else []))
+        run(cmd + (["--config", a.config] if a.config else []) + (["--model", a.model] if a.model else []))
         s = json.load(open(os.path.join(out, "summary.json")))
         segs = s["tracking"]["segments"]
         pulses = [g for g in segs if g["type"] == "forward"]

@@ -124,8 +124,8 @@ void writePosture(const std::filesystem::path& png, const io::LogTable& log, con
 
 std::string number(const Json& j, int precision = 3);
 
-// Commanded (the reference of each joystick segment) against achieved (the true base over 1 s windows) forward
-// velocity and yaw rate. False without a tracking summary.
+// Commanded (the reference of each joystick segment) against achieved (the true base and feet over 1 s windows,
+// up to a fall) forward velocity and yaw rate. False without a tracking summary.
 bool writeTracking(const std::filesystem::path& png, const Json& s, const io::LogTable& log) {
   if (!s.contains("tracking")) return false;
   const double t0 = s.at("mann").at("start_time_s").get<double>();
@@ -142,17 +142,20 @@ bool writeTracking(const std::filesystem::path& png, const Json& s, const io::Lo
   }
   auto v = series("achieved forward velocity (1 s mean, m/s)", {20, 20, 20});
   auto w = series("achieved yaw rate (1 s mean, rad/s)", {30, 90, 200});
-  const int t = log.column("t"), x = log.column("base_x"), y = log.column("base_y"), qw = log.column("base_qw"),
-            qz = log.column("base_qz");
-  const auto yaw = [&](size_t i) { return 2 * std::atan2(log.rows[i][qz], log.rows[i][qw]); };  // the tilt is small
+  const int t = log.column("t"), x = log.column("base_x"), y = log.column("base_y"), ly = log.column("l_sole_yaw"),
+            ry = log.column("r_sole_yaw");
+  // the heading is the true feet's mean yaw, as in summary.json's tracking (the pelvis swings within a step)
+  const auto yaw = [&](size_t i) { return log.rows[i][ly] + 0.5 * std::remainder(log.rows[i][ry] - log.rows[i][ly], 2 * M_PI); };
+  const double until = s.at("fell").get<bool>() ? s.at("fall_time_s").get<double>() : 1e300;
   constexpr double kWindow = 1.0;  // s
-  for (size_t i = 0, j = 0; i < log.rows.size(); ++i) {
+  for (size_t i = 0, j = 0; i < log.rows.size() && log.rows[i][t] <= until; ++i) {
     while (j < i && log.rows[j + 1][t] <= log.rows[i][t] - kWindow) ++j;
     if (log.rows[i][t] - log.rows[j][t] < kWindow - 1e-9) continue;
-    const double dt = log.rows[i][t] - log.rows[j][t], h = yaw(j) + 0.5 * std::remainder(yaw(i) - yaw(j), 2 * M_PI);
+    const double dt = log.rows[i][t] - log.rows[j][t], turn = std::remainder(yaw(i) - yaw(j), 2 * M_PI);
+    const double h = yaw(j) + 0.5 * turn;
     const double dx = log.rows[i][x] - log.rows[j][x], dy = log.rows[i][y] - log.rows[j][y];
     v.x.push_back(log.rows[i][t] - 0.5 * dt), v.y.push_back((std::cos(h) * dx + std::sin(h) * dy) / dt);
-    w.x.push_back(log.rows[i][t] - 0.5 * dt), w.y.push_back(std::remainder(yaw(i) - yaw(j), 2 * M_PI) / dt);
+    w.x.push_back(log.rows[i][t] - 0.5 * dt), w.y.push_back(turn / dt);
   }
   io::writeLinePlot(png, {v_ref, v, w_ref, w}, {"joystick tracking", "t (s)", "m/s, rad/s", false, 900, 540});
   return true;
@@ -160,7 +163,8 @@ bool writeTracking(const std::filesystem::path& png, const Json& s, const io::Lo
 
 std::string trackingTable(const Json& s) {
   std::ostringstream md;
-  md << "\n## Joystick tracking\n\nPer command: the true base's mean velocity in its facing frame and yaw rate after "
+  md << "\n## Joystick tracking\n\nPer command: the true base's mean velocity along the heading (the true feet's mean "
+     << "yaw) and the heading's rate after "
      << "the first " << number(s["tracking"].at("settle_s"), 1) << " s, against the training set's reference for the "
      << "motion type (scaled by gamma and eta); start latency: command to the first lift-off; stop latency: stop "
      << "command to the last touchdown, both feet down from then on.\n\n| t (s) | command | duration (s) | forward "
@@ -327,7 +331,7 @@ void writeWalkReport(const std::filesystem::path& dir) {
   }
   // the columns the figures draw, at 50 Hz: the memory stays small however long the run was
   std::vector<std::string> columns = {"t", "base_x", "base_y", "base_qw", "base_qx", "base_qy", "base_qz",
-                                      "com_x", "com_y", "com_ref_x", "com_ref_y"};
+                                      "com_x", "com_y", "com_ref_x", "com_ref_y", "l_sole_yaw", "r_sole_yaw"};
   for (const auto& j : kPostureJoints) columns.insert(columns.end(), {"s_" + std::string(j), "posture_" + std::string(j)});
   const io::LogTable log = io::readLog(dir / "log.csv", columns, kFigurePeriod);
   writeTopView(dir, s, log);
