@@ -33,8 +33,8 @@ const ControlOutput& TrajectoryController::step(const Plan& plan, double t, cons
   const CentroidalSample ref = plan.centroidal.at(t);
   for (int k = 0; k < 2; ++k) targets_.feet[k] = swing_[k].step(plan.feet[k], t);
   if (fb.feet_valid) admittance_.step(targets_.feet, fb.feet, ref.zmp, ik_.model().totalMass() * 9.81, dt);
-  const double yaw_l = math::yawOf(targets_.feet[kLeft].pose.linear());
-  const double yaw = yaw_l + 0.5 * math::wrapAngle(math::yawOf(targets_.feet[kRight].pose.linear()) - yaw_l);
+  const double yaw =
+      math::meanAngle(math::yawOf(targets_.feet[kLeft].pose.linear()), math::yawOf(targets_.feet[kRight].pose.linear()));
 
   const Eigen::Vector2d zmp = fb.zmp_valid ? fb.zmp : ref.zmp;
   out_.com_vel_des = com_zmp_.step(ref.com.head<2>(), ref.com_vel.head<2>(), ref.zmp, fb.com_xy, zmp, yaw);

@@ -152,12 +152,9 @@ void MannAutoregression::solveKinematics(AutoregressiveState& x, double yaw_befo
       P.base_orientation = Eigen::Quaterniond(Rz * P.base_orientation.toRotationMatrix()).normalized();
       P.base_position = pivot + Rz * (P.base_position - pivot);
       model_.setState(P.base_position, P.base_orientation, P.s);
-      for (int f = 0; f < 2; ++f) {
+      for (int f = 0; f < 2; ++f) {  // a turn about the vertical keeps which corner is the lowest
         P.sole[f] = model_.framePose(sole_[f]);
-        for (int c = 0; c < 4; ++c) {
-          const Eigen::Vector3d w = P.sole[f] * corners_[c];
-          if (c == low_index[f]) low[f] = w;
-        }
+        low[f] = P.sole[f] * corners_[low_index[f]];
       }
     }
   }

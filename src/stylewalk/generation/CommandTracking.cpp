@@ -4,6 +4,7 @@
 #include <fstream>
 
 #include "stylewalk/io/Config.hpp"
+#include "stylewalk/math/SO3.hpp"
 
 namespace stylewalk::generation {
 
@@ -47,7 +48,7 @@ void CommandTracker::add(double t, const Eigen::Vector2d& xy, double yaw, bool l
   const bool down[2] = {left_down, right_down};
   if (has_last_) {
     const double dt = t - last_t_;
-    const double dyaw = std::remainder(yaw - last_yaw_, 2 * M_PI);
+    const double dyaw = math::wrapAngle(yaw - last_yaw_);
     if (t - s.t_start > p_.settle_s && dt > 0) {
       const double c = std::cos(last_yaw_ + 0.5 * dyaw), sn = std::sin(last_yaw_ + 0.5 * dyaw);
       const Eigen::Vector2d d = xy - last_xy_;

@@ -38,7 +38,7 @@ class CommandTracker {
   struct Segment {
     double t_start = 0, t_end = 0;  // robot time of the command and of its last sample
     JoystickInput command;
-    double distance_x = 0, distance_y = 0, yaw_change = 0, measured_s = 0;  // after settle_s, facing frame
+    double distance_x = 0, distance_y = 0, yaw_change = 0, measured_s = 0;  // after settle_s, heading frame
     double first_lift_off = -1, last_touchdown = -1;  // robot time, -1: none
     int touchdowns = 0;
     bool ends_down = false;                            // both feet down at its last sample

@@ -82,7 +82,7 @@ double maxFacingAngle(const JoystickParams& p, const Eigen::Vector2d& motion, co
 
 // The facing direction the user may ask for: straight ahead without motion, else within the maximum angle.
 Eigen::Vector2d clampedFacing(const JoystickParams& p, const Eigen::Vector2d& motion, const Eigen::Vector2d& raw) {
-  if ((motion.array().abs() <= kTiny).all() || (raw.array().abs() <= kTiny).all()) return Eigen::Vector2d::UnitX();
+  if (none(motion) || none(raw)) return Eigen::Vector2d::UnitX();
   const double a = maxFacingAngle(p, motion, raw);
   const Eigen::Vector2d f = raw.normalized();
   if (f.x() >= std::cos(a)) return f;
@@ -124,7 +124,7 @@ DesiredTrajectory dataTrajectory(const JoystickParams& p, const JoystickInput& i
 }
 
 DesiredTrajectory authorsTrajectory(const JoystickParams& p, const JoystickInput& in) {
-  const Eigen::Vector2d m = (in.motion.array().abs() <= kTiny).all() ? Eigen::Vector2d::Zero() : in.motion.normalized();
+  const Eigen::Vector2d m = none(in.motion) ? Eigen::Vector2d::Zero() : in.motion.normalized();
   const double s = p.ellipsoid_scaling_factor;
   const Eigen::Vector2d control(m.x() >= 0 ? s * std::min(p.ellipsoid_forward_axis, m.x())
                                            : s * std::max(-p.ellipsoid_backward_axis, m.x()),

@@ -23,4 +23,7 @@ inline Eigen::Matrix3d rotZ(double yaw) { return Eigen::AngleAxisd(yaw, Eigen::V
 
 inline double wrapAngle(double a) { return std::atan2(std::sin(a), std::cos(a)); }
 
+// The heading halfway between a and b (the shorter way round), e.g. the mean yaw of two feet.
+inline double meanAngle(double a, double b) { return a + 0.5 * wrapAngle(b - a); }
+
 }  // namespace stylewalk::math

@@ -13,6 +13,7 @@
 #include "stylewalk/io/Files.hpp"
 #include "stylewalk/io/Plot.hpp"
 #include "stylewalk/io/TickLog.hpp"
+#include "stylewalk/math/SO3.hpp"
 
 namespace stylewalk::walking {
 
@@ -145,13 +146,13 @@ bool writeTracking(const std::filesystem::path& png, const Json& s, const io::Lo
   const int t = log.column("t"), x = log.column("base_x"), y = log.column("base_y"), ly = log.column("l_sole_yaw"),
             ry = log.column("r_sole_yaw");
   // the heading is the true feet's mean yaw, as in summary.json's tracking (the pelvis swings within a step)
-  const auto yaw = [&](size_t i) { return log.rows[i][ly] + 0.5 * std::remainder(log.rows[i][ry] - log.rows[i][ly], 2 * M_PI); };
+  const auto yaw = [&](size_t i) { return math::meanAngle(log.rows[i][ly], log.rows[i][ry]); };
   const double until = s.at("fell").get<bool>() ? s.at("fall_time_s").get<double>() : 1e300;
   constexpr double kWindow = 1.0;  // s
   for (size_t i = 0, j = 0; i < log.rows.size() && log.rows[i][t] <= until; ++i) {
     while (j < i && log.rows[j + 1][t] <= log.rows[i][t] - kWindow) ++j;
     if (log.rows[i][t] - log.rows[j][t] < kWindow - 1e-9) continue;
-    const double dt = log.rows[i][t] - log.rows[j][t], turn = std::remainder(yaw(i) - yaw(j), 2 * M_PI);
+    const double dt = log.rows[i][t] - log.rows[j][t], turn = math::wrapAngle(yaw(i) - yaw(j));
     const double h = yaw(j) + 0.5 * turn;
     const double dx = log.rows[i][x] - log.rows[j][x], dy = log.rows[i][y] - log.rows[j][y];
     v.x.push_back(log.rows[i][t] - 0.5 * dt), v.y.push_back((std::cos(h) * dx + std::sin(h) * dy) / dt);

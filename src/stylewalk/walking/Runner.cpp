@@ -8,6 +8,7 @@
 #include "stylewalk/control/ComZmpController.hpp"
 #include "stylewalk/io/Files.hpp"
 #include "stylewalk/io/TickLog.hpp"
+#include "stylewalk/math/SO3.hpp"
 
 namespace stylewalk::walking {
 
@@ -89,7 +90,7 @@ class SlipMeter {
       }
       if (stance) {
         max_slip_ = std::max(max_slip_, (w[low].head<2>() - start_[k][low]).norm());
-        max_yaw_slip_ = std::max(max_yaw_slip_, std::abs(std::remainder(yaw - start_yaw_[k], 2 * M_PI)));
+        max_yaw_slip_ = std::max(max_yaw_slip_, std::abs(math::wrapAngle(yaw - start_yaw_[k])));
       }
       in_stance_[k] = stance;
     }

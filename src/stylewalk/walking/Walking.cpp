@@ -107,6 +107,8 @@ Walking::Walking(robot::MjModelPtr model, const WalkingParams& p, double control
       tp.reference = generation::readCommandReference(p.mann.generator.command_reference);
     tracking_ = std::make_unique<generation::CommandTracker>(mann_->joystick(), p.mann.start_time, tp);
     truth_kinematics_ = std::make_unique<robot::RobotModel>(model);
+    truth_soles_[0] = truth_kinematics_->frame("l_sole");
+    truth_soles_[1] = truth_kinematics_->frame("r_sole");
     const double covered = p.mann.generator.horizon - mann_->period() - p.mpc.knots * p.mpc.sampling_time;
     if (p.adjust != AdjustMode::None && covered < -1e-9) {
       throw io::InputError("generation.horizon must cover the regeneration period plus the NMPC horizon (" +
@@ -400,9 +402,9 @@ void Walking::observe(const sim::TrueState& truth) {
   if (!tracking_) return;
   // the heading is the feet's mean yaw: the pelvis turns by up to 45 deg within a step, the feet do not
   truth_kinematics_->setState(truth.base_pos, truth.base_quat, truth.s);
-  const double l = math::yawOf(truth_kinematics_->framePose(truth_kinematics_->frame("l_sole")).linear());
-  const double r = math::yawOf(truth_kinematics_->framePose(truth_kinematics_->frame("r_sole")).linear());
-  tracking_->add(truth.t, truth.base_pos.head<2>(), l + 0.5 * math::wrapAngle(r - l),
+  const double heading = math::meanAngle(math::yawOf(truth_kinematics_->framePose(truth_soles_[0]).linear()),
+                                         math::yawOf(truth_kinematics_->framePose(truth_soles_[1]).linear()));
+  tracking_->add(truth.t, truth.base_pos.head<2>(), heading,
                  truth.l_contacts > 0 && truth.l_contact_force.z() > kFootDown,
                  truth.r_contacts > 0 && truth.r_contact_force.z() > kFootDown);
 }

@@ -98,6 +98,7 @@ class Walking : public Controller {
   std::unique_ptr<MannNominal> mann_;
   std::unique_ptr<generation::CommandTracker> tracking_;  // mann: how the robot followed the joystick
   std::unique_ptr<robot::RobotModel> truth_kinematics_;   // mann: the true soles, whose mean yaw is the heading
+  robot::Frame truth_soles_[2];
   // the odometry's base against the true one: at every whole minute, the largest, the last
   nlohmann::json drift_per_minute_ = nlohmann::json::array();
   double max_drift_m_ = 0, max_drift_yaw_ = 0, last_drift_m_ = 0, last_drift_yaw_ = 0;
