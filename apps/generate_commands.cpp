@@ -102,17 +102,13 @@ std::optional<int> GenerateCommand::run() const {
   auto weights = gen::readMann(model_file);
   const auto model = robot::loadModel(robot::defaultModelPath());
   gen::MannTrajectoryGenerator generator(std::move(weights), model, p, model_file.string());
+  gen::CommandTracker tracker(schedule, 0.0, gen::trackingParams(p));
   const std::filesystem::path out = a_.out;
   io::ensureDirectory(out);
 
   robot::RobotModel kin(model);
   const robot::JointVector s0 = robot::initialPosture();
   gen::MannPlanner planner(generator, generator.initialState(s0, robot::standingBasePose(kin, s0)));
-  gen::TrackingParams tp;
-  tp.spatial_scaling = p.spatial_scaling;
-  tp.time_scaling = p.time_scaling;
-  if (!p.command_reference.empty()) tp.reference = gen::readCommandReference(p.command_reference);
-  gen::CommandTracker tracker(schedule, 0.0, tp);
   const auto& schedule_c2 = planner.schedule();
   io::TickLog log(out / "log.csv", logColumns());
   io::TimingTable timing;

@@ -77,7 +77,12 @@ TEST_F(GenerateCli, BadInputFailsEarlyNamingIt) {
   const auto dir = kTmp / "bad";
   std::ofstream(kTmp / "bad.toml") << "[[command]]\nt = 0\npreset = \"sideways\"\n";
   std::ofstream(kTmp / "bad.mann") << "{\"format\":\"something else\"}\n";
+  std::ofstream(kTmp / "noref.toml") << "[generation]\ncommand_reference = \"missing_reference.json\"\n";
+  std::ofstream(kTmp / "builder.toml") << "[generation.joystick]\nbuilder = \"bezier\"\n";
   const std::pair<std::string, std::string> cases[] = {
+      {"--joystick forward --config " + (kTmp / "noref.toml").string() + model(), "missing_reference.json"},
+      {"--joystick forward --config " + (kTmp / "builder.toml").string() + model(), "bezier"},
+      {"--joystick random:abc" + model(), "random:abc"},
       {"--joystick " + (kTmp / "bad.toml").string() + model(), "bad.toml"},
       {"--joystick forward --model " + (kTmp / "bad.mann").string(), "bad.mann"},
       {"--joystick forward --model " + (kTmp / "missing.mann").string(), "missing.mann"},
@@ -86,5 +91,6 @@ TEST_F(GenerateCli, BadInputFailsEarlyNamingIt) {
     EXPECT_EQ(generate(args + " --out " + dir.string() + " --no-render", out), 2) << args << "\n" << out;
     EXPECT_NE(out.find(name), std::string::npos) << out;
     EXPECT_FALSE(fs::exists(dir / "summary.json"));
+    EXPECT_FALSE(fs::exists(dir / "log.csv"));
   }
 }

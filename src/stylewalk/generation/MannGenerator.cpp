@@ -33,6 +33,14 @@ MannGeneratorParams MannGeneratorParams::fromConfig(io::Config& c) {
   return p;
 }
 
+TrackingParams trackingParams(const MannGeneratorParams& p) {
+  TrackingParams t;
+  t.spatial_scaling = p.spatial_scaling;
+  t.time_scaling = p.time_scaling;
+  if (!p.command_reference.empty()) t.reference = readCommandReference(p.command_reference);
+  return t;
+}
+
 int MannGeneratorParams::steps() const { return std::max(1, static_cast<int>(std::lround(horizon / knotPeriod()))); }
 
 void MannGeneratorParams::validate() const {

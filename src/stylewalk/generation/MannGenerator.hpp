@@ -40,6 +40,9 @@ struct MannGeneratorParams {
   int steps() const;                                     // network steps per horizon
 };
 
+// The tracking of a run with these parameters: its gamma and eta, the command reference read (InputError).
+TrackingParams trackingParams(const MannGeneratorParams& p);
+
 // Everything C2 needs to restart a trajectory from a knot: the network's state, the contact triggers,
 // the last contact of each foot and the scaled positions.
 struct GenerationState {

@@ -100,12 +100,8 @@ Walking::Walking(robot::MjModelPtr model, const WalkingParams& p, double control
     }
     mann_ = std::make_unique<MannNominal>(p.mann, model, plan_.plan.posture, plan_.start_base, plan_.plan);
     mann_->setWaiting(!p.threaded);
-    generation::TrackingParams tp;
-    tp.spatial_scaling = p.mann.generator.spatial_scaling;
-    tp.time_scaling = p.mann.generator.time_scaling;
-    if (!p.mann.generator.command_reference.empty())
-      tp.reference = generation::readCommandReference(p.mann.generator.command_reference);
-    tracking_ = std::make_unique<generation::CommandTracker>(mann_->joystick(), p.mann.start_time, tp);
+    tracking_ = std::make_unique<generation::CommandTracker>(mann_->joystick(), p.mann.start_time,
+                                                             generation::trackingParams(p.mann.generator));
     truth_kinematics_ = std::make_unique<robot::RobotModel>(model);
     truth_soles_[0] = truth_kinematics_->frame("l_sole");
     truth_soles_[1] = truth_kinematics_->frame("r_sole");
