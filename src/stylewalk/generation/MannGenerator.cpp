@@ -24,6 +24,13 @@ MannGeneratorParams MannGeneratorParams::fromConfig(io::Config& c) {
   p.contacts.release_height = c.number(k + "release_height", p.contacts.release_height, 0, 0.2);
   p.contacts.switch_on_after = c.number(k + "switch_on_after", p.contacts.switch_on_after, 0, 1);
   p.contacts.switch_off_after = c.number(k + "switch_off_after", p.contacts.switch_off_after, 0, 1);
+  p.contacts.release_speed = c.number(k + "release_speed", p.contacts.release_speed, 0, 100);
+  p.contacts.contact_speed = c.number(k + "contact_speed", p.contacts.contact_speed, 0, 100);
+  const std::string scaling = c.string(k + "footstep_scaling", "per_foot");
+  if (scaling == "relative") p.footstep_scaling = MannGeneratorParams::FootstepScaling::Relative;
+  else if (scaling != "per_foot") throw io::InputError(k + "footstep_scaling: '" + scaling + "' is neither \"per_foot\" nor \"relative\"");
+  p.min_step_length = c.number(k + "min_step_length", p.min_step_length, 0, 1);
+  p.min_step_yaw = c.number(k + "min_step_yaw", p.min_step_yaw, 0, M_PI);
   p.joystick = JoystickParams::fromConfig(c);
   if (c.contains(k + "command_reference")) {
     const std::string ref = c.string(k + "command_reference", "");
@@ -77,10 +84,24 @@ GenerationState MannTrajectoryGenerator::initialState(const robot::JointVector& 
   return x;
 }
 
+Eigen::Vector3d MannTrajectoryGenerator::scaledFootstep(const GenerationState& x, int foot, const Eigen::Vector3d& nominal,
+                                                        double yaw) const {
+  const double g = p_.spatial_scaling;
+  if (p_.footstep_scaling == MannGeneratorParams::FootstepScaling::PerFoot)
+    return x.contact[foot].position + g * (nominal - x.contact_nominal[foot]);  // eq. scaling, footsteps
+  const int other = 1 - foot;
+  // the walking direction: the feet's mean yaw (each is toed out); the nominal and scaled yaws are the same
+  const Eigen::Matrix3d R = math::rotZ(math::meanAngle(x.contact[other].yaw, yaw));
+  Eigen::Vector3d local = R.transpose() * (nominal - x.contact_nominal[other]);
+  local.x() *= g;
+  return x.contact[other].position + R * local;
+}
+
 void MannTrajectoryGenerator::advance(GenerationState& x, const DesiredTrajectory& d,
                                       std::array<control::ContactSequence, 2>& feet) {
   const MannPosture& P = x.net.posture;
   const Eigen::Vector3d com_before = P.com, base_before = P.base_position;
+  const std::array<Eigen::Vector2d, 2> sole_before{P.sole[0].translation().head<2>(), P.sole[1].translation().head<2>()};
   net_.step(x.net, d);
   const double g = p_.spatial_scaling;
   x.t += p_.knotPeriod();
@@ -88,15 +109,24 @@ void MannTrajectoryGenerator::advance(GenerationState& x, const DesiredTrajector
   x.base += g * (P.base_position - base_before);
   for (int f = 0; f < 2; ++f) {
     const bool was = x.trigger[f].inContact();
-    const bool now = x.trigger[f].update(P.lowest_corner[f], kNetworkPeriod);
+    // sliding releases a foot only while the other one supports the robot: no flight phases
+    const double speed = x.inContact(1 - f) ? (P.sole[f].translation().head<2>() - sole_before[f]).norm() / kNetworkPeriod : 0.0;
+    const bool now = x.trigger[f].update(P.lowest_corner[f], speed, kNetworkPeriod);
     if (was && !now) {
       x.contact[f].t_off = x.t;
       feet[f].steps.back().t_off = x.t;
     } else if (!was && now) {
       const Eigen::Vector3d nominal(P.sole[f].translation().x(), P.sole[f].translation().y(), 0.0);
+      const double yaw = math::yawOf(P.sole[f].linear());
+      if ((nominal - x.contact_nominal[f]).norm() < p_.min_step_length &&
+          std::abs(math::wrapAngle(yaw - x.contact[f].yaw)) < p_.min_step_yaw) {  // landed where it lifted off
+        x.contact[f].t_off = kInf;
+        feet[f].steps.back().t_off = kInf;
+        continue;
+      }
       control::Footstep step;
-      step.position = x.contact[f].position + g * (nominal - x.contact_nominal[f]);  // eq. scaling, footsteps
-      step.yaw = math::yawOf(P.sole[f].linear());
+      step.position = scaledFootstep(x, f, nominal, yaw);
+      step.yaw = yaw;
       step.t_on = x.t;
       step.t_off = kInf;
       x.contact[f] = step;

@@ -31,6 +31,15 @@ struct MannGeneratorParams {
   // The authors' 0.02 / 0.02 m split and missed steps of our retargeted motion: its swing foot clears the
   // ground by 1-3 cm, with a dip to about 1 cm mid-swing. 2 mm to land, 15 mm to lift, held 0.04 s each.
   ContactTriggerParams contacts{0.002, 0.015, 0.04, 0.04};
+  // eq. scaling of the footsteps. PerFoot: each foot's displacement from its own last contact (the paper; in a
+  // turn the feet's paths are arcs of different radii, so scaling each about its own start draws the feet
+  // together until they collide). Relative: the landing relative to the other foot's contact, in that foot's
+  // frame, with the forward part scaled and the sideways part (the feet's separation) kept.
+  enum class FootstepScaling { PerFoot, Relative } footstep_scaling = FootstepScaling::PerFoot;
+  // A swing that lands within both of these of where it lifted off is no step: the foot stays in contact
+  // (the network shuffles in place while it shifts its weight). 0: every swing is a step.
+  double min_step_length = 0;  // m, sole origin, the network's kinematics
+  double min_step_yaw = 0;     // rad
   JoystickParams joystick;
   // what each command should give (the tracking's reference: `stylewalk dataset` writes it); empty: none
   std::filesystem::path command_reference = defaultCommandReferencePath();
@@ -85,6 +94,7 @@ class MannTrajectoryGenerator {
 
  private:
   void advance(GenerationState& x, const DesiredTrajectory& d, std::array<control::ContactSequence, 2>& feet);
+  Eigen::Vector3d scaledFootstep(const GenerationState& x, int foot, const Eigen::Vector3d& nominal, double yaw) const;
 
   MannGeneratorParams p_;
   MannAutoregression net_;

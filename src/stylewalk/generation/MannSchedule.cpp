@@ -10,6 +10,9 @@ void ContactTriggerParams::validate() const {
   if (release_height < contact_height) {
     throw io::InputError("contact trigger: release_height must be >= contact_height");
   }
+  if (release_speed < 0 || contact_speed < 0 || (release_speed > 0 && contact_speed > release_speed)) {
+    throw io::InputError("contact trigger: contact_speed must be within [0, release_speed]");
+  }
   if (switch_on_after < 0 || switch_off_after < 0) throw io::InputError("contact trigger: switch_on_after and switch_off_after must be >= 0");
 }
 
@@ -17,8 +20,9 @@ ContactTrigger::ContactTrigger(const ContactTriggerParams& p, bool in_contact) :
   p_.validate();
 }
 
-bool ContactTrigger::update(double height, double dt) {
-  const bool crossing = state_ ? height > p_.release_height : height <= p_.contact_height;
+bool ContactTrigger::update(double height, double speed, double dt) {
+  const bool sliding = p_.release_speed > 0 && speed > (state_ ? p_.release_speed : p_.contact_speed);
+  const bool crossing = state_ ? height > p_.release_height || sliding : height <= p_.contact_height && !sliding;
   pending_ = crossing ? pending_ + dt : 0.0;
   // a small tolerance so that e.g. 2 steps of 0.02 s count as the 0.04 s the authors ask
   if (crossing && pending_ >= (state_ ? p_.switch_off_after : p_.switch_on_after) - 1e-9) {

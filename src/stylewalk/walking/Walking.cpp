@@ -357,7 +357,7 @@ std::vector<std::string> Walking::logColumns() const {
   std::vector<std::string> c = {
       "com_ref_x", "com_ref_y", "com_ref_z", "com_des_x", "com_des_y", "com_meas_x", "com_meas_y",
       "zmp_ref_x", "zmp_ref_y", "zmp_meas_x", "zmp_meas_y", "l_foot_des_x", "l_foot_des_y", "l_foot_des_z",
-      "r_foot_des_x", "r_foot_des_y", "r_foot_des_z", "ik_status", "ext_fx", "ext_fy", "ext_fz", "obs_fx", "obs_fy",
+      "r_foot_des_x", "r_foot_des_y", "r_foot_des_z", "l_foot_des_yaw", "r_foot_des_yaw", "ik_status", "ext_fx", "ext_fy", "ext_fz", "obs_fx", "obs_fy",
       "l_arm_fx", "l_arm_fy", "l_arm_fz", "r_arm_fx", "r_arm_fy", "r_arm_fz", "mpc_failed_solves"};
   for (const auto name : robot::kJointNames) c.push_back("posture_" + std::string(name));  // the nominal (postural)
   return c;
@@ -373,6 +373,7 @@ void Walking::logValues(double* v) const {
                            out_->feet[0].pose.translation().x(), out_->feet[0].pose.translation().y(),
                            out_->feet[0].pose.translation().z(), out_->feet[1].pose.translation().x(),
                            out_->feet[1].pose.translation().y(), out_->feet[1].pose.translation().z(),
+                           math::yawOf(out_->feet[0].pose.linear()), math::yawOf(out_->feet[1].pose.linear()),
                            static_cast<double>(out_->ik_status), external_force_.x(), external_force_.y(),
                            external_force_.z(), observed_force_.x(), observed_force_.y(), arm_world_[0].x(), arm_world_[0].y(), arm_world_[0].z(),
                            arm_world_[1].x(), arm_world_[1].y(), arm_world_[1].z(),
