@@ -4,6 +4,7 @@
 // the scaled ones a plan would carry).
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
@@ -11,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "stylewalk/io/TickLog.hpp"
+#include "stylewalk/math/SO3.hpp"
 #include "stylewalk/robot/RobotModel.hpp"
 
 namespace fs = std::filesystem;
@@ -48,6 +50,8 @@ TEST_P(MannDefault, ForwardWalksWithAlternatingStepsWithinTheJointLimits) {
   ASSERT_GE(landings.size(), 10u);
   for (size_t i = 1; i < landings.size(); ++i) {
     EXPECT_NE(landings[i]["foot"], landings[i - 1]["foot"]) << "landing " << i;
+    // the first landing from standing may be a quick 5 cm adjustment (the 512-wide model's): the gait from the 2nd
+    if (i < 2) continue;
     const double dt = landings[i]["t_s"].get<double>() - landings[i - 1]["t_s"].get<double>();
     EXPECT_GE(dt, 0.3) << "landing " << i;
     EXPECT_LE(dt, 1.0) << "landing " << i;
@@ -104,6 +108,43 @@ TEST(MannDefaultTracking, ForwardAndTurnsFollowTheDataReference) {
     EXPECT_GE(seg[ratio].get<double>(), 0.75) << joystick << ": " << seg.dump();
     EXPECT_LE(seg[ratio].get<double>(), 1.25) << joystick << ": " << seg.dump();
     EXPECT_GE(seg["velocity_ratio"].get<double>(), 0.75) << joystick << ": walks on while turning";
+  }
+}
+
+// In a turn each foot's path is an arc of its own radius: footsteps scaled by gamma relative to the other foot
+// keep the feet apart (the paper's per-foot scaling draws them to 5 cm, where they collide).
+TEST(MannDefaultTracking, TurningFeetKeepTheirSeparation) {
+  for (const char* scaling : {"relative", "per_foot"}) {
+    for (const char* joystick : {"left", "right"}) {
+      const auto out = kTmp / "separation" / (std::string(scaling) + "_" + joystick);
+      fs::create_directories(out);
+      std::ofstream(out / "scaling.toml") << "[generation]\nfootstep_scaling = \"" << scaling << "\"\n";
+      const std::string cmd = std::string(STYLEWALK_BINARY) + " generate --joystick " + joystick +
+                              " --duration 20 --no-render --config " + (out / "scaling.toml").string() + " --out " +
+                              out.string() + " > " + (out / "output.txt").string() + " 2>&1";
+      ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+      const auto log = stylewalk::io::readLog(out / "log.csv");
+      const auto at = [&](size_t k, const std::string& name) { return log.rows[k][static_cast<size_t>(log.column(name))]; };
+      double closest = 1e9;
+      int landings = 0;
+      for (size_t k = 1; k < log.rows.size(); ++k) {
+        for (int f = 0; f < 2; ++f) {
+          const std::string me = f == 0 ? "l_" : "r_", other = f == 0 ? "r_" : "l_";
+          if (at(k - 1, me + "contact") != 0 || at(k, me + "contact") != 1) continue;
+          const double yaw = stylewalk::math::meanAngle(at(k, me + "step_yaw"), at(k, other + "step_yaw"));
+          const double dx = at(k, me + "step_x") - at(k, other + "step_x");
+          const double dy = at(k, me + "step_y") - at(k, other + "step_y");
+          const double outward = (f == 0 ? 1 : -1) * (-std::sin(yaw) * dx + std::cos(yaw) * dy);
+          closest = std::min(closest, outward);
+          ++landings;
+        }
+      }
+      EXPECT_GE(landings, 12) << scaling << " " << joystick;
+      if (std::string(scaling) == "relative")
+        EXPECT_GT(closest, 0.12) << joystick << ": measured 0.14-0.17 m";
+      else
+        EXPECT_LT(closest, 0.08) << joystick << ": measured 0.05 m";
+    }
   }
 }
 

@@ -28,6 +28,9 @@ gen::MannGeneratorParams params(double gamma = 0.6, double eta = 3) {
   gen::MannGeneratorParams p;
   p.spatial_scaling = gamma;
   p.time_scaling = eta;
+  // the test networks lift and land their feet in place: every swing is a step, scaled as in eq. scaling
+  p.min_step_length = p.min_step_yaw = p.min_swing_time = 0;
+  p.footstep_scaling = gen::MannGeneratorParams::FootstepScaling::PerFoot;
   return p;
 }
 

@@ -34,3 +34,22 @@ TEST(WalkMann, MpcWalksForwardOnTheGeneratedPlanInTheNetworksPosture) {
     EXPECT_LT(s["postural_rmse_rad"][joint].get<double>(), 0.15) << joint;
   }
 }
+
+// Walk + turn on the network's plan: the feet keep their separation (footsteps scaled relative to the other
+// foot) and every shuffled step is a step, so the closed loop turns at the commanded rate without falling.
+TEST(WalkMann, MpcTurnsLeftAndRightAtTheCommandedRate) {
+  for (const char* joystick : {"left", "right"}) {
+    sw::walking::WalkingParams params;
+    params.planner_kind = sw::walking::PlannerKind::Mann;
+    params.adjust = sw::walking::AdjustMode::Mpc;
+    params.mann.joystick = joystick;
+    params.mann.duration = 20;
+    const auto s = sw::testing::walk(params, std::string("stylewalk_walk_mann_turn_") + joystick);
+    EXPECT_FALSE(s["fell"].get<bool>()) << joystick;
+    EXPECT_EQ(s["ik_failures"], 0) << joystick;
+    const auto& seg = s["tracking"]["segments"][0];
+    EXPECT_GE(seg["yaw_rate_ratio"].get<double>(), 0.75) << joystick << ": " << seg.dump();  // measured 0.88-1.0
+    EXPECT_LE(seg["yaw_rate_ratio"].get<double>(), 1.25) << joystick << ": " << seg.dump();
+    EXPECT_GE(seg["velocity_ratio"].get<double>(), 0.75) << joystick << ": " << seg.dump();
+  }
+}

@@ -26,11 +26,12 @@ MannGeneratorParams MannGeneratorParams::fromConfig(io::Config& c) {
   p.contacts.switch_off_after = c.number(k + "switch_off_after", p.contacts.switch_off_after, 0, 1);
   p.contacts.release_speed = c.number(k + "release_speed", p.contacts.release_speed, 0, 100);
   p.contacts.contact_speed = c.number(k + "contact_speed", p.contacts.contact_speed, 0, 100);
-  const std::string scaling = c.string(k + "footstep_scaling", "per_foot");
-  if (scaling == "relative") p.footstep_scaling = MannGeneratorParams::FootstepScaling::Relative;
-  else if (scaling != "per_foot") throw io::InputError(k + "footstep_scaling: '" + scaling + "' is neither \"per_foot\" nor \"relative\"");
+  const std::string scaling = c.string(k + "footstep_scaling", "relative");
+  if (scaling == "per_foot") p.footstep_scaling = MannGeneratorParams::FootstepScaling::PerFoot;
+  else if (scaling != "relative") throw io::InputError(k + "footstep_scaling: '" + scaling + "' is neither \"per_foot\" nor \"relative\"");
   p.min_step_length = c.number(k + "min_step_length", p.min_step_length, 0, 1);
   p.min_step_yaw = c.number(k + "min_step_yaw", p.min_step_yaw, 0, M_PI);
+  p.min_swing_time = c.number(k + "min_swing_time", p.min_swing_time, 0, 1);
   p.joystick = JoystickParams::fromConfig(c);
   if (c.contains(k + "command_reference")) {
     const std::string ref = c.string(k + "command_reference", "");
@@ -118,8 +119,9 @@ void MannTrajectoryGenerator::advance(GenerationState& x, const DesiredTrajector
     } else if (!was && now) {
       const Eigen::Vector3d nominal(P.sole[f].translation().x(), P.sole[f].translation().y(), 0.0);
       const double yaw = math::yawOf(P.sole[f].linear());
-      if ((nominal - x.contact_nominal[f]).norm() < p_.min_step_length &&
-          std::abs(math::wrapAngle(yaw - x.contact[f].yaw)) < p_.min_step_yaw) {  // landed where it lifted off
+      const bool in_place = (nominal - x.contact_nominal[f]).norm() < p_.min_step_length &&
+                            std::abs(math::wrapAngle(yaw - x.contact[f].yaw)) < p_.min_step_yaw;
+      if (in_place || x.t - x.contact[f].t_off < p_.min_swing_time * p_.time_scaling - 1e-9) {  // no step
         x.contact[f].t_off = kInf;
         feet[f].steps.back().t_off = kInf;
         continue;
@@ -148,7 +150,7 @@ GeneratedKnot knotOf(const GenerationState& x, const MannGeneratorParams& p) {
   k.com = x.com;
   k.com_velocity = P.com_velocity * (p.spatial_scaling / p.time_scaling);
   k.angular_momentum = P.angular_momentum / p.time_scaling;
-  k.contact = {x.inContact(0), x.inContact(1)};
+  k.contact = {!std::isfinite(x.contact[0].t_off), !std::isfinite(x.contact[1].t_off)};  // a cancelled swing: on
   k.joint_limit_excess = P.joint_limit_excess;
   return k;
 }
@@ -170,6 +172,12 @@ void MannTrajectoryGenerator::generate(const GenerationState& x0, const Joystick
     out.states.push_back(out.states.back());
     advance(out.states.back(), d, out.feet);
     out.knots.push_back(knotOf(out.states.back(), p_));
+    for (int f = 0; f < 2; ++f) {  // a swing that was no step: its knots were on the ground after all
+      for (size_t i = out.knots.size() - 1; i > 0 && !out.knots[i - 1].contact[f] && out.knots[i].contact[f] &&
+                                             out.feet[f].activeAt(out.knots[i - 1].t + 1e-9) >= 0;
+           --i)
+        out.knots[i - 1].contact[f] = true;
+    }
   }
 }
 

@@ -29,17 +29,21 @@ struct MannGeneratorParams {
   double mpc_period = 0.05;      // s, T_MPC: regeneration period delta_DNN and resampling (C2, C3)
   AutoregressionParams autoregression;
   // The authors' 0.02 / 0.02 m split and missed steps of our retargeted motion: its swing foot clears the
-  // ground by 1-3 cm, with a dip to about 1 cm mid-swing. 2 mm to land, 15 mm to lift, held 0.04 s each.
-  ContactTriggerParams contacts{0.002, 0.015, 0.04, 0.04};
+  // ground by 1-3 cm, with a dip to about 1 cm mid-swing. 2 mm to land, 15 mm to lift, held 0.04 s each; and
+  // a sole sliding faster than 0.9 m/s lifts, one slower than 0.45 m/s lands (network time: its stance feet
+  // slide at most 0.2 m/s, its swings 1.5-3 m/s, and some swings clear the ground by less than 15 mm).
+  ContactTriggerParams contacts{0.002, 0.015, 0.04, 0.04, 0.9, 0.45};
   // eq. scaling of the footsteps. PerFoot: each foot's displacement from its own last contact (the paper; in a
   // turn the feet's paths are arcs of different radii, so scaling each about its own start draws the feet
   // together until they collide). Relative: the landing relative to the other foot's contact, in that foot's
   // frame, with the forward part scaled and the sideways part (the feet's separation) kept.
-  enum class FootstepScaling { PerFoot, Relative } footstep_scaling = FootstepScaling::PerFoot;
-  // A swing that lands within both of these of where it lifted off is no step: the foot stays in contact
-  // (the network shuffles in place while it shifts its weight). 0: every swing is a step.
-  double min_step_length = 0;  // m, sole origin, the network's kinematics
-  double min_step_yaw = 0;     // rad
+  enum class FootstepScaling { PerFoot, Relative } footstep_scaling = FootstepScaling::Relative;
+  // A swing that lands within both of these of where it lifted off, or sooner than min_swing_time, is no step:
+  // the foot stays in contact (the network shuffles in place while it shifts its weight, and snaps its feet in
+  // its first steps from standing). 0, 0, 0: every swing is a step.
+  double min_step_length = 0.05;  // m, sole origin, the network's kinematics
+  double min_step_yaw = 0.15;     // rad
+  double min_swing_time = 0.1;    // s of network time
   JoystickParams joystick;
   // what each command should give (the tracking's reference: `stylewalk dataset` writes it); empty: none
   std::filesystem::path command_reference = defaultCommandReferencePath();
