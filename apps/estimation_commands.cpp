@@ -1,4 +1,4 @@
-// `stylewalk record-joints --out DIR` and `stylewalk tune-kf DATA --out DIR` (README "Estimation").
+// `stylewalk record-joints --out DIR` and `stylewalk tune-kf DATA --out DIR` (docs/design/estimation.md).
 #include "estimation_commands.hpp"
 
 #include <chrono>

@@ -1,5 +1,5 @@
 #pragma once
-// The estimation subcommands of `stylewalk` (issue 6/6): record-joints (a 1 kHz joint dataset of the scripted
+// The estimation subcommands of `stylewalk`: record-joints (a 1 kHz joint dataset of the scripted
 // walk) and tune-kf (GA tuning of the joint Kalman filters on it).
 #include <CLI/CLI.hpp>
 #include <memory>

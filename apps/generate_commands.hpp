@@ -1,5 +1,5 @@
 #pragma once
-// `stylewalk generate` (issue 5/6): trajectory generation alone, no physics. The MANN driven by a joystick
+// `stylewalk generate`: trajectory generation alone, no physics. The MANN driven by a joystick
 // (a preset or a schedule file), regenerated every delta_DNN from the state at the merge index as in the
 // closed loop; writes the generated base, joints and contacts as the project's log, summary.json and a render.
 #include <CLI/CLI.hpp>

@@ -1,5 +1,5 @@
 #pragma once
-// The learning subcommands of the `stylewalk` command line (issue 5/6): `train`, and `generate`
+// The learning subcommands of the `stylewalk` command line: `train`, and `generate`
 // (generate_commands.hpp).
 #include <CLI/CLI.hpp>
 

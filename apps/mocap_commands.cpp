@@ -1,4 +1,4 @@
-// `stylewalk retarget FILE.bvh --out DIR` and `stylewalk dataset MOCAP_DIR --out DIR` (README "Mocap -> dataset").
+// `stylewalk retarget FILE.bvh --out DIR` and `stylewalk dataset MOCAP_DIR --out DIR` (docs/design/mocap-and-dataset.md).
 #include "mocap_commands.hpp"
 
 #include "config_keys.hpp"

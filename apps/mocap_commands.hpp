@@ -1,5 +1,5 @@
 #pragma once
-// The mocap subcommands of `stylewalk` (issue 4/6): retarget FILE.bvh, dataset MOCAP_DIR.
+// The mocap subcommands of `stylewalk`: retarget FILE.bvh, dataset MOCAP_DIR.
 #include <CLI/CLI.hpp>
 #include <memory>
 

@@ -1,4 +1,4 @@
-// Retargeting throughput over the whole mocap folder (issue 4/6 benchmark): every clip read, trimmed,
+// Retargeting throughput over the whole mocap folder: every clip read, trimmed,
 // retargeted, resampled to 50 Hz and assessed, in parallel; the figure is source (mocap) frames per second.
 //   bench_mocap [MOCAP_DIR (default ../shared/mocap)] [THREADS (default 2)]
 #include <chrono>

@@ -302,7 +302,7 @@ TEST(Cli, BothExperimentsWalkSurviveTheirPushesAndStepTowardsThem) {
       towards = std::max(towards, p["next_step"]["towards_push_m"].get<double>());
     }
     EXPECT_GE(towards, 0.02) << e;
-    // rad; measured in stop 16: arms and neck <= 0.12, torso <= 0.15 (rhp's pitch)
+    // rad; measured: arms and neck <= 0.12, torso <= 0.15 (rhp's pitch)
     for (const char* j : {"l_shoulder_pitch", "r_shoulder_pitch", "l_elbow", "r_elbow", "neck_pitch"})
       EXPECT_LT(s["postural_rmse_rad"][j].get<double>(), 0.15) << e << " " << j;
     for (const char* j : {"torso_pitch", "torso_roll", "torso_yaw"})

@@ -1,4 +1,4 @@
-// The shipped models driven by the joystick, as `stylewalk generate` runs them: the must-show of issue 5/6, for
+// The shipped models driven by the joystick, as `stylewalk generate` runs them: the generation must-shows, for
 // the default (models/mann/default.mann, experts 256 wide) and the authors' width (models/mann/mann512.mann).
 // Run at eta = 1 (the network's own time: step times are the model's) and the default gamma = 0.6 (distances are
 // the scaled ones a plan would carry).

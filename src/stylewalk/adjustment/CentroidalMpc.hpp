@@ -36,7 +36,7 @@ struct CentroidalMpcParams {
   double adjustment_prevention_time = 0.2;  // s before touchdown in which a landing can no longer move
   double friction = 0.33;          // static friction coefficient (4-face pyramid per corner)
   // Geometry, friction and boxes: the authors' simulation configuration (ergoCubGazeboV1_1), except friction (our
-  // ground has 1.0). The cost weights are ours (README "Trajectory adjustment"): the authors' (com 2, angular
+  // ground has 1.0). The cost weights are ours (docs/design/trajectory-adjustment.md): the authors' (com 2, angular
   // momentum 1, contact 20, force rate 10, symmetry 10, normal force 100 per corner) pin the centre of pressure to
   // the foot centres, and a 30 N chest push already topples the robot.
   Eigen::Vector2d corner_half = {0.11666, 0.04854};  // contact vertices (+-x, +-y) in the sole frame, m

@@ -9,7 +9,7 @@
 namespace stylewalk::control {
 
 struct ComZmpParams {
-  Eigen::Vector2d com_gain{0.5, 0.5};  // 1/s (the reference implementation: 4; README "Trajectory control")
+  Eigen::Vector2d com_gain{0.5, 0.5};  // 1/s (the reference implementation: 4; docs/design/trajectory-control.md)
   Eigen::Vector2d zmp_gain{0.1, 0.1};  // 1/s (simulation value; the robot used 0.8)
   static ComZmpParams fromConfig(io::Config& c);
 };

@@ -1,6 +1,6 @@
 #pragma once
 // What the trajectory control layer consumes: a contact plan per foot and centroidal references.
-// Filled by the model-based planner (generation::SimplePlanner) and, from issue 3/6 on, by the NMPC.
+// Filled by the model-based planner (generation::SimplePlanner) and adjusted by the NMPC.
 #include <vector>
 
 #include <Eigen/Geometry>

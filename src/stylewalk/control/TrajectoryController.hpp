@@ -18,7 +18,7 @@ struct TrajectoryControlParams {
   // run the IK at the estimated base pose (position, yaw and tilt; overrides measured_tilt) instead of its own
   // integrated one. The IK's model is then where the robot is: its CoM task corrects the measured CoM, and a base
   // motion the IK integrated but the robot did not make (the feet pin the base) is not kept. With its own
-  // position the IK's CoM drifts 1-2 cm from the real one within a step (README "Trajectory control").
+  // position the IK's CoM drifts 1-2 cm from the real one within a step (docs/design/trajectory-control.md).
   bool estimated_base = true;
   static TrajectoryControlParams fromConfig(io::Config& c);
 };

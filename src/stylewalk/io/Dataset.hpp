@@ -1,5 +1,5 @@
 #pragma once
-// The MANN training dataset (issue 4/6 writes it, 5/6 trains on it). A dataset is a folder:
+// The MANN training dataset (`stylewalk dataset` writes it, `stylewalk train` trains on it). A dataset is a folder:
 //   dataset.json  manifest: format, sizes, feature names, clips (sample ranges, split, mirrored), z-score
 //                 statistics of the training samples, free-form provenance ("meta")
 //   inputs.f32    X, samples x input_size, float32 little-endian, row-major

@@ -1,6 +1,6 @@
 #pragma once
 // The one log format of the project: CSV, one row per control tick, a header row of column names,
-// SI units (see README "Log format"). Written atomically: log.csv appears only when the run finished.
+// SI units (see README "Outputs of a run"). Written atomically: log.csv appears only when the run finished.
 #include <filesystem>
 #include <memory>
 #include <span>

@@ -157,7 +157,7 @@ nlohmann::json provenance(const std::vector<ClipSource>& clips, const DatasetPar
     sources.push_back({{"clip", c.name}, {"skeleton", c.map.name}, {"licence", c.map.licence}, {"style", c.style}});
   }
   return {{"command", command},
-          {"generator", "stylewalk mocap (issue 4/6)"},
+          {"generator", "stylewalk dataset"},
           {"rate_hz", kFeatureRate},
           {"window_offsets_s", {-1.0, -0.8, -0.6, -0.4, -0.2, 0.0, 0.2, 0.4, 0.6, 0.8, 1.0, 1.2}},
           {"mirrored", dp.mirror},

@@ -1,5 +1,5 @@
 #pragma once
-// Everything of issue 4/6 over a mocap folder: every BVH (or a --style / --clip subset) -> trimmed, retargeted,
+// Everything over a mocap folder: every BVH (or a --style / --clip subset) -> trimmed, retargeted,
 // resampled to 50 Hz, mirrored -> MANN features -> one io::Dataset (split by clip, z-score statistics,
 // provenance and licences in meta).
 #include <filesystem>

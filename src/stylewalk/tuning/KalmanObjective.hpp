@@ -9,7 +9,7 @@
 
 namespace stylewalk::tuning {
 
-// Weights of the paper's objective; the paper gives no values (README "Estimation" explains these).
+// Weights of the paper's objective; the paper gives no values (docs/design/estimation.md explains these).
 struct ObjectiveParams {
   double w_jerk = 1e-12;         // s⁶: weight of the squared estimated jerk (rad/s³)²
   double w_acc = 1e-10;          // s⁴: weight of the squared estimated acceleration (rad/s²)²
