@@ -1,6 +1,7 @@
 #include "stylewalk/adjustment/CentroidalMpc.hpp"
 
 #include "stylewalk/adjustment/KktLinearSolver.hpp"
+#include "stylewalk/math/Constants.hpp"
 
 #include <chrono>
 #include <cmath>
@@ -16,7 +17,7 @@ namespace stylewalk::adjustment {
 
 namespace {
 constexpr double kInf = 2e19;  // Ipopt's infinity
-constexpr double kG = 9.81;
+constexpr double kG = math::kGravity;
 constexpr double kForceBound = 1e3;  // per unit mass, m/s^2: far above any real corner force
 constexpr int kNx = 15, kNu = 38;
 constexpr int kNe = 4;  // edges of a corner's friction pyramid

@@ -1,5 +1,7 @@
 #include "stylewalk/control/TrajectoryController.hpp"
 
+#include "stylewalk/math/Constants.hpp"
+
 namespace stylewalk::control {
 
 TrajectoryControlParams TrajectoryControlParams::fromConfig(io::Config& c) {
@@ -32,7 +34,7 @@ void TrajectoryController::reset(const Eigen::Isometry3d& base, const robot::Joi
 const ControlOutput& TrajectoryController::step(const Plan& plan, double t, const ControlFeedback& fb, double dt) {
   const CentroidalSample ref = plan.centroidal.at(t);
   for (int k = 0; k < 2; ++k) targets_.feet[k] = swing_[k].step(plan.feet[k], t);
-  if (fb.feet_valid) admittance_.step(targets_.feet, fb.feet, ref.zmp, ik_.model().totalMass() * 9.81, dt);
+  if (fb.feet_valid) admittance_.step(targets_.feet, fb.feet, ref.zmp, ik_.model().totalMass() * math::kGravity, dt);
   const double yaw =
       math::meanAngle(math::yawOf(targets_.feet[kLeft].pose.linear()), math::yawOf(targets_.feet[kRight].pose.linear()));
 

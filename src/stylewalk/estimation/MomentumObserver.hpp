@@ -11,12 +11,14 @@
 
 #include <Eigen/Core>
 
+#include "stylewalk/math/Constants.hpp"
+
 namespace stylewalk::estimation {
 
 class MomentumObserver {
  public:
   // time_constant: s, 1/K; window: ticks; tau: s; gravity: m/s^2, world.
-  MomentumObserver(double time_constant, int window, double tau, Eigen::Vector3d gravity = {0, 0, -9.81});
+  MomentumObserver(double time_constant, int window, double tau, Eigen::Vector3d gravity = {0, 0, -math::kGravity});
 
   // com_vel: m/s; feet_force: sum of the measured ground reactions on the feet, world, N; mass: kg.
   // Returns the external force per unit mass, world, m/s^2.

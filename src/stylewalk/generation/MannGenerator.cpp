@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "stylewalk/math/Constants.hpp"
 #include "stylewalk/math/SO3.hpp"
 
 namespace stylewalk::generation {
@@ -212,7 +213,7 @@ control::Plan toPlan(const GeneratedTrajectory& traj, double mpc_period) {
     const size_t a = k > 0 ? k - 1 : k, b = std::min(k + 1, S.size() - 1);
     const double span = std::max<double>(static_cast<double>(b - a), 1.0) * mpc_period;
     const Eigen::Vector2d acc = (S[b].com_vel - S[a].com_vel).head<2>() / span;
-    S[k].zmp = S[k].com.head<2>() - S[k].com.z() / 9.81 * acc;
+    S[k].zmp = S[k].com.head<2>() - S[k].com.z() / math::kGravity * acc;
   }
   return out;
 }

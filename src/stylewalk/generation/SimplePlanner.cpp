@@ -3,6 +3,7 @@
 #include <cmath>
 #include <limits>
 
+#include "stylewalk/math/Constants.hpp"
 #include "stylewalk/robot/Posture.hpp"
 
 namespace stylewalk::generation {
@@ -122,7 +123,7 @@ SimplePlan planSimpleWalk(const SimplePlannerParams& p, const Eigen::Isometry3d 
   out.final_base_xy = Eigen::Vector2d(F.x, F.y) + math::rotZ(F.yaw).topLeftCorner<2, 2>() * off;
 
   // DCM backward, CoM forward, on a fine grid; then sampled every sample_time.
-  const double h = 0.002, g = 9.81, omega = std::sqrt(g / p.com_height), decay = std::exp(-omega * h);
+  const double h = 0.002, g = math::kGravity, omega = std::sqrt(g / p.com_height), decay = std::exp(-omega * h);
   const int n = static_cast<int>(std::ceil(out.end_time / h)) + 1;
   std::vector<Eigen::Vector2d> z(n), xi(n);
   size_t seg = 0;

@@ -20,17 +20,6 @@ void givens(double a, double b, double& c, double& s, double& h) {
 }
 }  // namespace
 
-const char* toString(QpStatus s) {
-  switch (s) {
-    case QpStatus::Optimal: return "optimal";
-    case QpStatus::Infeasible: return "infeasible";
-    case QpStatus::NotConvex: return "not convex";
-    case QpStatus::IterationLimit: return "iteration limit";
-    case QpStatus::InvalidInput: return "invalid input";
-  }
-  return "?";
-}
-
 QpProblem::QpProblem(int n, int n_eq, int n_ineq)
     : H(Eigen::MatrixXd::Identity(n, n)),
       g(Eigen::VectorXd::Zero(n)),

@@ -10,7 +10,6 @@
 namespace stylewalk::math {
 
 enum class QpStatus { Optimal, Infeasible, NotConvex, IterationLimit, InvalidInput };
-const char* toString(QpStatus s);
 
 struct QpProblem {
   QpProblem(int n, int n_eq, int n_ineq);

@@ -28,7 +28,6 @@ class Spline {
              SplineBoundary end);
   // Clamped to [first, last] knot time.
   SplineSample evaluate(double t) const;
-  double startTime() const { return t_[0]; }
   double endTime() const { return t_[segments_]; }
 
  private:

@@ -6,17 +6,6 @@
 
 namespace stylewalk::mocap {
 
-RobotMotion slice(const RobotMotion& m, int first, int count) {
-  RobotMotion r;
-  r.rate = m.rate;
-  const auto sub = [&](const auto& v) { return std::vector(v.begin() + first, v.begin() + first + count); };
-  r.base_position = sub(m.base_position);
-  r.base_orientation = sub(m.base_orientation);
-  r.joints = sub(m.joints);
-  r.contact = sub(m.contact);
-  return r;
-}
-
 namespace {
 
 const Eigen::Matrix3d kReflect = Eigen::Vector3d(1, -1, 1).asDiagonal();  // y -> -y

@@ -21,9 +21,6 @@ struct RobotMotion {
   double duration() const { return size() > 1 ? (size() - 1) / rate : 0.0; }
 };
 
-// Frames [first, first + count).
-RobotMotion slice(const RobotMotion& m, int first, int count);
-
 // Left/right mirror through the sagittal (x-z) plane of the world. The joint map pairs l_/r_ joints and gives
 // each joint's sign, found from the model's joint axes at the zero posture: a mirrored joint turns about the
 // reflected axis with the opposite handedness.
