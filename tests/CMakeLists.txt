@@ -34,6 +34,9 @@ stylewalk_test(test_walking_threads SOURCES walking/test_async_adjustment.cpp LI
 stylewalk_test(test_estimation SOURCES estimation/test_momentum_observer.cpp estimation/test_kalman.cpp LIBS stylewalk_estimation LABEL unit)
 stylewalk_test(test_cli SOURCES apps/test_cli.cpp LIBS nlohmann_json::nlohmann_json LABEL cli)
 add_dependencies(test_cli stylewalk)
+# config/default.toml against the code's defaults, through the CLI's list of every block's keys
+stylewalk_test(test_config_keys SOURCES apps/test_config_keys.cpp ${PROJECT_SOURCE_DIR}/apps/config_keys.cpp
+  LIBS stylewalk_walking stylewalk_learn stylewalk_mocap stylewalk_tuning LABEL unit)
 stylewalk_test(test_mocap SOURCES mocap/test_bvh.cpp mocap/test_retarget.cpp mocap/test_features.cpp LIBS stylewalk_mocap LABEL unit)
 stylewalk_test(test_mocap_cli SOURCES mocap/test_mocap_cli.cpp LIBS stylewalk_io LABEL cli)
 add_dependencies(test_mocap_cli stylewalk)

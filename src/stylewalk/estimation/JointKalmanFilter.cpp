@@ -43,10 +43,7 @@ std::filesystem::path JointKalmanParams::shippedHistoryPath() {
 
 JointKalmanParams JointKalmanParams::fromConfig(io::Config& c) {
   const std::string key = "estimation.kalman.tuning";
-  const std::string given = c.string(key, "\x01");
-  const std::filesystem::path tuning = given == "\x01" ? shippedTuningPath()
-                                       : given.empty()  ? std::filesystem::path()
-                                                        : c.path(key, {});
+  const std::filesystem::path tuning = c.path(key, shippedTuningPath());  // "": none
   JointKalmanParams p;
   const KalmanParams defaults = readParams(c, "estimation.kalman", KalmanParams{});
   p.joints.fill(defaults);

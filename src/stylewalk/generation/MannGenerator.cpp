@@ -34,10 +34,7 @@ MannGeneratorParams MannGeneratorParams::fromConfig(io::Config& c) {
   p.min_step_yaw = c.number(k + "min_step_yaw", p.min_step_yaw, 0, M_PI);
   p.min_swing_time = c.number(k + "min_swing_time", p.min_swing_time, 0, 1);
   p.joystick = JoystickParams::fromConfig(c);
-  if (c.contains(k + "command_reference")) {
-    const std::string ref = c.string(k + "command_reference", "");
-    p.command_reference = ref.empty() ? std::filesystem::path() : c.path(k + "command_reference", {});
-  }
+  p.command_reference = c.path(k + "command_reference", p.command_reference);  // "": none
   p.validate();
   return p;
 }

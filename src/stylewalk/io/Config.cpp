@@ -1,5 +1,7 @@
 #include "stylewalk/io/Config.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <sstream>
 
 namespace stylewalk::io {
@@ -50,6 +52,7 @@ double Config::number(const std::string& key, double def, double lo, double hi) 
     } else {
       fail(key, "expected a number");
     }
+    if (std::abs(v - def) > 1e-12 * std::max(std::abs(v), std::abs(def))) differ(key, v, def);
   }
   if (!(v >= lo && v <= hi)) {
     std::ostringstream os;
@@ -65,6 +68,7 @@ int Config::integer(const std::string& key, int def, int lo, int hi) {
   if (n) {
     if (!n->is_integer()) fail(key, "expected an integer");
     v = *n->value<long long>();
+    if (v != def) differ<long long>(key, v, def);
   }
   if (v < lo || v > hi) {
     fail(key, "value " + std::to_string(v) + " outside [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
@@ -76,6 +80,7 @@ bool Config::boolean(const std::string& key, bool def) {
   const toml::node* n = find(key);
   if (!n) return def;
   if (!n->is_boolean()) fail(key, "expected true or false");
+  if (*n->value<bool>() != def) differ(key, *n->value<bool>(), def);
   return *n->value<bool>();
 }
 
@@ -83,14 +88,19 @@ std::string Config::string(const std::string& key, const std::string& def) {
   const toml::node* n = find(key);
   if (!n) return def;
   if (!n->is_string()) fail(key, "expected a string");
+  if (*n->value<std::string>() != def) differ(key, *n->value<std::string>(), def);
   return *n->value<std::string>();
 }
 
 std::filesystem::path Config::path(const std::string& key, const std::filesystem::path& def) {
   const toml::node* n = find(key);
   if (!n) return def;
-  std::filesystem::path p = string(key, "");
-  return p.is_absolute() ? p : dir_ / p;
+  if (!n->is_string()) fail(key, "expected a string");
+  const std::filesystem::path p = *n->value<std::string>();
+  if (p.empty()) return p;  // "": none
+  const std::filesystem::path resolved = p.is_absolute() ? p : dir_ / p;
+  if (!def.empty() && resolved.lexically_normal() != def.lexically_normal()) differ(key, resolved.string(), def.string());
+  return resolved;
 }
 
 int Config::tables(const std::string& key) {

@@ -4,9 +4,11 @@
 // so a typo can never be silently ignored.
 #include <filesystem>
 #include <set>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include <toml++/toml.h>
 
@@ -29,7 +31,7 @@ class Config {
   int integer(const std::string& key, int def, int lo, int hi);
   bool boolean(const std::string& key, bool def);
   std::string string(const std::string& key, const std::string& def);
-  // A path; relative values are taken relative to the config file's folder.
+  // A path; relative values are taken relative to the config file's folder; "" gives an empty path (none).
   std::filesystem::path path(const std::string& key, const std::filesystem::path& def);
 
   // Number of tables in the array of tables at `key` ([[key]] in the file; 0 if absent); each is then read
@@ -39,16 +41,27 @@ class Config {
   bool isNumber(const std::string& key) const;  // the key is set to an integer or a floating-point number
   // Throws InputError naming the first key that no getter read.
   void rejectUnknown() const;
+  // "key: file V, code D" for every key read so far whose value in the file differs from the default its getter
+  // was given (paths not compared): read config/default.toml with every block, and this lists where the file's
+  // documented defaults and the code's disagree.
+  const std::vector<std::string>& differingDefaults() const { return differing_; }
   const std::string& origin() const { return origin_; }
 
  private:
   const toml::node* find(const std::string& key);
   [[noreturn]] void fail(const std::string& key, const std::string& what) const;
+  template <class T>
+  void differ(const std::string& key, const T& file, const T& code) {
+    std::ostringstream os;
+    os << key << ": file " << file << ", code " << code;
+    differing_.push_back(os.str());
+  }
 
   toml::table table_;
   std::string origin_ = "<defaults>";
   std::filesystem::path dir_;
   std::set<std::string> used_;
+  std::vector<std::string> differing_;
 };
 
 }  // namespace stylewalk::io
