@@ -6,8 +6,6 @@
 
 #include "stylewalk/io/Config.hpp"
 
-// Reads the [estimation.kalman] and [estimation.tuning] keys (so the other subcommands accept them).
-
 class EstimationCommands {
  public:
   explicit EstimationCommands(CLI::App& app);

@@ -7,8 +7,6 @@
 
 struct MocapArgs;
 
-// Reads the [mocap.*] keys (so that the other subcommands accept a config that sets them).
-
 class MocapCommands {
  public:
   // Registers `retarget` and `dataset` on the app; argv is recorded in the dataset's provenance.
