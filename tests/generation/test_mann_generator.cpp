@@ -239,6 +239,25 @@ TEST(MannGenerator, ContactFootstepsAreScaledFromTheSameFoot) {
   }
 }
 
+TEST(MannGenerator, SwingsThatLandInPlaceAreNoStep) {
+  // the oscillator lifts and lands its feet in place: with a 0.5 m minimum step no swing is a step
+  auto p = params(1.0, 1);
+  gen::MannTrajectoryGenerator every(test::oscillatorMannWeights(), model(), p);
+  p.min_step_length = 0.5, p.min_step_yaw = 1.0;
+  gen::MannTrajectoryGenerator none(test::oscillatorMannWeights(), model(), p);
+  gen::GeneratedTrajectory a, b;
+  every.generate(every.initialState(test::swingingPosture(), standingBase()), gen::joystickPreset("forward"), a);
+  none.generate(none.initialState(test::swingingPosture(), standingBase()), gen::joystickPreset("forward"), b);
+  ASSERT_GE(a.feet[0].steps.size() + a.feet[1].steps.size(), 6u);  // 2 initial contacts + >= 4 landings
+  for (int f = 0; f < 2; ++f) {
+    // the last swing may still be in the air at the horizon's end; every landed one was undone
+    ASSERT_EQ(b.feet[f].steps.size(), 1u) << f;
+    const double lifted = b.feet[f].steps[0].t_off;
+    for (const auto& k : b.knots)
+      EXPECT_EQ(k.contact[f], k.t < lifted - 1e-9) << "foot " << f << " at " << k.t;  // the knots agree
+  }
+}
+
 TEST(MannGenerator, RegenerationContinuesFromTheMergeIndex) {
   gen::MannTrajectoryGenerator g(test::testMannWeights(), model(), params());
   gen::MannPlanner planner(g, g.initialState(robot::initialPosture(), standingBase()));
