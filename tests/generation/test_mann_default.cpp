@@ -141,9 +141,9 @@ TEST(MannDefaultTracking, TurningFeetKeepTheirSeparation) {
       }
       EXPECT_GE(landings, 12) << scaling << " " << joystick;
       if (std::string(scaling) == "relative")
-        EXPECT_GT(closest, 0.12) << joystick << ": measured 0.14-0.17 m";
+        EXPECT_GT(closest, 0.12) << joystick << ": measured 0.137-0.166 m";
       else
-        EXPECT_LT(closest, 0.08) << joystick << ": measured 0.05 m";
+        EXPECT_LT(closest, 0.08) << joystick << ": measured 0.046-0.053 m";
     }
   }
 }

@@ -148,7 +148,7 @@ GeneratedKnot knotOf(const GenerationState& x, const MannGeneratorParams& p) {
   k.com = x.com;
   k.com_velocity = P.com_velocity * (p.spatial_scaling / p.time_scaling);
   k.angular_momentum = P.angular_momentum / p.time_scaling;
-  k.contact = {!std::isfinite(x.contact[0].t_off), !std::isfinite(x.contact[1].t_off)};  // a cancelled swing: on
+  k.contact = {x.inContact(0), x.inContact(1)};
   k.joint_limit_excess = P.joint_limit_excess;
   return k;
 }

@@ -35,8 +35,8 @@ struct MannGeneratorParams {
   ContactTriggerParams contacts{0.002, 0.015, 0.04, 0.04, 0.9, 0.45};
   // eq. scaling of the footsteps. PerFoot: each foot's displacement from its own last contact (the paper; in a
   // turn the feet's paths are arcs of different radii, so scaling each about its own start draws the feet
-  // together until they collide). Relative: the landing relative to the other foot's contact, in that foot's
-  // frame, with the forward part scaled and the sideways part (the feet's separation) kept.
+  // together until they collide). Relative: the landing relative to the other foot's contact, in the two feet's
+  // mean heading, with the forward part scaled and the sideways part (the feet's separation) kept.
   enum class FootstepScaling { PerFoot, Relative } footstep_scaling = FootstepScaling::Relative;
   // A swing that lands within both of these of where it lifted off, or sooner than min_swing_time, is no step:
   // the foot stays in contact (the network shuffles in place while it shifts its weight, and snaps its feet in

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <sstream>
+#include <utility>
 
 namespace stylewalk::io {
 
@@ -34,6 +35,21 @@ Config Config::fromString(std::string_view text, std::string origin) {
   return c;
 }
 
+void Config::differ(const std::string& key, const std::string& file, const std::string& code) {
+  std::string line = key;
+  line.append(": file ").append(file).append(", code ").append(code);
+  differing_.push_back(std::move(line));
+}
+
+namespace {
+template <class T>
+std::string text(const T& v) {
+  std::ostringstream os;
+  os << v;
+  return os.str();
+}
+}  // namespace
+
 void Config::fail(const std::string& key, const std::string& what) const {
   throw InputError("config " + origin_ + ": key '" + key + "': " + what);
 }
@@ -52,7 +68,7 @@ double Config::number(const std::string& key, double def, double lo, double hi) 
     } else {
       fail(key, "expected a number");
     }
-    if (std::abs(v - def) > 1e-12 * std::max(std::abs(v), std::abs(def))) differ(key, v, def);
+    if (std::abs(v - def) > 1e-12 * std::max(std::abs(v), std::abs(def))) differ(key, text(v), text(def));
   }
   if (!(v >= lo && v <= hi)) {
     std::ostringstream os;
@@ -68,7 +84,7 @@ int Config::integer(const std::string& key, int def, int lo, int hi) {
   if (n) {
     if (!n->is_integer()) fail(key, "expected an integer");
     v = *n->value<long long>();
-    if (v != def) differ<long long>(key, v, def);
+    if (v != def) differ(key, text(v), text(def));
   }
   if (v < lo || v > hi) {
     fail(key, "value " + std::to_string(v) + " outside [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
@@ -80,7 +96,7 @@ bool Config::boolean(const std::string& key, bool def) {
   const toml::node* n = find(key);
   if (!n) return def;
   if (!n->is_boolean()) fail(key, "expected true or false");
-  if (*n->value<bool>() != def) differ(key, *n->value<bool>(), def);
+  if (*n->value<bool>() != def) differ(key, text(*n->value<bool>()), text(def));
   return *n->value<bool>();
 }
 

@@ -4,7 +4,6 @@
 // so a typo can never be silently ignored.
 #include <filesystem>
 #include <set>
-#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -50,12 +49,7 @@ class Config {
  private:
   const toml::node* find(const std::string& key);
   [[noreturn]] void fail(const std::string& key, const std::string& what) const;
-  template <class T>
-  void differ(const std::string& key, const T& file, const T& code) {
-    std::ostringstream os;
-    os << key << ": file " << file << ", code " << code;
-    differing_.push_back(os.str());
-  }
+  void differ(const std::string& key, const std::string& file, const std::string& code);
 
   toml::table table_;
   std::string origin_ = "<defaults>";
