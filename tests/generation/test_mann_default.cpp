@@ -152,3 +152,21 @@ INSTANTIATE_TEST_SUITE_P(Shipped, MannDefault, ::testing::Values("default.mann",
                          [](const ::testing::TestParamInfo<std::string>& i) {
                            return i.param == "default.mann" ? std::string("Default256") : std::string("Mann512");
                          });
+
+// A walking robot always has a foot on the ground: the plan never lifts one foot before the other has landed,
+// even where the network lifts a foot early (random:2 did so at 46 s).
+TEST(MannDefaultTracking, RandomCommandsNeverLiftBothFeet) {
+  const auto out = kTmp / "flight";
+  fs::create_directories(out);
+  const std::string cmd = std::string(STYLEWALK_BINARY) + " generate --joystick random:2 --duration 50 --no-render --out " +
+                          out.string() + " > " + (out / "output.txt").string() + " 2>&1";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  const auto log = stylewalk::io::readLog(out / "log.csv");
+  const auto l = static_cast<size_t>(log.column("l_contact")), r = static_cast<size_t>(log.column("r_contact"));
+  int lifts = 0;
+  for (size_t k = 0; k < log.rows.size(); ++k) {
+    EXPECT_TRUE(log.rows[k][l] == 1 || log.rows[k][r] == 1) << "both feet in the air at t = " << log.rows[k][0];
+    if (k > 0 && log.rows[k - 1][l] == 1 && log.rows[k][l] == 0) ++lifts;
+  }
+  EXPECT_GE(lifts, 10);  // it walked
+}

@@ -73,7 +73,10 @@ struct CentroidalMpcParams {
   // but in `demo --realtime` the solves got slower (p99 125-139 ms in three of four runs, 55 in one; 60 with
   // 1e-6), 11-14 failed in those three, and they fell after the stop (37.2-37.7 s)
   double acceptable_constraint_violation = 1e-6;
-  int max_iterations = 30;         // per solve (Ipopt 3.11's max_cpu_time counts across warm-started solves)
+  // per solve (Ipopt 3.11's max_cpu_time counts across warm-started solves). A failed solve keeps the previous
+  // plan, from which the next one starts further off: at 30, the first steps after a stop or a spot turn failed
+  // in a row and the robot fell (random:3 at 22.9 s); the hardest solves there take 40-60 iterations
+  int max_iterations = 80;
   // Ipopt mu_init of a warm-started solve: 1e-4 takes 2 iterations (median) where 1e-3 took 4; 1e-5 and 1e-6
   // take more again (the warm start is then too far from the central path)
   double warm_start_mu = 1e-4;

@@ -18,6 +18,12 @@ int ContactSequence::nextAfter(double t) const {
   return -1;
 }
 
+int ContactSequence::lastStartedBy(double t) const {
+  int last = -1;
+  for (size_t i = 0; i < steps.size() && steps[i].t_on <= t; ++i) last = static_cast<int>(i);
+  return last;
+}
+
 namespace {
 // The sample before t (clamped to the samples) and the weight of the one after it; n >= 2.
 std::pair<size_t, double> bracket(double t, double t0, double dt, size_t n) {

@@ -31,6 +31,8 @@ struct ContactSequence {
   int activeAt(double t) const;
   // Index of the next step that starts after t (the landing of the current swing), or -1.
   int nextAfter(double t) const;
+  // Index of the latest step that started at or before t (in contact, or the one the foot last left), or -1.
+  int lastStartedBy(double t) const;
 };
 
 // Centroidal references sampled every dt from t0; linear interpolation in between.

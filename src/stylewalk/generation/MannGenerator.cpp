@@ -108,9 +108,11 @@ void MannTrajectoryGenerator::advance(GenerationState& x, const DesiredTrajector
   x.base += g * (P.base_position - base_before);
   for (int f = 0; f < 2; ++f) {
     const bool was = x.trigger[f].inContact();
-    // sliding releases a foot only while the other one supports the robot: no flight phases
-    const double speed = x.inContact(1 - f) ? (P.sole[f].translation().head<2>() - sole_before[f]).norm() / kNetworkPeriod : 0.0;
-    const bool now = x.trigger[f].update(P.lowest_corner[f], speed, kNetworkPeriod);
+    // a foot leaves contact only while the other one supports the robot: no flight phases, which the network's
+    // low swings would otherwise give (a foot lifting before the other has landed)
+    const bool support = x.inContact(1 - f);
+    const double speed = support ? (P.sole[f].translation().head<2>() - sole_before[f]).norm() / kNetworkPeriod : 0.0;
+    const bool now = was && !support ? true : x.trigger[f].update(P.lowest_corner[f], speed, kNetworkPeriod);
     if (was && !now) {
       x.contact[f].t_off = x.t;
       feet[f].steps.back().t_off = x.t;

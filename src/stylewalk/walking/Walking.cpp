@@ -308,7 +308,9 @@ void Walking::step(const sim::Sensors& sensors, robot::JointVector& s_ref, robot
   }
   const int anchor = anchorFoot(t, sensors);
   const auto& seq = control_plan_.feet[anchor];
-  const int idx = std::max(seq.activeAt(t), 0);
+  // a plan in which both feet are in the air (a regenerated trajectory can say so) anchors on the anchor's last
+  // contact, not on its first one
+  const int idx = std::max(seq.lastStartedBy(t), 0);
   odometry_.update(sensors.s, anchor, seq.steps[idx].pose(), sensors.imu_orientation.toRotationMatrix());
   if (tick_ == 0) kalman_.reset(sensors.s);
   kalman_.update(sensors.s);
