@@ -53,3 +53,25 @@ TEST(WalkMann, MpcTurnsLeftAndRightAtTheCommandedRate) {
     EXPECT_GE(seg["velocity_ratio"].get<double>(), 0.75) << joystick << ": " << seg.dump();
   }
 }
+
+// A minute of the seeded random joystick (forward, backward, turns, spot turns, stops) in both adjust modes: no
+// fall, no IK failure, at most 1 % failed NMPC solves (the ten-minute runs are in docs/results.md).
+TEST(WalkMann, RandomCommandsForAMinuteInBothModes) {
+  const std::pair<sw::walking::AdjustMode, const char*> runs[] = {{sw::walking::AdjustMode::Mpc, "random:3"},
+                                                                  {sw::walking::AdjustMode::Rhp, "random:2"}};
+  for (const auto& [mode, joystick] : runs) {
+    sw::walking::WalkingParams params;
+    params.planner_kind = sw::walking::PlannerKind::Mann;
+    params.adjust = mode;
+    params.mann.joystick = joystick;
+    params.mann.duration = 60;
+    const std::string name = std::string("stylewalk_walk_mann_random_") + (mode == sw::walking::AdjustMode::Mpc ? "mpc" : "rhp");
+    const auto s = sw::testing::walk(params, name);
+    EXPECT_FALSE(s["fell"].get<bool>()) << name << " fell at " << s["fall_time_s"].dump();
+    EXPECT_EQ(s["ik_failures"], 0) << name;
+    const double solves = s["timing"]["adjustment"]["calls"].get<double>();
+    EXPECT_GT(solves, 1000) << name;
+    EXPECT_LE(s["solver_failures"].get<double>(), 0.01 * solves) << name;
+    EXPECT_GE(s["joystick_schedule"].size(), 5u) << name << ": the schedule has several commands";
+  }
+}
