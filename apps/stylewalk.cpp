@@ -1,15 +1,21 @@
 // stylewalk: the one command line of the project. `stylewalk --help` lists the subcommands.
 #include <CLI/CLI.hpp>
 
+#include <unistd.h>
+
+#include <atomic>
+#include <csignal>
 #include <iostream>
 #include <optional>
 
+#include "cli_checks.hpp"
 #include "config_keys.hpp"
 #include "estimation_commands.hpp"
 #include "learn_commands.hpp"
 #include "mocap_commands.hpp"
 #include "stylewalk/generation/MannGenerator.hpp"
 #include "stylewalk/io/Config.hpp"
+#include "stylewalk/io/Files.hpp"
 #include "stylewalk/learn/Training.hpp"
 #include "stylewalk/robot/Posture.hpp"
 #include "stylewalk/sim/Renderer.hpp"
@@ -27,6 +33,7 @@ struct RunArgs {
   std::vector<std::string> pushes, retimed;
   double duration = 10;
   double log_rate_hz = 500;
+  bool quiet = false;
 };
 
 void addRunOptions(CLI::App* cmd, RunArgs& a, double default_duration) {
@@ -34,11 +41,49 @@ void addRunOptions(CLI::App* cmd, RunArgs& a, double default_duration) {
   cmd->add_option("--config", a.config, "TOML configuration (keys documented in config/default.toml)");
   cmd->add_option("--out", a.out, "output folder: log.csv and summary.json")->required();
   cmd->add_option("--duration", a.duration, "simulated time, s (walk: 0 = until the plan ends)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(kFinite & CLI::NonNegativeNumber);
   cmd->add_option("--push", a.pushes, "t=S,f=N,dur=S,dir=left|right|forward|backward|DEG,body=NAME (repeatable)");
   cmd->add_option("--retime-push", a.retimed, "LABEL=S: the config's push LABEL starts at S s instead (repeatable)");
   cmd->add_option("--log-rate", a.log_rate_hz, "rows of log.csv per simulated second (500: every tick; 50: 1/10 the size)")
-      ->check(CLI::Range(1.0, 500.0));
+      ->check(kFinite & CLI::Range(1.0, 500.0));
+  cmd->add_flag("--quiet", a.quiet, "no progress line (there is none when stderr is not a terminal)");
+}
+
+// SIGINT or SIGTERM outside a run: the process ends as by default, without its temporary files.
+extern "C" void onTerminate(int signal) {
+  sw::io::removeTemporaryFiles();
+  std::signal(signal, SIG_DFL);
+  std::raise(signal);
+}
+
+// The signal that ended a run early (SIGINT, SIGTERM), 0 while none; a second one ends the process at once.
+std::atomic<int> g_interrupt{0};
+extern "C" void onInterrupt(int signal) {
+  g_interrupt = signal;
+  std::signal(signal, onTerminate);
+}
+
+// What every run subcommand shares: a progress line on a terminal unless --quiet, and Ctrl-C (or SIGTERM) ends
+// the run with its log and summary up to then.
+sw::walking::RunOptions runOptions(const RunArgs& a, const std::string& command, double duration) {
+  sw::walking::RunOptions o;
+  o.command = command;
+  o.duration_s = duration;
+  o.out = a.out;
+  o.log_rate_hz = a.log_rate_hz;
+  o.progress = !a.quiet && isatty(STDERR_FILENO) ? &std::cerr : nullptr;
+  o.interrupt = &g_interrupt;
+  std::signal(SIGINT, onInterrupt);
+  std::signal(SIGTERM, onInterrupt);
+  return o;
+}
+
+// The exit code of a finished run: 0, or 128 + the signal that interrupted it (the shell's convention), said.
+int runExitCode(const nlohmann::json& summary, const std::string& out) {
+  if (!summary.contains("interrupted")) return 0;
+  std::cerr << "stylewalk: interrupted at " << summary["interrupted"]["at_s"].get<double>() << " s simulated; "
+            << out << " holds the run up to then (summary.json: \"interrupted\")\n";
+  return 128 + summary["interrupted"]["signal"].get<int>();
 }
 
 // Everything a closed-loop run needs, read and validated before any output is written.
@@ -70,16 +115,12 @@ int stand(const RunArgs& a) {
   Setup s = loadSetup(a);
   sw::sim::Plant plant(s.model, s.plant);
   sw::walking::StandController controller(sw::robot::initialPosture());
-  sw::walking::RunOptions o;
-  o.command = "stand";
-  o.duration_s = a.duration;
+  sw::walking::RunOptions o = runOptions(a, "stand", a.duration);
   o.pushes = s.pushes;
-  o.out = a.out;
-  o.log_rate_hz = a.log_rate_hz;
   const auto summary = sw::walking::run(plant, controller, o);
   std::cout << "stand: " << (summary["fell"].get<bool>() ? "FELL" : "no fall") << ", "
             << summary["sim_time_s"].get<double>() << " s simulated, summary in " << a.out << "/summary.json\n";
-  return 0;
+  return runExitCode(summary, a.out);
 }
 
 struct WalkArgs {
@@ -105,12 +146,8 @@ nlohmann::json walkAndReport(const WalkArgs& a, const std::string& command, cons
   s.walking.threaded = a.realtime;
   sw::sim::Plant plant(s.model, s.plant);
   sw::walking::Walking controller(s.model, s.walking, s.plant.control_dt);
-  sw::walking::RunOptions o;
-  o.command = command;
-  o.duration_s = a.run.duration > 0 ? a.run.duration : controller.duration();
+  sw::walking::RunOptions o = runOptions(a.run, command, a.run.duration > 0 ? a.run.duration : controller.duration());
   o.pushes = s.pushes;
-  o.out = a.run.out;
-  o.log_rate_hz = a.run.log_rate_hz;
   o.realtime = a.realtime;
   o.extra = extra;
   o.extra["config"] = a.run.config.empty() ? nlohmann::json(nullptr)
@@ -126,7 +163,7 @@ int walk(const WalkArgs& a) {
             << " steps, " << summary["distance_m"].get<double>() << " m from the start, final base "
             << summary["final_base_error_m"].get<double>() << " m from the plan; summary in " << a.run.out
             << "/summary.json, report in " << a.run.out << "/report.md\n";
-  return 0;
+  return runExitCode(summary, a.run.out);
 }
 
 struct DemoArgs {
@@ -152,7 +189,7 @@ int demo(DemoArgs a) {
               << (!p["applied"].get<bool>() ? "not reached" : p["survived"].get<bool>() ? "survived" : "not survived");
   }
   std::cout << "\nreport in " << a.walk.run.out << "/report.md, summary in " << a.walk.run.out << "/summary.json\n";
-  return 0;
+  return runExitCode(summary, a.walk.run.out);
 }
 
 struct RenderArgs {
@@ -190,6 +227,7 @@ int render(RenderArgs& a) {
 int main(int argc, char** argv) {
   CLI::App app{"stylewalk: stylistic humanoid walking with a DNN-driven nonlinear MPC (MuJoCo simulation)"};
   app.require_subcommand(1);
+  app.set_version_flag("--version", std::string("stylewalk ") + STYLEWALK_VERSION);
 
   RunArgs stand_args;
   auto* stand_cmd = app.add_subcommand("stand", "hold the initial walking posture under position control");
@@ -238,7 +276,8 @@ int main(int argc, char** argv) {
   auto* render_cmd = app.add_subcommand("render", "render a run's log into DIR/render: PNG frames, contact sheet, MP4");
   render_cmd->add_option("DIR", render_args.dir, "run folder (holds log.csv)")->required()->check(CLI::ExistingDirectory);
   render_cmd->add_option("--model", render_args.model, "MJCF (default: the shipped ergoCub model)");
-  render_cmd->add_option("--fps", render_args.p.fps, "frames per second of simulated time")->check(CLI::Range(1.0, 500.0));
+  render_cmd->add_option("--fps", render_args.p.fps, "frames per second of simulated time")
+      ->check(kFinite & CLI::Range(1.0, 500.0));
   render_cmd->add_option("--width", render_args.p.width, "image width, px (even)")->check(CLI::Range(64, 4096));
   render_cmd->add_option("--height", render_args.p.height, "image height, px (even)")->check(CLI::Range(64, 4096));
   render_cmd->add_flag("--no-frames", render_args.no_frames, "do not write the individual PNG frames");
@@ -249,7 +288,21 @@ int main(int argc, char** argv) {
   MocapCommands mocap(app, argc, argv);
   EstimationCommands estimation(app);
 
-  CLI11_PARSE(app, argc, argv);
+  std::signal(SIGINT, onTerminate);
+  std::signal(SIGTERM, onTerminate);
+  if (argc > 1 && argv[1][0] != '-') {  // CLI11 would only say that a subcommand is required
+    try {
+      app.get_subcommand(argv[1]);
+    } catch (const CLI::OptionNotFound&) {
+      std::cerr << "stylewalk: unknown subcommand '" << argv[1] << "' (stylewalk --help lists them)\n";
+      return 2;
+    }
+  }
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {  // --help and --version exit 0; an unknown or bad option is bad input
+    return app.exit(e) == 0 ? 0 : 2;
+  }
   try {
     if (mocap.parsed()) return mocap.run();
     if (estimation.parsed()) return estimation.run();

@@ -39,7 +39,7 @@ fs::path fresh(const std::string& name) {
 
 void expectRejected(const std::string& args, const std::string& needle, const fs::path& out) {
   const Result r = runCli(args);
-  EXPECT_NE(r.status, 0) << args;
+  EXPECT_EQ(r.status, 2) << args << "\n" << r.output;  // 2: bad input
   EXPECT_NE(r.output.find(needle), std::string::npos) << "output: " << r.output;
   EXPECT_FALSE(fs::exists(out / "summary.json"));
   EXPECT_FALSE(fs::exists(out / "log.csv"));
@@ -71,7 +71,7 @@ TEST(Cli, MissingModelFileIsNamed) {
 TEST(Cli, MissingConfigFileAndBadPushAreNamed) {
   const auto d = fresh("stylewalk_cli_missing");
   expectRejected("stand --config /nonexistent/c.toml --out " + (d / "out").string(), "/nonexistent/c.toml", d / "out");
-  expectRejected("stand --push t=1,f=x --out " + (d / "out").string(), "f must be a number", d / "out");
+  expectRejected("stand --push t=1,f=x --out " + (d / "out").string(), "f must be a finite number", d / "out");
   expectRejected("stand --push t=1,f=3,body=nose --out " + (d / "out").string(), "no body 'nose'", d / "out");
 }
 
@@ -118,7 +118,7 @@ TEST(Cli, RenderWritesAContactSheet) {
   const Result r = runCli("render " + (d / "run").string() + " --fps 10 --width 160 --height 120 --no-video");
   EXPECT_EQ(r.status, 0) << r.output;
   EXPECT_TRUE(fs::exists(d / "run" / "render" / "contact_sheet.png"));
-  EXPECT_NE(runCli("render " + (d / "missing").string()).status, 0);
+  EXPECT_EQ(runCli("render " + (d / "missing").string()).status, 2);
 }
 
 TEST(Cli, WalkWritesTheSummaryOfThePlan) {
@@ -142,7 +142,7 @@ TEST(Cli, WalkWritesTheSummaryOfThePlan) {
   ASSERT_EQ(runCli("stand --duration 0.2 --out " + (d / "stand").string()).status, 0);
   expectRejected("report " + (d / "stand").string(), "not the summary of a walk", d / "none");
   EXPECT_FALSE(fs::exists(d / "stand" / "report.md"));
-  EXPECT_NE(runCli("walk --planner fancy --out " + (d / "out2").string()).status, 0);
+  EXPECT_EQ(runCli("walk --planner fancy --out " + (d / "out2").string()).status, 2);
 }
 
 TEST(Cli, WalkOnTheNetworksPlan) {
@@ -339,4 +339,60 @@ TEST(Cli, LockstepRunsAreDeterministic) {
   }
   EXPECT_GT(s[0]["mann"]["regenerations"].get<int>(), 1);
   EXPECT_EQ(s[0].dump(), s[1].dump());
+}
+
+// Exit codes: 0 for success (--help, --version), 2 for bad input, named: unknown subcommands and options too.
+TEST(Cli, ExitCodesSayWhatWentWrong) {
+  EXPECT_EQ(runCli("--help").status, 0);
+  const Result version = runCli("--version");
+  EXPECT_EQ(version.status, 0);
+  EXPECT_EQ(version.output.rfind("stylewalk ", 0), 0u) << version.output;
+  const auto d = fresh("stylewalk_cli_exit");
+  expectRejected("strut --out " + (d / "out").string(), "strut", d / "out");
+  expectRejected("stand --speed 3 --out " + (d / "out").string(), "--speed", d / "out");
+}
+
+// Non-finite numbers are bad input wherever they come in: options, push specs, joystick schedules.
+TEST(Cli, NonFiniteNumbersAreNamed) {
+  const auto d = fresh("stylewalk_cli_nonfinite");
+  const std::string out = " --out " + (d / "out").string();
+  expectRejected("stand --duration nan" + out, "--duration", d / "out");
+  expectRejected("stand --duration inf" + out, "--duration", d / "out");
+  expectRejected("walk --log-rate nan" + out, "--log-rate", d / "out");
+  expectRejected("generate --duration nan --no-render" + out, "--duration", d / "out");
+  expectRejected("stand --push t=nan,f=30,dur=0.1,dir=left" + out, "t must be a finite number", d / "out");
+  expectRejected("stand --push t=1,f=inf,dur=0.1,dir=left" + out, "f must be a finite number", d / "out");
+  expectRejected("stand --push t=1,f=30,dur=0.1,dir=nan" + out, "dir must be a finite number", d / "out");
+  for (const char* command : {"t = nan\npreset = \"forward\"", "t = 1\nramp = nan\npreset = \"forward\"",
+                              "t = 1\nmotion = [nan, 0]"}) {
+    std::ofstream(d / "schedule.toml") << "[[command]]\n" << command << "\n";
+    expectRejected("walk --planner mann --joystick " + (d / "schedule.toml").string() + out, "command 0", d / "out");
+  }
+}
+
+namespace {
+// Starts `args` in the background, sends SIGINT after `after_s` and returns the exit status.
+int interrupted(const std::string& args, double after_s) {
+  const std::string cmd = std::string(STYLEWALK_BINARY) + " " + args + " > /dev/null 2>&1 & pid=$!; sleep " +
+                          std::to_string(after_s) + "; kill -INT $pid; wait $pid";
+  const int st = std::system(("bash -c '" + cmd + "'").c_str());
+  return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+}
+}  // namespace
+
+// Ctrl-C ends a run cleanly: a walk keeps its log and a summary marked "interrupted" that `report` accepts;
+// other commands leave no temporary file. The exit status is 128 + SIGINT.
+TEST(Cli, InterruptedRunsLeaveAValidRunOrNothing) {
+  const auto d = fresh("stylewalk_cli_interrupt");
+  EXPECT_EQ(interrupted("walk --planner mann --duration 120 --out " + (d / "walk").string(), 4), 130);
+  const auto s = nlohmann::json::parse(std::ifstream(d / "walk" / "summary.json"));
+  ASSERT_TRUE(s.contains("interrupted")) << s.dump();
+  EXPECT_EQ(s["interrupted"]["signal"], 2);
+  EXPECT_LT(s["sim_time_s"].get<double>(), 120.0);
+  EXPECT_FALSE(fs::exists(d / "walk" / "log.csv.tmp"));
+  EXPECT_EQ(runCli("report " + (d / "walk").string()).status, 0);
+  EXPECT_EQ(interrupted("generate --no-render --joystick random:1 --duration 3000 --out " + (d / "gen").string(), 3), 130);
+  EXPECT_FALSE(fs::exists(d / "gen" / "log.csv.tmp"));
+  EXPECT_FALSE(fs::exists(d / "gen" / "log.csv"));
+  EXPECT_FALSE(fs::exists(d / "gen" / "summary.json"));
 }

@@ -151,3 +151,30 @@ TEST(Mann, BadModelFilesAreInputErrorsNamingTheFile) {
   w.expert[1].w.conservativeResize(w.expert[1].w.rows(), 7);  // does not chain
   EXPECT_THROW(gen::writeMann(file, w), io::InputError);
 }
+
+// A manifest's shapes are checked against what the file holds before anything is allocated, and by rank.
+TEST(Mann, ManifestShapesBeyondTheFileAreNamed) {
+  const auto file = tmpFile("stylewalk_test_shape.mann");
+  gen::writeMann(file, randomWeights(10, 4, 2, 3, 8));
+  const auto rewrite = [&](const std::string& from, const std::string& to) {
+    std::ifstream in(file, std::ios::binary);
+    std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const size_t at = bytes.find(from);
+    ASSERT_NE(at, std::string::npos) << from;
+    bytes.replace(at, from.size(), to);
+    std::ofstream(file, std::ios::binary | std::ios::trunc) << bytes;
+  };
+  const auto expectNamed = [&](const std::string& needle) {
+    try {
+      gen::readMann(file);
+      FAIL() << "accepted: " << needle;
+    } catch (const io::InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+    }
+  };
+  rewrite("\"shape\":[3,10]", "\"shape\":[300000,1000000]");  // the first gating weight, 1.2 TB claimed
+  expectNamed("tensor 'gating.0.weight' needs more bytes than the file holds");
+  gen::writeMann(file, randomWeights(10, 4, 2, 3, 8));
+  rewrite("\"shape\":[3,10]", "\"shape\":[30]");
+  expectNamed("tensor 'gating.0.weight' has rank 1, expected 2");
+}

@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <limits>
 
 #include "stylewalk/io/Config.hpp"
 #include "stylewalk/io/Dataset.hpp"
@@ -64,4 +65,25 @@ TEST(Dataset, InconsistentInputIsAnErrorNamingTheFile) {
     EXPECT_NE(std::string(e.what()).find("inputs.f32"), std::string::npos) << e.what();
   }
   EXPECT_THROW(io::readDataset(fresh("stylewalk_dataset_none")), io::InputError);
+}
+
+// A NaN in the data is an error naming the sample and the column, not a silently poisoned training.
+TEST(Dataset, NonFiniteValuesAreErrorsNamingSampleAndColumn) {
+  const auto dir = fresh("stylewalk_dataset_nan");
+  io::writeDataset(dir, small());
+  {
+    std::fstream f(dir / "inputs.f32", std::ios::in | std::ios::out | std::ios::binary);
+    f.seekp((7 * 3 + 1) * sizeof(float));  // sample 7, column 1 ("b"): row-major float32
+    const float nan = std::numeric_limits<float>::quiet_NaN();
+    f.write(reinterpret_cast<const char*>(&nan), sizeof nan);
+  }
+  try {
+    io::readDataset(dir);
+    FAIL() << "a NaN sample accepted";
+  } catch (const io::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("sample 7, column 1 (b)"), std::string::npos) << e.what();
+  }
+  auto d = small();
+  d.Y(3, 0) = std::numeric_limits<float>::infinity();
+  EXPECT_THROW(io::writeDataset(fresh("stylewalk_dataset_inf"), d), io::InputError);
 }

@@ -28,8 +28,8 @@ TEST(Push, RejectsBadSpecsWithTheField) {
     }
     return std::string();
   };
-  EXPECT_NE(message("t=1,f=abc").find("f must be a number"), std::string::npos);
-  EXPECT_NE(message("t=1,f=3,dir=up").find("dir must be a number"), std::string::npos);
+  EXPECT_NE(message("t=1,f=abc").find("f must be a finite number"), std::string::npos);
+  EXPECT_NE(message("t=1,f=3,dir=up").find("dir must be a finite number"), std::string::npos);
   EXPECT_NE(message("t=1,f=3,size=2").find("unknown field 'size'"), std::string::npos);
   EXPECT_NE(message("f=3").find("t and f are required"), std::string::npos);
   EXPECT_NE(message("t=1,f=3,dur=0").find("dur > 0"), std::string::npos);
@@ -97,7 +97,7 @@ TEST(Push, RetimeMovesTheLabelledPushOnly) {
   EXPECT_DOUBLE_EQ(pushes[0].t_s, 10.0);
   EXPECT_DOUBLE_EQ(pushes[1].t_s, 20.7);
   EXPECT_NE(errorOf([&] { stylewalk::sim::retimePush(pushes, "C=3"); }).find("no push labelled 'C'"), std::string::npos);
-  EXPECT_NE(errorOf([&] { stylewalk::sim::retimePush(pushes, "B=x"); }).find("must be a number"), std::string::npos);
+  EXPECT_NE(errorOf([&] { stylewalk::sim::retimePush(pushes, "B=x"); }).find("must be a finite number"), std::string::npos);
   EXPECT_NE(errorOf([&] { stylewalk::sim::retimePush(pushes, "B"); }).find("expected LABEL=SECONDS"), std::string::npos);
   EXPECT_NE(errorOf([&] { stylewalk::sim::retimePush(pushes, "B=-1"); }).find(">= 0"), std::string::npos);
   EXPECT_DOUBLE_EQ(pushes[1].t_s, 20.7);

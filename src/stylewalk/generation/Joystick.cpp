@@ -180,18 +180,20 @@ JoystickSchedule JoystickSchedule::fromFile(const std::filesystem::path& file) {
       const auto* a = (*c)[key].as_array();
       if (!a) return def;
       if (a->size() != 2 || !(*a)[0].is_number() || !(*a)[1].is_number()) fail(i, std::string(key) + " must be [x, y]");
-      return Eigen::Vector2d((*a)[0].value<double>().value(), (*a)[1].value<double>().value());
+      const Eigen::Vector2d v((*a)[0].value<double>().value(), (*a)[1].value<double>().value());
+      if (!v.allFinite()) fail(i, std::string(key) + " must be finite");
+      return v;
     };
     for (const auto& [key, v] : *c) {
       if (key != "t" && key != "preset" && key != "motion" && key != "facing" && key != "ramp")
         fail(i, "unknown key '" + std::string(key.str()) + "'");
     }
     const auto time = (*c)["t"].value<double>();
-    if (!time || *time < 0 || (!s.commands_.empty() && *time <= s.commands_.back().t)) {
-      fail(i, "t must be a number >= 0, increasing");
+    if (!time || !std::isfinite(*time) || *time < 0 || (!s.commands_.empty() && *time <= s.commands_.back().t)) {
+      fail(i, "t must be a finite number >= 0, increasing");
     }
     const double ramp = (*c)["ramp"].value<double>().value_or(0.0);
-    if (ramp < 0 || ramp > 10 || ((*c).contains("ramp") && !(*c)["ramp"].is_number())) fail(i, "ramp must be 0..10 s");
+    if (!(ramp >= 0 && ramp <= 10) || ((*c).contains("ramp") && !(*c)["ramp"].is_number())) fail(i, "ramp must be 0..10 s");
     JoystickInput in;
     if (const auto preset = (*c)["preset"].value<std::string>()) {
       if ((*c).contains("motion") || (*c).contains("facing")) fail(i, "preset or motion/facing, not both");

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <filesystem>
 #include <fstream>
 #include <new>
 #include <stdexcept>
@@ -52,6 +53,29 @@ long elements(const std::vector<int>& shape) {
   long n = 1;
   for (int s : shape) n *= s;
   return n;
+}
+
+// Bytes of `file` after the stream's position.
+std::uintmax_t remaining(std::ifstream& in, const std::filesystem::path& file) {
+  const auto at = static_cast<std::uintmax_t>(in.tellg());
+  const auto size = std::filesystem::file_size(file);
+  return size > at ? size - at : 0;
+}
+
+// A manifest's shape: its rank, no empty dimension, and no more floats than the file still holds (a wrong
+// manifest must not allocate what it claims).
+void checkShape(const std::string& origin, const std::string& name, const std::vector<int>& shape, size_t rank,
+                std::uintmax_t bytes_left) {
+  const auto fail = [&](const std::string& what) { throw io::InputError(origin + ": tensor '" + name + "' " + what); };
+  if (shape.size() != rank) fail("has rank " + std::to_string(shape.size()) + ", expected " + std::to_string(rank));
+  std::uintmax_t floats = 1;
+  for (int s : shape) {
+    if (s < 1) fail("has an empty dimension");
+    floats *= static_cast<std::uintmax_t>(s);
+    if (floats > bytes_left / sizeof(float)) {
+      fail("needs more bytes than the file holds after it (" + std::to_string(bytes_left) + "): truncated, or a wrong shape");
+    }
+  }
 }
 
 // y = W x + b for a column-major W (rows x cols, leading dimension ld), as axpys over the columns: that loop
@@ -175,8 +199,7 @@ MannWeights readMann(const std::filesystem::path& file) {
       const auto name = list[i].at("name").get<std::string>();
       const auto shape = list[i].at("shape").get<std::vector<int>>();
       if (name != expected[i].name) throw io::InputError(origin + ": tensor " + std::to_string(i) + " is '" + name + "', expected '" + expected[i].name + "'");
-      for (int s : shape)
-        if (s < 1) throw io::InputError(origin + ": tensor '" + name + "' has an empty dimension");
+      checkShape(origin, name, shape, expected[i].shape.size(), remaining(in, file));
       std::vector<float> data(static_cast<size_t>(elements(shape)));
       in.read(reinterpret_cast<char*>(data.data()), static_cast<std::streamsize>(data.size() * sizeof(float)));
       if (!in) throw io::InputError(origin + ": truncated at tensor '" + name + "'");

@@ -1,5 +1,6 @@
 #include "stylewalk/io/Dataset.hpp"
 
+#include <cmath>
 #include <fstream>
 
 #include "stylewalk/io/Config.hpp"
@@ -84,7 +85,21 @@ void Dataset::validate(const std::string& origin) const {
       y_std.size() != outputSize()) {
     fail("normalisation statistics do not match the feature sizes");
   }
-  if ((x_std.array() <= 0).any() || (y_std.array() <= 0).any()) fail("a normalisation std is not positive");
+  if (!(x_std.array() > 0).all() || !(y_std.array() > 0).all()) fail("a normalisation std is not positive");
+  if (!x_mean.allFinite() || !x_std.allFinite() || !y_mean.allFinite() || !y_std.allFinite()) {
+    fail("a normalisation statistic is not finite");
+  }
+  const auto finite = [&](const FeatureMatrix& m, const std::vector<std::string>& names, const char* what) {
+    for (Eigen::Index i = 0; i < m.rows(); ++i) {
+      for (Eigen::Index j = 0; j < m.cols(); ++j) {
+        if (std::isfinite(m(i, j))) continue;
+        fail(std::string(what) + " of sample " + std::to_string(i) + ", column " + std::to_string(j) + " (" +
+             names[static_cast<size_t>(j)] + "), is not finite");
+      }
+    }
+  };
+  finite(X, input_names, "the input");
+  finite(Y, output_names, "the output");
 }
 
 void writeDataset(const std::filesystem::path& dir, const Dataset& d) {
@@ -130,6 +145,7 @@ Dataset readDataset(const std::filesystem::path& dir) {
     }
     Dataset d;
     const int n = j.at("samples").get<int>(), nx = j.at("input_size").get<int>(), ny = j.at("output_size").get<int>();
+    if (n < 0 || nx <= 0 || ny <= 0) throw InputError(origin + ": samples, input_size and output_size must be positive");
     d.input_names = j.at("input_names").get<std::vector<std::string>>();
     d.output_names = j.at("output_names").get<std::vector<std::string>>();
     for (const auto& c : j.at("clips")) {

@@ -21,7 +21,12 @@ class AtomicFile {
   std::filesystem::path target_, tmp_;
   std::ofstream out_;
   bool committed_ = false;
+  int slot_ = -1;  // in the registry of temporary files that removeTemporaryFiles() knows
 };
+
+// Removes every open AtomicFile's temporary file. Async-signal-safe: a SIGINT or SIGTERM handler calls it
+// before the process ends, so that an interrupted run leaves no "<name>.tmp" behind.
+void removeTemporaryFiles() noexcept;
 
 void writeFileAtomically(const std::filesystem::path& target, const std::string& content);
 // Creates DIR (and parents) or throws InputError naming it.

@@ -1,6 +1,7 @@
 #include "stylewalk/sim/Push.hpp"
 
 #include <charconv>
+#include <cmath>
 #include <map>
 
 #include "stylewalk/io/Config.hpp"
@@ -18,8 +19,8 @@ const std::map<std::string, double>& directions() {
 double number(const std::string& where, const std::string& field, std::string_view text) {
   double v = 0;
   auto res = std::from_chars(text.data(), text.data() + text.size(), v);
-  if (res.ec != std::errc() || res.ptr != text.data() + text.size()) {
-    throw io::InputError(where + ": " + field + " must be a number, got '" + std::string(text) + "'");
+  if (res.ec != std::errc() || res.ptr != text.data() + text.size() || !std::isfinite(v)) {
+    throw io::InputError(where + ": " + field + " must be a finite number, got '" + std::string(text) + "'");
   }
   return v;
 }

@@ -239,6 +239,7 @@ std::string outcome(const Json& s) {
   } else {
     md << "**The robot did not fall** in " << number(s.at("sim_time_s"), 1) << " s.";
   }
+  if (s.contains("interrupted")) md << " **The run was interrupted** (signal " << s["interrupted"]["signal"] << ") there.";
   for (const auto& p : s.at("pushes")) {
     md << " The " << pushName(p) << " ";
     if (!p.at("applied").get<bool>()) {

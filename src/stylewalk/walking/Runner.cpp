@@ -3,10 +3,13 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <iomanip>
+#include <sstream>
 #include <thread>
 
 #include "stylewalk/control/ComZmpController.hpp"
 #include "stylewalk/io/Files.hpp"
+#include "stylewalk/io/Progress.hpp"
 #include "stylewalk/io/TickLog.hpp"
 #include "stylewalk/math/SO3.hpp"
 
@@ -156,7 +159,20 @@ nlohmann::json run(sim::Plant& plant, Controller& controller, const RunOptions& 
   long velocity_samples = 0;
   double max_lag_ms = 0;  // realtime: how far a tick ended after its wall-clock slot
   long late_ticks = 0;
+  io::ProgressBar bar(o.progress, o.command, static_cast<int>(std::ceil(o.duration_s)));
+  const auto progressNote = [&] {
+    const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+    const auto pushed = std::count_if(o.pushes.begin(), o.pushes.end(), [&](const sim::Push& p) { return p.t_s < plant.time(); });
+    std::ostringstream note;
+    note << "s, rtf " << std::fixed << std::setprecision(2) << (wall_s > 0 ? (plant.time() - t0) / wall_s : 0.0)
+         << ", pushes " << pushed << "/" << o.pushes.size();
+    if (plant.fallen()) note << ", FELL at " << std::setprecision(1) << plant.fallTime() << " s";
+    return note.str();
+  };
+  int interrupted = 0;
   for (long k = 0; k < ticks; ++k) {
+    if (o.interrupt && (interrupted = o.interrupt->load()) != 0) break;
+    if (o.progress && k % 250 == 0) bar.update(static_cast<int>(plant.time() - t0), progressNote());
     {
       io::ScopedTimer timer(timing.at("control"));
       controller.step(plant.sensors(), ref, ref_vel);
@@ -193,6 +209,7 @@ nlohmann::json run(sim::Plant& plant, Controller& controller, const RunOptions& 
     }
   }
   controller.finish();
+  bar.finish(static_cast<int>(plant.time() - t0), progressNote());
   log.commit();
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   controller.addTimings(timing);
@@ -242,6 +259,7 @@ nlohmann::json run(sim::Plant& plant, Controller& controller, const RunOptions& 
                                       : 0.0},
   };
   if (o.realtime) s["realtime_lag"] = {{"late_ticks", late_ticks}, {"max_ms", max_lag_ms}};
+  if (interrupted) s["interrupted"] = {{"signal", interrupted}, {"at_s", plant.time()}};
   if (velocity_samples > 0) {
     const double kf = std::sqrt(velocity_sq[0] / velocity_samples), fd = std::sqrt(velocity_sq[1] / velocity_samples);
     s["joint_velocity_rmse_rad_s"] = {{"kalman", kf}, {"finite_differences", fd}, {"ratio", kf / fd}};

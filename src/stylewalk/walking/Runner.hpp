@@ -1,7 +1,9 @@
 #pragma once
 // The closed-loop runner: plant + controller + scripted pushes, in lockstep (or paced to the wall clock),
 // writing the tick log and summary.json of a run (schema in the README).
+#include <atomic>
 #include <filesystem>
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -48,6 +50,10 @@ struct RunOptions {
   bool realtime = false;
   double log_rate_hz = 500;       // rows of log.csv per simulated second (at most one per control tick)
   nlohmann::json extra = nlohmann::json::object();  // merged into summary.json
+  std::ostream* progress = nullptr;  // a progress line: simulated time, real-time factor, pushes, a fall (null: none)
+  // Set elsewhere (e.g. to a signal's number by its handler) to end the run early: the log so far is kept and
+  // the summary gets "interrupted" (the signal) and its time
+  const std::atomic<int>* interrupt = nullptr;
 };
 
 // Runs from the plant's current state; returns the summary it wrote to out/summary.json.

@@ -1,0 +1,15 @@
+#pragma once
+// Checks shared by the subcommands' options.
+#include <CLI/CLI.hpp>
+
+#include <cmath>
+#include <string>
+
+// A number that is neither NaN nor infinite: CLI11's range checks let NaN through, and a NaN duration would run.
+inline const CLI::Validator kFinite(
+    [](std::string& text) {
+      double v = 0;
+      if (!CLI::detail::lexical_cast(text, v) || !std::isfinite(v)) return "must be a finite number, got " + text;
+      return std::string();
+    },
+    "", "FINITE");
