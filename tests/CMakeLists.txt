@@ -28,9 +28,11 @@ stylewalk_test(test_io SOURCES io/test_config.cpp io/test_dataset.cpp io/test_fi
 stylewalk_test(test_robot SOURCES robot/test_model.cpp robot/test_robot_model.cpp LIBS stylewalk_robot LABEL unit)
 stylewalk_test(test_sim SOURCES sim/test_push.cpp sim/test_plant.cpp sim/test_renderer.cpp LIBS stylewalk_sim LABEL unit)
 stylewalk_test(test_walking SOURCES walking/test_stand.cpp walking/test_walk.cpp walking/test_walk_mann.cpp
-  walking/test_mann_nominal.cpp walking/test_push.cpp LIBS stylewalk_walking LABEL closed_loop)
-# the NMPC's thread and a paced run (--realtime); docs/design/experiments.md: run once under ThreadSanitizer
-stylewalk_test(test_walking_threads SOURCES walking/test_async_adjustment.cpp LIBS stylewalk_walking LABEL closed_loop)
+  walking/test_push.cpp LIBS stylewalk_walking LABEL closed_loop)
+stylewalk_test(test_walking_parts SOURCES walking/test_mann_nominal.cpp LIBS stylewalk_walking LABEL unit)
+# the NMPC's thread and a paced run (--realtime), which asserts the threads' bookkeeping, not the walk (it depends
+# on the machine's speed); docs/design/experiments.md: run once under ThreadSanitizer
+stylewalk_test(test_walking_threads SOURCES walking/test_async_adjustment.cpp LIBS stylewalk_walking LABEL threads)
 stylewalk_test(test_estimation SOURCES estimation/test_momentum_observer.cpp estimation/test_kalman.cpp LIBS stylewalk_estimation LABEL unit)
 stylewalk_test(test_cli SOURCES apps/test_cli.cpp LIBS nlohmann_json::nlohmann_json LABEL cli)
 add_dependencies(test_cli stylewalk)

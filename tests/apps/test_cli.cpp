@@ -7,6 +7,8 @@
 #include <fstream>
 #include <map>
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -285,7 +287,7 @@ TEST(Cli, DemoWritesSummaryReportAndFigures) {
   expectRejected("demo --experiment walk --out " + (d / "bad").string(), "--experiment", d / "bad");
 }
 
-// Issue 6/6's must-show, the whole 40 s of both experiments (lockstep, about 10 s each): no fall, every push
+// The paper's two experiments, the whole 40 s of each (lockstep, about 10 s each): no fall, every push
 // survived, a step adjusted >= 2 cm towards a push (mpc: C, as in the paper, not B; rhp: push 2), and the
 // upper body following the network's posture
 TEST(Cli, BothExperimentsWalkSurviveTheirPushesAndStepTowardsThem) {
@@ -297,10 +299,15 @@ TEST(Cli, BothExperimentsWalkSurviveTheirPushesAndStepTowardsThem) {
     EXPECT_FALSE(s["fell"].get<bool>()) << e;
     EXPECT_GE(s["sim_time_s"].get<double>(), 40.0 - 1e-6) << e;
     double towards = -1;
+    std::vector<std::string> labels;
     for (const auto& p : s["pushes"]) {
       EXPECT_TRUE(p["survived"].get<bool>()) << e << " push " << p["label"];
+      labels.push_back(p["label"].get<std::string>());
       towards = std::max(towards, p["next_step"]["towards_push_m"].get<double>());
     }
+    const std::vector<std::string> expected = std::string(e) == "mpc" ? std::vector<std::string>{"A", "B", "C"}
+                                                                        : std::vector<std::string>{"1", "2"};
+    EXPECT_EQ(labels, expected) << e << ": every push of the experiment, each by its label";
     EXPECT_GE(towards, 0.02) << e;
     // rad; measured: arms and neck <= 0.12, torso <= 0.15 (rhp's pitch)
     for (const char* j : {"l_shoulder_pitch", "r_shoulder_pitch", "l_elbow", "r_elbow", "neck_pitch"})

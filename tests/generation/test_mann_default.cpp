@@ -71,9 +71,11 @@ TEST_P(MannDefault, ForwardWalksWithAlternatingStepsWithinTheJointLimits) {
 // the tracked yaw rate (unwrapped: at eta 1 a 10 s turn goes past 180 deg)
 double yawRate(const Json& s) { return s["tracking"]["segments"][0]["yaw_rate_deg_s"].get<double>(); }
 
+// relative to the forward run, which drifts by itself (up to about -1.7 deg/s)
 TEST_P(MannDefault, LeftTurnsLeftAndRightTurnsRight) {
-  EXPECT_GT(yawRate(runGenerate(GetParam(), "left")), 5.0);
-  EXPECT_LT(yawRate(runGenerate(GetParam(), "right")), -5.0);
+  const double forward = yawRate(runGenerate(GetParam(), "forward", "forward_yaw"));
+  EXPECT_GT(yawRate(runGenerate(GetParam(), "left")), forward + 5.0);
+  EXPECT_LT(yawRate(runGenerate(GetParam(), "right")), forward - 5.0);
 }
 
 TEST_P(MannDefault, StopStaysInDoubleSupport) {
