@@ -6,6 +6,7 @@
 #include <cmath>
 #include <iostream>
 
+#include "config_keys.hpp"
 #include "learn_commands.hpp"
 #include "stylewalk/generation/MannGenerator.hpp"
 #include "stylewalk/io/Files.hpp"
@@ -96,8 +97,9 @@ GenerateCommand::GenerateCommand(CLI::App& app) {
 std::optional<int> GenerateCommand::run() const {
   if (!cmd_->parsed()) return std::nullopt;
   // everything is read and checked before any output
-  io::Config config = tableConfig(a_.config, "generation");
+  io::Config config = a_.config.empty() ? io::Config{} : io::Config::fromFile(a_.config);
   const auto p = gen::MannGeneratorParams::fromConfig(config);
+  acceptEveryKey(config);  // one config file serves every subcommand
   config.rejectUnknown();
   const auto schedule = gen::JoystickSchedule::parse(a_.joystick);
   const std::filesystem::path model_file = a_.model.empty() ? defaultMannModel() : std::filesystem::path(a_.model);

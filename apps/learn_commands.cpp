@@ -2,8 +2,8 @@
 
 #include <chrono>
 #include <iostream>
-#include <sstream>
 
+#include "config_keys.hpp"
 #include "stylewalk/io/Files.hpp"
 #include "stylewalk/io/Plot.hpp"
 #include "stylewalk/learn/Training.hpp"
@@ -35,17 +35,6 @@ void plotLoss(const std::filesystem::path& png, const std::vector<learn::EpochRe
 
 }  // namespace
 
-io::Config tableConfig(const std::string& file, const std::string& table) {
-  if (file.empty()) return {};
-  io::Config::fromFile(file);  // a missing or malformed file is reported as everywhere
-  const auto all = toml::parse_file(file);
-  toml::table one;
-  if (const auto* t = all[table].as_table()) one.insert(table, *t);
-  std::ostringstream text;
-  text << one;
-  return io::Config::fromString(text.str(), file);
-}
-
 LearnCommands::LearnCommands(CLI::App& app) : generate_(app) {
   auto* c = train_cmd_ = app.add_subcommand("train", "train the MANN on a dataset folder (stylewalk dataset)");
   auto& a = train_;
@@ -66,8 +55,9 @@ std::optional<int> LearnCommands::run() const {
   if (const auto rc = generate_.run()) return rc;
   if (!train_cmd_->parsed()) return std::nullopt;
   const auto& a = train_;
-  io::Config config = tableConfig(a.config, "learn");
+  io::Config config = a.config.empty() ? io::Config{} : io::Config::fromFile(a.config);
   auto p = learn::TrainParams::fromConfig(config);
+  acceptEveryKey(config);  // one config file serves every subcommand
   config.rejectUnknown();
   if (a.epochs > 0) p.epochs = a.epochs;
   if (a.batch_size > 0) p.batch_size = a.batch_size;

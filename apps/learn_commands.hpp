@@ -11,10 +11,6 @@
 
 namespace stylewalk::apps {
 
-// One table of a config file (empty file name: the defaults): the file's other tables belong to (and are
-// checked by) the other subcommands, so one file can serve them all.
-io::Config tableConfig(const std::string& file, const std::string& table);
-
 class LearnCommands {
  public:
   explicit LearnCommands(CLI::App& app);  // registers the subcommands

@@ -79,9 +79,11 @@ TEST_F(GenerateCli, BadInputFailsEarlyNamingIt) {
   std::ofstream(kTmp / "bad.mann") << "{\"format\":\"something else\"}\n";
   std::ofstream(kTmp / "noref.toml") << "[generation]\ncommand_reference = \"missing_reference.json\"\n";
   std::ofstream(kTmp / "builder.toml") << "[generation.joystick]\nbuilder = \"bezier\"\n";
+  std::ofstream(kTmp / "typo.toml") << "[plant]\nfall_heigth = 0.3\n";  // one file serves every subcommand: checked here too
   const std::pair<std::string, std::string> cases[] = {
       {"--joystick forward --config " + (kTmp / "noref.toml").string() + model(), "missing_reference.json"},
       {"--joystick forward --config " + (kTmp / "builder.toml").string() + model(), "bezier"},
+      {"--joystick forward --config " + (kTmp / "typo.toml").string() + model(), "plant.fall_heigth"},
       {"--joystick random:abc" + model(), "random:abc"},
       {"--joystick " + (kTmp / "bad.toml").string() + model(), "bad.toml"},
       {"--joystick forward --model " + (kTmp / "bad.mann").string(), "bad.mann"},

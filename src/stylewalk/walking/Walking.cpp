@@ -73,8 +73,6 @@ WalkingParams WalkingParams::fromConfig(io::Config& c) {
   p.external_force_filter_time = c.number("estimation.external_force_filter_time", p.external_force_filter_time, 0, 1);
   p.disturbance = adjustment::DisturbanceParams::fromConfig(c);
   p.external_force_source = parseKey(c, "estimation.external_force_source", "momentum", parseExternalForceSource);
-  p.inject_failures_from = c.number("adjustment.inject_failures_from", p.inject_failures_from, 0, 1e6);
-  p.inject_failures_for = c.number("adjustment.inject_failures_for", p.inject_failures_for, 0, 1e6);
   p.momentum_observer_time = c.number("estimation.momentum_observer_time", p.momentum_observer_time, 0.004, 1);
   p.joint_velocity = parseKey(c, "estimation.joint_velocity", "finite_differences", parseJointVelocitySource);
   p.kalman = estimation::JointKalmanParams::fromConfig(c);

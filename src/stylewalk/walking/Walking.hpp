@@ -46,7 +46,7 @@ struct WalkingParams {
   // encoders or the Kalman filters (paper III-D, `kalman`); both run, summary.json compares them with the truth
   JointVelocitySource joint_velocity = JointVelocitySource::FiniteDifferences;
   estimation::JointKalmanParams kalman;  // [estimation.kalman] and the shipped tuning
-  // fault injection (tests): NMPC solves in [from, from + for) get an iteration limit of 0 and so fail
+  // a test hook, not a config key: NMPC solves in [from, from + for) get an iteration limit of 0 and so fail
   double inject_failures_from = 0, inject_failures_for = 0;  // s
   // `--realtime` (not a config key): the NMPC solves in its own thread (AsyncAdjustment) and the MANN's late
   // trajectory is merged when it arrives; false (lockstep): both in the control tick, deterministic
