@@ -33,7 +33,7 @@ stylewalk_test(test_walking_parts SOURCES walking/test_mann_nominal.cpp LIBS sty
 # the NMPC's thread and a paced run (--realtime), which asserts the threads' bookkeeping, not the walk (it depends
 # on the machine's speed); docs/design/experiments.md: run once under ThreadSanitizer
 stylewalk_test(test_walking_threads SOURCES walking/test_async_adjustment.cpp LIBS stylewalk_walking LABEL threads)
-stylewalk_test(test_estimation SOURCES estimation/test_momentum_observer.cpp estimation/test_kalman.cpp LIBS stylewalk_estimation LABEL unit)
+stylewalk_test(test_estimation SOURCES estimation/test_momentum_observer.cpp estimation/test_external_wrench.cpp estimation/test_kalman.cpp LIBS stylewalk_estimation LABEL unit)
 stylewalk_test(test_cli SOURCES apps/test_cli.cpp LIBS nlohmann_json::nlohmann_json LABEL cli)
 add_dependencies(test_cli stylewalk)
 # config/default.toml against the code's defaults, through the CLI's list of every block's keys

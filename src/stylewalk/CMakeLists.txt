@@ -20,7 +20,7 @@ add_library(stylewalk_control control/Plan.cpp control/SwingFootPlanner.cpp cont
   control/QpInverseKinematics.cpp control/TrajectoryController.cpp control/FootAdmittance.cpp)
 target_link_libraries(stylewalk_control PUBLIC stylewalk_robot stylewalk_math stylewalk_io)
 
-add_library(stylewalk_estimation estimation/LeggedOdometry.cpp estimation/MomentumObserver.cpp
+add_library(stylewalk_estimation estimation/LeggedOdometry.cpp estimation/MomentumObserver.cpp estimation/ExternalWrench.cpp
   estimation/JointKalmanFilter.cpp)
 target_link_libraries(stylewalk_estimation PUBLIC stylewalk_robot stylewalk_math stylewalk_io)
 

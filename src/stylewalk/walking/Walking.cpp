@@ -30,11 +30,6 @@ auto parseKey(io::Config& c, const std::string& key, const std::string& def, Par
   }
 }
 
-ExternalForceSource parseExternalForceSource(const std::string& s) {
-  return choose<ExternalForceSource>(s, {{"momentum", ExternalForceSource::Momentum},
-                                         {"arm_ft", ExternalForceSource::ArmFt}});
-}
-
 JointVelocitySource parseJointVelocitySource(const std::string& s) {
   return choose<JointVelocitySource>(s, {{"finite_differences", JointVelocitySource::FiniteDifferences},
                                          {"kalman", JointVelocitySource::Kalman}});
@@ -70,10 +65,8 @@ WalkingParams WalkingParams::fromConfig(io::Config& c) {
   p.feedback_gain[0] = c.number("adjustment.feedback_gain_position", p.feedback_gain[0], 0, 1);
   p.feedback_gain[1] = c.number("adjustment.feedback_gain_velocity", p.feedback_gain[1], 0, 1);
   p.feedback_gain[2] = c.number("adjustment.feedback_gain_angular_momentum", p.feedback_gain[2], 0, 1);
-  p.external_force_filter_time = c.number("estimation.external_force_filter_time", p.external_force_filter_time, 0, 1);
+  p.external_wrench = estimation::ExternalWrenchParams::fromConfig(c);
   p.disturbance = adjustment::DisturbanceParams::fromConfig(c);
-  p.external_force_source = parseKey(c, "estimation.external_force_source", "momentum", parseExternalForceSource);
-  p.momentum_observer_time = c.number("estimation.momentum_observer_time", p.momentum_observer_time, 0.004, 1);
   p.joint_velocity = parseKey(c, "estimation.joint_velocity", "finite_differences", parseJointVelocitySource);
   p.kalman = estimation::JointKalmanParams::fromConfig(c);
   return p;
@@ -84,9 +77,9 @@ Walking::Walking(robot::MjModelPtr model, const WalkingParams& p, double control
       dt_(control_dt),
       odometry_(model),
       kalman_(p.kalman, control_dt),
-      momentum_observer_(p.momentum_observer_time, static_cast<int>(std::lround(p.velocity_window / control_dt)),
-                         p.velocity_filter_time),
       control_(model, p.control),
+      wrench_(p.external_wrench, static_cast<int>(std::lround(p.velocity_window / control_dt)), p.velocity_filter_time,
+              control_.ik().totalMass(), control_dt),
       disturbance_(p.disturbance),
       control_timing_(control_dt * 1e3),
       adjustment_timing_(p.mpc.sampling_time * 1e3) {
@@ -178,47 +171,18 @@ int Walking::landings(double t) const {
   return n;
 }
 
-Eigen::Vector3d Walking::addToMean(const Eigen::Vector3d& mean, const Eigen::Vector3d& sample) const {
-  return (mean * bias_samples_ + sample) / (bias_samples_ + 1);
-}
-
-Eigen::Vector3d Walking::observedExternalForce(const sim::Sensors& s, bool learning) {
-  const Eigen::Vector3d feet = odometry_.sole(0).linear() * s.l_foot.force + odometry_.sole(1).linear() * s.r_foot.force;
-  const Eigen::Vector3d r = momentum_observer_.step(odometry_.comVelocity(), feet, control_.ik().totalMass(), dt_);
-  if (learning) {
-    // standing still: what the observer sees is the F/T sensors' bias (and model mismatch), not a push
-    observer_bias_ = addToMean(observer_bias_, r);
-    return Eigen::Vector3d::Zero();
-  }
-  // horizontal only: the vertical part carries the foot F/T bias drift and is not a push
-  return {r.x() - observer_bias_.x(), r.y() - observer_bias_.y(), 0.0};
-}
-
 void Walking::estimateExternalWrench(const sim::Sensors& s) {
-  // Either source, zeroed below the threshold. Arm F/T: the wrench the arm applies on the shoulder; minus its
-  // standing value (the arm's weight), the rest is what the environment applies on the arm. World frame, per
-  // unit mass, low-passed (the arm's own inertial forces ring at the servo frequency after a push).
-  const sim::Wrench* w[2] = {&s.l_arm, &s.r_arm};
+  estimation::WrenchReadings r;
+  r.foot_force[0] = s.l_foot.force, r.foot_force[1] = s.r_foot.force;
+  r.sole_rotation[0] = odometry_.sole(0).linear(), r.sole_rotation[1] = odometry_.sole(1).linear();
+  r.arm_force[0] = s.l_arm.force, r.arm_force[1] = s.r_arm.force;
+  for (int k = 0; k < 2; ++k) r.arm_frame[k] = odometry_.frame(arm_ft_[k]);
+  r.com = odometry_.com(), r.com_velocity = odometry_.comVelocity();
   const bool settled = s.t >= 0.3, learning = s.t < walk_start_ - 0.3;  // standing still: learn the biases
-  const double a = dt_ / (p_.external_force_filter_time + dt_);
-  for (int k = 0; k < 2; ++k) {
-    arm_world_[k] = odometry_.frame(arm_ft_[k]).linear() * w[k]->force;
-    if (learning) {
-      if (settled) arm_bias_[k] = addToMean(arm_bias_[k], arm_world_[k]);
-      continue;
-    }
-    const Eigen::Vector3d f = (arm_world_[k] - arm_bias_[k]) / control_.ik().totalMass();
-    arm_force_[k] += a * (f - arm_force_[k]);
-  }
-  observed_force_ = observedExternalForce(s, learning && settled);
-  if (learning && settled) ++bias_samples_;
-  const bool momentum = p_.external_force_source == ExternalForceSource::Momentum;
-  const Eigen::Vector3d total = momentum ? observed_force_ : Eigen::Vector3d(arm_force_[0] + arm_force_[1]);
-  disturbance_.add(total);  // external_force_ is its window mean at the next solve
-  const bool on = total.norm() >= p_.disturbance.threshold;
-  external_torque_.setZero();  // about the CoM, per unit mass; the observer's force is taken to act at the CoM
-  for (int k = 0; k < 2 && on && !momentum; ++k)
-    external_torque_ += (odometry_.frame(arm_ft_[k]).translation() - odometry_.com()).cross(arm_force_[k]);
+  wrench_.step(r, learning, settled);
+  disturbance_.add(wrench_.force());  // external_force_ is its window mean at the next solve
+  // about the CoM, per unit mass, where the force counts at all
+  external_torque_ = wrench_.force().norm() >= p_.disturbance.threshold ? wrench_.torque(r) : Eigen::Vector3d::Zero();
 }
 
 adjustment::MpcState Walking::adjustmentState(double t) {
@@ -375,8 +339,9 @@ void Walking::logValues(double* v) const {
                            out_->feet[1].pose.translation().y(), out_->feet[1].pose.translation().z(),
                            math::yawOf(out_->feet[0].pose.linear()), math::yawOf(out_->feet[1].pose.linear()),
                            static_cast<double>(out_->ik_status), external_force_.x(), external_force_.y(),
-                           external_force_.z(), observed_force_.x(), observed_force_.y(), arm_world_[0].x(), arm_world_[0].y(), arm_world_[0].z(),
-                           arm_world_[1].x(), arm_world_[1].y(), arm_world_[1].z(),
+                           external_force_.z(), wrench_.observed().x(), wrench_.observed().y(), wrench_.armForceWorld(0).x(),
+                           wrench_.armForceWorld(0).y(), wrench_.armForceWorld(0).z(), wrench_.armForceWorld(1).x(),
+                           wrench_.armForceWorld(1).y(), wrench_.armForceWorld(1).z(),
                            static_cast<double>(failed_solves_)};
   v = std::copy(std::begin(values), std::end(values), v);
   std::copy(posture_.data(), posture_.data() + robot::kJoints, v);

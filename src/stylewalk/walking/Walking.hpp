@@ -8,7 +8,7 @@
 #include "stylewalk/control/TrajectoryController.hpp"
 #include "stylewalk/estimation/JointKalmanFilter.hpp"
 #include "stylewalk/estimation/LeggedOdometry.hpp"
-#include "stylewalk/estimation/MomentumObserver.hpp"
+#include "stylewalk/estimation/ExternalWrench.hpp"
 #include "stylewalk/generation/SimplePlanner.hpp"
 #include "stylewalk/walking/AsyncAdjustment.hpp"
 #include "stylewalk/walking/MannNominal.hpp"
@@ -18,7 +18,6 @@ namespace stylewalk::walking {
 
 enum class AdjustMode { None, Mpc, Rhp };
 enum class PlannerKind { Simple, Mann };
-enum class ExternalForceSource { Momentum, ArmFt };
 enum class JointVelocitySource { FiniteDifferences, Kalman };
 
 struct WalkingParams {
@@ -37,11 +36,7 @@ struct WalkingParams {
   double velocity_window = 0.02;         // s, span of the finite differences of the centroidal velocity (mpc mode)
   double velocity_filter_time = 0.02;    // s, low-pass after them
   adjustment::DisturbanceParams disturbance;  // the external force given to the NMPC (threshold, max, window mean)
-  double external_force_filter_time = 0.05;  // s, low-pass of the arm F/T external force
-  // where the external force comes from: the momentum observer on the foot F/T (sees a push anywhere) or the
-  // arm F/T sensors (the reference implementation; blind to a push on the chest)
-  ExternalForceSource external_force_source = ExternalForceSource::Momentum;
-  double momentum_observer_time = 0.05;  // s, time constant of the momentum observer
+  estimation::ExternalWrenchParams external_wrench;  // where that force comes from (momentum observer or arm F/T)
   // joint velocities of the centroidal velocity (momentum observer, mpc feedback): finite differences of the
   // encoders or the Kalman filters (paper III-D, `kalman`); both run, summary.json compares them with the truth
   JointVelocitySource joint_velocity = JointVelocitySource::FiniteDifferences;
@@ -88,9 +83,6 @@ class Walking : public Controller {
   // the solution of the solve at t_solve, on `nominal`, into the control plan at t_now (>= t_solve)
   void applySolution(const adjustment::MpcSolution& sol, double t_solve, double t_now, const control::Plan& nominal);
   void estimateExternalWrench(const sim::Sensors& sensors);
-  Eigen::Vector3d observedExternalForce(const sim::Sensors& sensors, bool learning);
-  // the running mean of the standing biases with one more sample
-  Eigen::Vector3d addToMean(const Eigen::Vector3d& mean, const Eigen::Vector3d& sample) const;
 
   WalkingParams p_;
   double dt_;
@@ -107,22 +99,16 @@ class Walking : public Controller {
   std::vector<Eigen::Vector3d> adjustment_offsets_[2];  // control - nominal per step, kept across regenerations
   estimation::LeggedOdometry odometry_;
   estimation::JointVelocityEstimator kalman_;
-  estimation::MomentumObserver momentum_observer_;
-  Eigen::Vector3d observer_bias_ = Eigen::Vector3d::Zero();  // while standing: F/T biases seen as a force
   control::TrajectoryController control_;
+  estimation::ExternalWrenchEstimator wrench_;  // after control_: it takes the model's mass from it
   std::unique_ptr<adjustment::CentroidalMpc> mpc_;
   std::unique_ptr<AsyncAdjustment> async_;  // threaded: the NMPC's thread (declared after mpc_: stops first)
   bool adjust_due_ = false;                 // threaded: a solve is due and waits for the previous one
   control::ControlFeedback feedback_;
   const control::ControlOutput* out_ = nullptr;
   robot::Frame arm_ft_[2];
-  Eigen::Vector3d arm_bias_[2] = {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};  // world, from standing
-  int bias_samples_ = 0;  // standing samples in the bias means (arm F/T, observer)
-  Eigen::Vector3d observed_force_ = Eigen::Vector3d::Zero();  // momentum observer, per unit mass, world
   Eigen::Vector3d external_force_ = Eigen::Vector3d::Zero(), external_torque_ = Eigen::Vector3d::Zero();
   adjustment::DisturbanceWindow disturbance_;  // the estimate between two solves -> external_force_
-  Eigen::Vector3d arm_force_[2] = {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};  // per unit mass, filtered
-  Eigen::Vector3d arm_world_[2] = {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};  // arm F/T force, world
   int anchor_ = 0;  // the odometry's anchor foot (0 = left)
   long tick_ = 0;
   robot::JointVector posture_ = robot::JointVector::Zero();  // the nominal posture of the last step()
