@@ -7,6 +7,7 @@
 #include "stylewalk/robot/MujocoModel.hpp"
 #include "stylewalk/sim/Push.hpp"
 #include "stylewalk/tuning/KalmanTuning.hpp"
+#include "stylewalk/sim/Plant.hpp"
 #include "stylewalk/walking/Walking.hpp"
 
 namespace sw = stylewalk;

@@ -15,6 +15,7 @@
 #include "stylewalk/robot/MujocoModel.hpp"
 #include "stylewalk/robot/Posture.hpp"
 #include "stylewalk/tuning/KalmanTuning.hpp"
+#include "stylewalk/walking/Runner.hpp"
 #include "stylewalk/walking/Walking.hpp"
 #include "config_keys.hpp"
 

@@ -21,6 +21,7 @@
 #include "stylewalk/sim/Renderer.hpp"
 #include "stylewalk/walking/Report.hpp"
 #include "stylewalk/walking/Stand.hpp"
+#include "stylewalk/walking/Runner.hpp"
 #include "stylewalk/walking/Walking.hpp"
 
 namespace sw = stylewalk;

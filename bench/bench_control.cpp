@@ -8,6 +8,7 @@
 #include <chrono>
 
 #include "../tests/math/IpoptQp.hpp"
+#include "stylewalk/walking/Runner.hpp"
 #include "stylewalk/walking/Walking.hpp"
 
 namespace sw = stylewalk;

@@ -9,6 +9,7 @@
 #include <filesystem>
 
 #include "stylewalk/io/Config.hpp"
+#include "stylewalk/walking/Runner.hpp"
 #include "stylewalk/walking/Walking.hpp"
 
 namespace sw = stylewalk;

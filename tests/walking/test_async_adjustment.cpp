@@ -8,6 +8,7 @@
 
 #include "stylewalk/generation/SimplePlanner.hpp"
 #include "stylewalk/walking/AsyncAdjustment.hpp"
+#include "stylewalk/walking/Runner.hpp"
 #include "stylewalk/walking/Walking.hpp"
 
 namespace sw = stylewalk;

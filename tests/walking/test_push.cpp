@@ -8,6 +8,7 @@
 #include <iostream>
 
 #include "stylewalk/io/TickLog.hpp"
+#include "stylewalk/walking/Runner.hpp"
 #include "stylewalk/walking/Walking.hpp"
 
 namespace sw = stylewalk;

@@ -3,6 +3,7 @@
 
 #include "stylewalk/io/TickLog.hpp"
 #include "stylewalk/robot/Posture.hpp"
+#include "stylewalk/walking/Runner.hpp"
 #include "stylewalk/walking/Stand.hpp"
 
 namespace sw = stylewalk;

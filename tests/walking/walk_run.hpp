@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <string>
 
+#include "stylewalk/walking/Runner.hpp"
 #include "stylewalk/walking/Walking.hpp"
 
 namespace stylewalk::testing {

@@ -10,6 +10,7 @@ namespace stylewalk::robot {
 inline constexpr int kJoints = 26;
 inline constexpr int kDofs = 6 + kJoints;  // floating base + joints
 using JointVector = Eigen::Matrix<double, kJoints, 1>;
+using Vector6d = Eigen::Matrix<double, 6, 1>;
 
 inline constexpr std::array<std::string_view, kJoints> kJointNames = {
     "l_hip_pitch",      "l_hip_roll",      "l_hip_yaw",      "l_knee",   "l_ankle_pitch",    "l_ankle_roll",

@@ -20,7 +20,6 @@
 
 namespace stylewalk::robot {
 
-using Vector6d = Eigen::Matrix<double, 6, 1>;
 using DofVector = Eigen::Matrix<double, kDofs, 1>;
 using Jacobian = Eigen::Matrix<double, 6, kDofs>;
 using ComJacobian = Eigen::Matrix<double, 3, kDofs>;

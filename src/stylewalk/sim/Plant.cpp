@@ -202,10 +202,10 @@ double Plant::encoderReading(int joint, std::mt19937_64& rng, std::normal_distri
   return res > 0 ? res * std::round(q / res) : q;
 }
 
-Wrench Plant::readFt(FtSensor& ft) {
+robot::Wrench Plant::readFt(FtSensor& ft) {
   const double* s = data_->sensordata;
   const NoiseParams& n = params_.noise;
-  Wrench w;
+  robot::Wrench w;
   for (int a = 0; a < 3; ++a) {
     // MuJoCo reports the wrench of the proximal body on the distal one; we report its opposite.
     w.force[a] = -s[ft.force_adr + a] + ft.bias.force[a] + gauss(n.ft_force_std_n);
@@ -237,7 +237,7 @@ void Plant::readSensors() {
 void Plant::readTruth() {
   const mjModel* m = model_.get();
   const mjData* d = data_.get();
-  TrueState& t = truth_;
+  robot::TrueState& t = truth_;
   t.t = d->time;
   t.base_pos = Eigen::Map<const Eigen::Vector3d>(d->qpos);
   t.base_quat = Eigen::Quaterniond(d->qpos[3], d->qpos[4], d->qpos[5], d->qpos[6]);

@@ -6,6 +6,7 @@
 
 #include "stylewalk/io/Config.hpp"
 #include "stylewalk/robot/RobotModel.hpp"
+#include "stylewalk/robot/State.hpp"
 #include "stylewalk/sim/Push.hpp"
 
 namespace stylewalk::sim {
@@ -38,33 +39,6 @@ struct PlantParams {
   int substeps() const;
 };
 
-struct Wrench {
-  Eigen::Vector3d force = Eigen::Vector3d::Zero();
-  Eigen::Vector3d torque = Eigen::Vector3d::Zero();
-};
-
-// What the controller gets. F/T wrench = the wrench the distal side (foot, arm) exerts on the proximal side,
-// in the sensor frame about its origin; for a foot that is the ground reaction, in the sole frame.
-struct Sensors {
-  double t = 0;
-  robot::JointVector s = robot::JointVector::Zero();  // encoders
-  Eigen::Vector3d gyro = Eigen::Vector3d::Zero(), acc = Eigen::Vector3d::Zero();  // base IMU, IMU frame
-  Eigen::Quaterniond imu_orientation = Eigen::Quaterniond::Identity();           // world_R_imu
-  Wrench l_foot, r_foot, l_arm, r_arm;
-};
-
-// Ground truth for evaluation and logging.
-struct TrueState {
-  double t = 0;
-  Eigen::Vector3d base_pos = Eigen::Vector3d::Zero();
-  Eigen::Quaterniond base_quat = Eigen::Quaterniond::Identity();
-  robot::Vector6d base_twist = robot::Vector6d::Zero();  // mixed, see RobotModel
-  robot::JointVector s = robot::JointVector::Zero(), ds = robot::JointVector::Zero();
-  Eigen::Vector3d com = Eigen::Vector3d::Zero(), com_vel = Eigen::Vector3d::Zero();
-  Eigen::Vector3d l_contact_force = Eigen::Vector3d::Zero(), r_contact_force = Eigen::Vector3d::Zero();  // world
-  int l_contacts = 0, r_contacts = 0;
-};
-
 // One physics step's joint readings (Plant::recordJointSamples): the encoders as the controller would read them
 // and the true joint positions and velocities.
 struct JointSample {
@@ -93,8 +67,8 @@ class Plant {
   void recordJointSamples(bool on) { record_ = on; }
   const std::vector<JointSample>& jointSamples() const { return samples_; }  // of the last step()
 
-  const Sensors& sensors() const { return sensors_; }
-  const TrueState& truth() const { return truth_; }
+  const robot::Sensors& sensors() const { return sensors_; }
+  const robot::TrueState& truth() const { return truth_; }
   bool fallen() const { return fall_time_ >= 0; }
   double fallTime() const { return fall_time_; }
   double time() const;
@@ -111,14 +85,14 @@ class Plant {
   };
   struct FtSensor {
     int force_adr, torque_adr;
-    Wrench bias;
+    robot::Wrench bias;
   };
 
   void applyPushes();
   void readSensors();
   void readTruth();
   void detectFall();
-  Wrench readFt(FtSensor& ft);
+  robot::Wrench readFt(FtSensor& ft);
   double gauss(double std) { return std > 0 ? std * normal_(rng_) : 0.0; }
   double encoderReading(int joint, std::mt19937_64& rng, std::normal_distribution<double>& normal);
   void recordSample(bool last);
@@ -138,8 +112,8 @@ class Plant {
   double fall_time_ = -1;
   std::mt19937_64 rng_;
   std::normal_distribution<double> normal_{0.0, 1.0};
-  Sensors sensors_;
-  TrueState truth_;
+  robot::Sensors sensors_;
+  robot::TrueState truth_;
   bool record_ = false;
   std::vector<JointSample> samples_;
   std::mt19937_64 sample_rng_;

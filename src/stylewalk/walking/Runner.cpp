@@ -34,8 +34,8 @@ std::vector<std::string> logColumns() {
 }
 
 void fillRow(const sim::Plant& plant, const robot::JointVector& ref, std::vector<double>& r) {
-  const sim::TrueState& t = plant.truth();
-  const sim::Sensors& s = plant.sensors();
+  const robot::TrueState& t = plant.truth();
+  const robot::Sensors& s = plant.sensors();
   size_t i = 0;
   auto put = [&](auto const& v) {
     for (int k = 0; k < v.size(); ++k) r[i++] = v[k];
@@ -70,7 +70,7 @@ class SlipMeter {
     for (int c = 0; c < 4; ++c) corner_[c] = {(c & 1 ? -1 : 1) * r.half_length, (c & 2 ? -1 : 1) * r.half_width, 0};
   }
   // Writes x, y, z, yaw, tilt (angle of the sole normal from vertical) of both true soles.
-  void update(const sim::TrueState& t, double* out, bool measure) {
+  void update(const robot::TrueState& t, double* out, bool measure) {
     kin_.setState(t.base_pos, t.base_quat, t.s);
     const int contacts[2] = {t.l_contacts, t.r_contacts};
     const double fz[2] = {t.l_contact_force.z(), t.r_contact_force.z()};
@@ -185,7 +185,7 @@ nlohmann::json run(sim::Plant& plant, Controller& controller, const RunOptions& 
     }
     plant.step(ref, ref_vel);
     fillRow(plant, ref, row);
-    const sim::TrueState& t = plant.truth();
+    const robot::TrueState& t = plant.truth();
     if (!plant.fallen()) controller.observe(t);  // the metrics end at a fall
     slip.update(t, row.data() + sole_columns, !plant.fallen());
     if (k % log_every == 0) {
@@ -218,7 +218,7 @@ nlohmann::json run(sim::Plant& plant, Controller& controller, const RunOptions& 
   for (const char* layer : {"control", "adjustment", "generation"})
     misses[layer] = timings.contains(layer) ? timings[layer]["deadline_misses"] : nlohmann::json(nullptr);
 
-  const sim::TrueState& end = plant.truth();
+  const robot::TrueState& end = plant.truth();
   const double sim_time = plant.time() - t0;
   nlohmann::json pushes = nlohmann::json::array();
   for (const auto& p : o.pushes) {

@@ -122,7 +122,7 @@ Walking::Walking(robot::MjModelPtr model, const WalkingParams& p, double control
   }
 }
 
-int Walking::anchorFoot(double t, const sim::Sensors& sensors) {
+int Walking::anchorFoot(double t, const robot::Sensors& sensors) {
   // the foot on the ground; in double support the more loaded one (with hysteresis): the foot about to lift
   // must not stay the anchor while it unloads, or its motion shows up as CoM velocity
   constexpr double kHysteresis = 50;  // N
@@ -171,7 +171,7 @@ int Walking::landings(double t) const {
   return n;
 }
 
-void Walking::estimateExternalWrench(const sim::Sensors& s) {
+void Walking::estimateExternalWrench(const robot::Sensors& s) {
   estimation::WrenchReadings r;
   r.foot_force[0] = s.l_foot.force, r.foot_force[1] = s.r_foot.force;
   r.sole_rotation[0] = odometry_.sole(0).linear(), r.sole_rotation[1] = odometry_.sole(1).linear();
@@ -259,7 +259,7 @@ void Walking::applySolution(const adjustment::MpcSolution& sol, double t_solve, 
   }
 }
 
-void Walking::step(const sim::Sensors& sensors, robot::JointVector& s_ref, robot::JointVector& ds_ref) {
+void Walking::step(const robot::Sensors& sensors, robot::JointVector& s_ref, robot::JointVector& ds_ref) {
   const auto t_start = std::chrono::steady_clock::now();
   const double t = sensors.t;
   if (mann_) regenerate(t);
@@ -347,7 +347,7 @@ void Walking::logValues(double* v) const {
   std::copy(posture_.data(), posture_.data() + robot::kJoints, v);
 }
 
-void Walking::observe(const sim::TrueState& truth) {
+void Walking::observe(const robot::TrueState& truth) {
   constexpr long kEvery = 10;          // ticks between samples (50 Hz at the 500 Hz control)
   constexpr double kFootDown = 20.0;   // N: a foot carrying at least this is on the ground
   if (tick_ % kEvery != 0) return;
@@ -371,7 +371,7 @@ void Walking::observe(const sim::TrueState& truth) {
                  truth.r_contacts > 0 && truth.r_contact_force.z() > kFootDown);
 }
 
-void Walking::addSummary(nlohmann::json& s, const sim::TrueState& end) const {
+void Walking::addSummary(nlohmann::json& s, const robot::TrueState& end) const {
   s["planner"] = mann_ ? "mann" : "simple";
   s["adjust"] = adjustModeName(p_.adjust);
   s["steps"] = mann_ ? landings(end.t) : plan_.swings;

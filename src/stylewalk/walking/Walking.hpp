@@ -12,7 +12,7 @@
 #include "stylewalk/generation/SimplePlanner.hpp"
 #include "stylewalk/walking/AsyncAdjustment.hpp"
 #include "stylewalk/walking/MannNominal.hpp"
-#include "stylewalk/walking/Runner.hpp"
+#include "stylewalk/walking/Controller.hpp"
 
 namespace stylewalk::walking {
 
@@ -57,12 +57,12 @@ class Walking : public Controller {
   // model: the controller's own copy of the robot description; control_dt: the tick.
   Walking(robot::MjModelPtr model, const WalkingParams& p, double control_dt);
 
-  void step(const sim::Sensors& sensors, robot::JointVector& s_ref, robot::JointVector& ds_ref) override;
+  void step(const robot::Sensors& sensors, robot::JointVector& s_ref, robot::JointVector& ds_ref) override;
   void addTimings(io::TimingTable& t) const override;
   std::vector<std::string> logColumns() const override;
   void logValues(double* out) const override;
-  void observe(const sim::TrueState& truth) override;  // the joystick tracking (mann)
-  void addSummary(nlohmann::json& summary, const sim::TrueState& end) const override;
+  void observe(const robot::TrueState& truth) override;  // the joystick tracking (mann)
+  void addSummary(nlohmann::json& summary, const robot::TrueState& end) const override;
   void finish() override;  // waits for a running NMPC solve and counts its time (threaded)
   JointVelocityEstimates jointVelocityEstimates() const override {
     return {&kalman_.velocity(), &odometry_.fdJointVelocity()};
@@ -73,7 +73,7 @@ class Walking : public Controller {
   const math::QpProblem& lastIkProblem() const { return control_.ik().lastProblem(); }
 
  private:
-  int anchorFoot(double t, const sim::Sensors& sensors);
+  int anchorFoot(double t, const robot::Sensors& sensors);
   void regenerate(double t);  // MANN: the next generated trajectory into the nominal and the control plan
   int landings(double t) const;  // touchdowns of the control plan up to t
   double adjust(double t);        // lockstep: one NMPC solve in this tick; returns its time, ms
@@ -82,7 +82,7 @@ class Walking : public Controller {
   int adjustmentIterations(double t) const;        // the iteration limit of that solve (fault injection)
   // the solution of the solve at t_solve, on `nominal`, into the control plan at t_now (>= t_solve)
   void applySolution(const adjustment::MpcSolution& sol, double t_solve, double t_now, const control::Plan& nominal);
-  void estimateExternalWrench(const sim::Sensors& sensors);
+  void estimateExternalWrench(const robot::Sensors& sensors);
 
   WalkingParams p_;
   double dt_;
