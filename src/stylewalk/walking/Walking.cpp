@@ -317,34 +317,53 @@ void Walking::addTimings(io::TimingTable& t) const {
   if (mann_) t.insert_or_assign("generation", mann_->timing());
 }
 
+// Every column once, as (name, value) pairs, so that names and values cannot drift apart; the joints' columns
+// as (prefix, vector). Before the first tick the values are a default control output's.
+template <class Field, class Joints>
+void Walking::logFields(Field&& field, Joints&& joints) const {
+  static const control::ControlOutput kNone{};
+  const control::ControlOutput& o = out_ ? *out_ : kNone;
+  const auto& r = o.reference;
+  field("com_ref_x", r.com.x()), field("com_ref_y", r.com.y()), field("com_ref_z", r.com.z());
+  field("com_des_x", o.com_des.x()), field("com_des_y", o.com_des.y());
+  field("com_meas_x", feedback_.com_xy.x()), field("com_meas_y", feedback_.com_xy.y());
+  field("zmp_ref_x", r.zmp.x()), field("zmp_ref_y", r.zmp.y());
+  field("zmp_meas_x", feedback_.zmp_valid ? feedback_.zmp.x() : r.zmp.x());
+  field("zmp_meas_y", feedback_.zmp_valid ? feedback_.zmp.y() : r.zmp.y());
+  for (int f = 0; f < 2; ++f) {
+    const Eigen::Vector3d p = o.feet[f].pose.translation();
+    field(f == 0 ? "l_foot_des_x" : "r_foot_des_x", p.x());
+    field(f == 0 ? "l_foot_des_y" : "r_foot_des_y", p.y());
+    field(f == 0 ? "l_foot_des_z" : "r_foot_des_z", p.z());
+  }
+  field("l_foot_des_yaw", math::yawOf(o.feet[0].pose.linear()));
+  field("r_foot_des_yaw", math::yawOf(o.feet[1].pose.linear()));
+  field("ik_status", static_cast<double>(o.ik_status));
+  field("ext_fx", external_force_.x()), field("ext_fy", external_force_.y()), field("ext_fz", external_force_.z());
+  field("obs_fx", wrench_.observed().x()), field("obs_fy", wrench_.observed().y());
+  for (int k = 0; k < 2; ++k) {
+    const Eigen::Vector3d& a = wrench_.armForceWorld(k);
+    field(k == 0 ? "l_arm_fx" : "r_arm_fx", a.x());
+    field(k == 0 ? "l_arm_fy" : "r_arm_fy", a.y());
+    field(k == 0 ? "l_arm_fz" : "r_arm_fz", a.z());
+  }
+  field("mpc_failed_solves", static_cast<double>(failed_solves_));
+  joints("posture_", posture_);  // the nominal (postural)
+}
+
 std::vector<std::string> Walking::logColumns() const {
-  std::vector<std::string> c = {
-      "com_ref_x", "com_ref_y", "com_ref_z", "com_des_x", "com_des_y", "com_meas_x", "com_meas_y",
-      "zmp_ref_x", "zmp_ref_y", "zmp_meas_x", "zmp_meas_y", "l_foot_des_x", "l_foot_des_y", "l_foot_des_z",
-      "r_foot_des_x", "r_foot_des_y", "r_foot_des_z", "l_foot_des_yaw", "r_foot_des_yaw", "ik_status", "ext_fx", "ext_fy", "ext_fz", "obs_fx", "obs_fy",
-      "l_arm_fx", "l_arm_fy", "l_arm_fz", "r_arm_fx", "r_arm_fy", "r_arm_fz", "mpc_failed_solves"};
-  for (const auto name : robot::kJointNames) c.push_back("posture_" + std::string(name));  // the nominal (postural)
+  std::vector<std::string> c;
+  logFields([&](const char* name, double) { c.emplace_back(name); },
+            [&](const char* prefix, const robot::JointVector&) {
+              for (const auto name : robot::kJointNames) c.push_back(prefix + std::string(name));
+            });
   return c;
 }
 
 void Walking::logValues(double* v) const {
   if (!out_) return;
-  const auto& r = out_->reference;
-  const double values[] = {r.com.x(), r.com.y(), r.com.z(), out_->com_des.x(), out_->com_des.y(),
-                           feedback_.com_xy.x(), feedback_.com_xy.y(), r.zmp.x(), r.zmp.y(),
-                           feedback_.zmp_valid ? feedback_.zmp.x() : r.zmp.x(),
-                           feedback_.zmp_valid ? feedback_.zmp.y() : r.zmp.y(),
-                           out_->feet[0].pose.translation().x(), out_->feet[0].pose.translation().y(),
-                           out_->feet[0].pose.translation().z(), out_->feet[1].pose.translation().x(),
-                           out_->feet[1].pose.translation().y(), out_->feet[1].pose.translation().z(),
-                           math::yawOf(out_->feet[0].pose.linear()), math::yawOf(out_->feet[1].pose.linear()),
-                           static_cast<double>(out_->ik_status), external_force_.x(), external_force_.y(),
-                           external_force_.z(), wrench_.observed().x(), wrench_.observed().y(), wrench_.armForceWorld(0).x(),
-                           wrench_.armForceWorld(0).y(), wrench_.armForceWorld(0).z(), wrench_.armForceWorld(1).x(),
-                           wrench_.armForceWorld(1).y(), wrench_.armForceWorld(1).z(),
-                           static_cast<double>(failed_solves_)};
-  v = std::copy(std::begin(values), std::end(values), v);
-  std::copy(posture_.data(), posture_.data() + robot::kJoints, v);
+  logFields([&](const char*, double value) { *v++ = value; },
+            [&](const char*, const robot::JointVector& q) { v = std::copy(q.data(), q.data() + robot::kJoints, v); });
 }
 
 void Walking::observe(const robot::TrueState& truth) {
