@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <initializer_list>
 #include <iomanip>
 #include <sstream>
 #include <thread>
@@ -17,46 +18,56 @@ namespace stylewalk::walking {
 
 namespace {
 
+// Every column the runner fills, once, as field(name, value) and joints(prefix, q), so that names and values
+// cannot drift apart (plant nullptr: the names, with zeros). The soles' columns follow; the SlipMeter fills them.
+template <class Field, class Joints>
+void rowFields(const sim::Plant* plant, const robot::JointVector& ref, Field&& field, Joints&& joints) {
+  static const robot::TrueState kNoTruth{};
+  static const robot::Sensors kNoSensors{};
+  static const Eigen::Vector3d kNoPush = Eigen::Vector3d::Zero();
+  const robot::TrueState& t = plant ? plant->truth() : kNoTruth;
+  const robot::Sensors& s = plant ? plant->sensors() : kNoSensors;
+  const auto vec = [&](std::initializer_list<const char*> names, const Eigen::Vector3d& v) {
+    int k = 0;
+    for (const char* n : names) field(n, v[k++]);
+  };
+  field("t", t.t);
+  vec({"base_x", "base_y", "base_z"}, t.base_pos);
+  field("base_qw", t.base_quat.w()), field("base_qx", t.base_quat.x());
+  field("base_qy", t.base_quat.y()), field("base_qz", t.base_quat.z());
+  joints("s_", t.s);
+  joints("sref_", ref);
+  vec({"com_x", "com_y", "com_z"}, t.com);
+  vec({"comvel_x", "comvel_y", "comvel_z"}, t.com_vel);
+  vec({"l_contact_fx", "l_contact_fy", "l_contact_fz"}, t.l_contact_force);
+  field("l_contacts", t.l_contacts);
+  vec({"l_foot_ft_fx", "l_foot_ft_fy", "l_foot_ft_fz"}, s.l_foot.force);
+  vec({"l_foot_ft_tx", "l_foot_ft_ty", "l_foot_ft_tz"}, s.l_foot.torque);
+  vec({"r_contact_fx", "r_contact_fy", "r_contact_fz"}, t.r_contact_force);
+  field("r_contacts", t.r_contacts);
+  vec({"r_foot_ft_fx", "r_foot_ft_fy", "r_foot_ft_fz"}, s.r_foot.force);
+  vec({"r_foot_ft_tx", "r_foot_ft_ty", "r_foot_ft_tz"}, s.r_foot.torque);
+  vec({"push_fx", "push_fy", "push_fz"}, plant ? plant->pushForce() : kNoPush);
+  field("fallen", plant && plant->fallen() ? 1.0 : 0.0);
+}
+
 std::vector<std::string> logColumns() {
-  std::vector<std::string> c = {"t", "base_x", "base_y", "base_z", "base_qw", "base_qx", "base_qy", "base_qz"};
-  for (auto n : robot::kJointNames) c.push_back("s_" + std::string(n));
-  for (auto n : robot::kJointNames) c.push_back("sref_" + std::string(n));
-  for (auto n : {"com_x", "com_y", "com_z", "comvel_x", "comvel_y", "comvel_z"}) c.push_back(n);
-  for (auto side : {"l", "r"}) {
-    for (auto a : {"fx", "fy", "fz"}) c.push_back(std::string(side) + "_contact_" + a);
-    c.push_back(std::string(side) + "_contacts");
-    for (auto a : {"fx", "fy", "fz", "tx", "ty", "tz"}) c.push_back(std::string(side) + "_foot_ft_" + a);
-  }
-  for (auto n : {"push_fx", "push_fy", "push_fz", "fallen"}) c.push_back(n);
+  std::vector<std::string> c;
+  rowFields(
+      nullptr, robot::JointVector::Zero(), [&](const char* name, double) { c.emplace_back(name); },
+      [&](const char* prefix, const robot::JointVector&) {
+        for (auto n : robot::kJointNames) c.push_back(prefix + std::string(n));
+      });
   for (auto side : {"l", "r"})
     for (auto a : {"x", "y", "z", "yaw", "tilt"}) c.push_back(std::string(side) + "_sole_" + a);
   return c;
 }
 
 void fillRow(const sim::Plant& plant, const robot::JointVector& ref, std::vector<double>& r) {
-  const robot::TrueState& t = plant.truth();
-  const robot::Sensors& s = plant.sensors();
-  size_t i = 0;
-  auto put = [&](auto const& v) {
-    for (int k = 0; k < v.size(); ++k) r[i++] = v[k];
-  };
-  r[i++] = t.t;
-  put(t.base_pos);
-  r[i++] = t.base_quat.w(), r[i++] = t.base_quat.x(), r[i++] = t.base_quat.y(), r[i++] = t.base_quat.z();
-  put(t.s);
-  put(ref);
-  put(t.com);
-  put(t.com_vel);
-  put(t.l_contact_force);
-  r[i++] = t.l_contacts;
-  put(s.l_foot.force);
-  put(s.l_foot.torque);
-  put(t.r_contact_force);
-  r[i++] = t.r_contacts;
-  put(s.r_foot.force);
-  put(s.r_foot.torque);
-  put(plant.pushForce());
-  r[i++] = plant.fallen() ? 1.0 : 0.0;
+  double* v = r.data();
+  rowFields(
+      &plant, ref, [&](const char*, double value) { *v++ = value; },
+      [&](const char*, const robot::JointVector& q) { v = std::copy(q.data(), q.data() + robot::kJoints, v); });
 }
 
 // Slip of each foot while it carries weight (true state), over every stance, also one on an edge or a corner:
