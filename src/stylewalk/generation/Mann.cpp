@@ -55,10 +55,9 @@ long elements(const std::vector<int>& shape) {
   return n;
 }
 
-// Bytes of `file` after the stream's position.
-std::uintmax_t remaining(std::ifstream& in, const std::filesystem::path& file) {
+// Bytes of a file of `size` bytes after the stream's position.
+std::uintmax_t remaining(std::ifstream& in, std::uintmax_t size) {
   const auto at = static_cast<std::uintmax_t>(in.tellg());
-  const auto size = std::filesystem::file_size(file);
   return size > at ? size - at : 0;
 }
 
@@ -177,6 +176,7 @@ MannWeights readMann(const std::filesystem::path& file) {
   const std::string origin = file.string();
   std::ifstream in(file, std::ios::binary);
   if (!in) throw io::InputError("cannot read model file " + origin);
+  const auto size = std::filesystem::file_size(file);
   std::string line;
   std::getline(in, line);
   const Json j = Json::parse(line, nullptr, false);
@@ -199,7 +199,7 @@ MannWeights readMann(const std::filesystem::path& file) {
       const auto name = list[i].at("name").get<std::string>();
       const auto shape = list[i].at("shape").get<std::vector<int>>();
       if (name != expected[i].name) throw io::InputError(origin + ": tensor " + std::to_string(i) + " is '" + name + "', expected '" + expected[i].name + "'");
-      checkShape(origin, name, shape, expected[i].shape.size(), remaining(in, file));
+      checkShape(origin, name, shape, expected[i].shape.size(), remaining(in, size));
       std::vector<float> data(static_cast<size_t>(elements(shape)));
       in.read(reinterpret_cast<char*>(data.data()), static_cast<std::streamsize>(data.size() * sizeof(float)));
       if (!in) throw io::InputError(origin + ": truncated at tensor '" + name + "'");

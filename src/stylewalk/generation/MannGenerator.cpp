@@ -112,7 +112,7 @@ void MannTrajectoryGenerator::advance(GenerationState& x, const DesiredTrajector
     // low swings would otherwise give (a foot lifting before the other has landed)
     const bool support = x.inContact(1 - f);
     const double speed = support ? (P.sole[f].translation().head<2>() - sole_before[f]).norm() / kNetworkPeriod : 0.0;
-    const bool now = was && !support ? true : x.trigger[f].update(P.lowest_corner[f], speed, kNetworkPeriod);
+    const bool now = (was && !support) || x.trigger[f].update(P.lowest_corner[f], speed, kNetworkPeriod);
     if (was && !now) {
       x.contact[f].t_off = x.t;
       feet[f].steps.back().t_off = x.t;

@@ -12,16 +12,17 @@
 #include "stylewalk/io/Files.hpp"
 #include "stylewalk/io/Progress.hpp"
 #include "stylewalk/io/TickLog.hpp"
+#include "stylewalk/walking/LogColumns.hpp"
 #include "stylewalk/math/SO3.hpp"
 
 namespace stylewalk::walking {
 
 namespace {
 
-// Every column the runner fills, once, as field(name, value) and joints(prefix, q), so that names and values
-// cannot drift apart (plant nullptr: the names, with zeros). The soles' columns follow; the SlipMeter fills them.
-template <class Field, class Joints>
-void rowFields(const sim::Plant* plant, const robot::JointVector& ref, Field&& field, Joints&& joints) {
+// Every column the runner fills, once, as sink.field(name, value) and sink.joints(prefix, q)
+// (walking/LogColumns.hpp; plant nullptr: the names, with zeros). The soles' columns follow; the SlipMeter fills them.
+template <class Sink>
+void rowFields(const sim::Plant* plant, const robot::JointVector& ref, Sink&& sink) {
   static const robot::TrueState kNoTruth{};
   static const robot::Sensors kNoSensors{};
   static const Eigen::Vector3d kNoPush = Eigen::Vector3d::Zero();
@@ -29,45 +30,38 @@ void rowFields(const sim::Plant* plant, const robot::JointVector& ref, Field&& f
   const robot::Sensors& s = plant ? plant->sensors() : kNoSensors;
   const auto vec = [&](std::initializer_list<const char*> names, const Eigen::Vector3d& v) {
     int k = 0;
-    for (const char* n : names) field(n, v[k++]);
+    for (const char* n : names) sink.field(n, v[k++]);
   };
-  field("t", t.t);
+  sink.field("t", t.t);
   vec({"base_x", "base_y", "base_z"}, t.base_pos);
-  field("base_qw", t.base_quat.w()), field("base_qx", t.base_quat.x());
-  field("base_qy", t.base_quat.y()), field("base_qz", t.base_quat.z());
-  joints("s_", t.s);
-  joints("sref_", ref);
+  sink.field("base_qw", t.base_quat.w()), sink.field("base_qx", t.base_quat.x());
+  sink.field("base_qy", t.base_quat.y()), sink.field("base_qz", t.base_quat.z());
+  sink.joints("s_", t.s);
+  sink.joints("sref_", ref);
   vec({"com_x", "com_y", "com_z"}, t.com);
   vec({"comvel_x", "comvel_y", "comvel_z"}, t.com_vel);
   vec({"l_contact_fx", "l_contact_fy", "l_contact_fz"}, t.l_contact_force);
-  field("l_contacts", t.l_contacts);
+  sink.field("l_contacts", t.l_contacts);
   vec({"l_foot_ft_fx", "l_foot_ft_fy", "l_foot_ft_fz"}, s.l_foot.force);
   vec({"l_foot_ft_tx", "l_foot_ft_ty", "l_foot_ft_tz"}, s.l_foot.torque);
   vec({"r_contact_fx", "r_contact_fy", "r_contact_fz"}, t.r_contact_force);
-  field("r_contacts", t.r_contacts);
+  sink.field("r_contacts", t.r_contacts);
   vec({"r_foot_ft_fx", "r_foot_ft_fy", "r_foot_ft_fz"}, s.r_foot.force);
   vec({"r_foot_ft_tx", "r_foot_ft_ty", "r_foot_ft_tz"}, s.r_foot.torque);
   vec({"push_fx", "push_fy", "push_fz"}, plant ? plant->pushForce() : kNoPush);
-  field("fallen", plant && plant->fallen() ? 1.0 : 0.0);
+  sink.field("fallen", plant && plant->fallen() ? 1.0 : 0.0);
 }
 
 std::vector<std::string> logColumns() {
   std::vector<std::string> c;
-  rowFields(
-      nullptr, robot::JointVector::Zero(), [&](const char* name, double) { c.emplace_back(name); },
-      [&](const char* prefix, const robot::JointVector&) {
-        for (auto n : robot::kJointNames) c.push_back(prefix + std::string(n));
-      });
+  rowFields(nullptr, robot::JointVector::Zero(), ColumnNames{c});
   for (auto side : {"l", "r"})
     for (auto a : {"x", "y", "z", "yaw", "tilt"}) c.push_back(std::string(side) + "_sole_" + a);
   return c;
 }
 
 void fillRow(const sim::Plant& plant, const robot::JointVector& ref, std::vector<double>& r) {
-  double* v = r.data();
-  rowFields(
-      &plant, ref, [&](const char*, double value) { *v++ = value; },
-      [&](const char*, const robot::JointVector& q) { v = std::copy(q.data(), q.data() + robot::kJoints, v); });
+  rowFields(&plant, ref, ColumnValues{r.data()});
 }
 
 // Slip of each foot while it carries weight (true state), over every stance, also one on an edge or a corner:

@@ -6,6 +6,8 @@
 #include <string_view>
 #include <utility>
 
+#include "stylewalk/walking/LogColumns.hpp"
+
 namespace stylewalk::walking {
 
 namespace {
@@ -319,51 +321,47 @@ void Walking::addTimings(io::TimingTable& t) const {
 
 // Every column once, as (name, value) pairs, so that names and values cannot drift apart; the joints' columns
 // as (prefix, vector). Before the first tick the values are a default control output's.
-template <class Field, class Joints>
-void Walking::logFields(Field&& field, Joints&& joints) const {
+template <class Sink>
+void Walking::logFields(Sink&& sink) const {
   static const control::ControlOutput kNone{};
   const control::ControlOutput& o = out_ ? *out_ : kNone;
   const auto& r = o.reference;
-  field("com_ref_x", r.com.x()), field("com_ref_y", r.com.y()), field("com_ref_z", r.com.z());
-  field("com_des_x", o.com_des.x()), field("com_des_y", o.com_des.y());
-  field("com_meas_x", feedback_.com_xy.x()), field("com_meas_y", feedback_.com_xy.y());
-  field("zmp_ref_x", r.zmp.x()), field("zmp_ref_y", r.zmp.y());
-  field("zmp_meas_x", feedback_.zmp_valid ? feedback_.zmp.x() : r.zmp.x());
-  field("zmp_meas_y", feedback_.zmp_valid ? feedback_.zmp.y() : r.zmp.y());
+  sink.field("com_ref_x", r.com.x()), sink.field("com_ref_y", r.com.y()), sink.field("com_ref_z", r.com.z());
+  sink.field("com_des_x", o.com_des.x()), sink.field("com_des_y", o.com_des.y());
+  sink.field("com_meas_x", feedback_.com_xy.x()), sink.field("com_meas_y", feedback_.com_xy.y());
+  sink.field("zmp_ref_x", r.zmp.x()), sink.field("zmp_ref_y", r.zmp.y());
+  sink.field("zmp_meas_x", feedback_.zmp_valid ? feedback_.zmp.x() : r.zmp.x());
+  sink.field("zmp_meas_y", feedback_.zmp_valid ? feedback_.zmp.y() : r.zmp.y());
   for (int f = 0; f < 2; ++f) {
     const Eigen::Vector3d p = o.feet[f].pose.translation();
-    field(f == 0 ? "l_foot_des_x" : "r_foot_des_x", p.x());
-    field(f == 0 ? "l_foot_des_y" : "r_foot_des_y", p.y());
-    field(f == 0 ? "l_foot_des_z" : "r_foot_des_z", p.z());
+    sink.field(f == 0 ? "l_foot_des_x" : "r_foot_des_x", p.x());
+    sink.field(f == 0 ? "l_foot_des_y" : "r_foot_des_y", p.y());
+    sink.field(f == 0 ? "l_foot_des_z" : "r_foot_des_z", p.z());
   }
-  field("l_foot_des_yaw", math::yawOf(o.feet[0].pose.linear()));
-  field("r_foot_des_yaw", math::yawOf(o.feet[1].pose.linear()));
-  field("ik_status", static_cast<double>(o.ik_status));
-  field("ext_fx", external_force_.x()), field("ext_fy", external_force_.y()), field("ext_fz", external_force_.z());
-  field("obs_fx", wrench_.observed().x()), field("obs_fy", wrench_.observed().y());
+  sink.field("l_foot_des_yaw", math::yawOf(o.feet[0].pose.linear()));
+  sink.field("r_foot_des_yaw", math::yawOf(o.feet[1].pose.linear()));
+  sink.field("ik_status", static_cast<double>(o.ik_status));
+  sink.field("ext_fx", external_force_.x()), sink.field("ext_fy", external_force_.y()), sink.field("ext_fz", external_force_.z());
+  sink.field("obs_fx", wrench_.observed().x()), sink.field("obs_fy", wrench_.observed().y());
   for (int k = 0; k < 2; ++k) {
     const Eigen::Vector3d& a = wrench_.armForceWorld(k);
-    field(k == 0 ? "l_arm_fx" : "r_arm_fx", a.x());
-    field(k == 0 ? "l_arm_fy" : "r_arm_fy", a.y());
-    field(k == 0 ? "l_arm_fz" : "r_arm_fz", a.z());
+    sink.field(k == 0 ? "l_arm_fx" : "r_arm_fx", a.x());
+    sink.field(k == 0 ? "l_arm_fy" : "r_arm_fy", a.y());
+    sink.field(k == 0 ? "l_arm_fz" : "r_arm_fz", a.z());
   }
-  field("mpc_failed_solves", static_cast<double>(failed_solves_));
-  joints("posture_", posture_);  // the nominal (postural)
+  sink.field("mpc_failed_solves", static_cast<double>(failed_solves_));
+  sink.joints("posture_", posture_);  // the nominal (postural)
 }
 
 std::vector<std::string> Walking::logColumns() const {
   std::vector<std::string> c;
-  logFields([&](const char* name, double) { c.emplace_back(name); },
-            [&](const char* prefix, const robot::JointVector&) {
-              for (const auto name : robot::kJointNames) c.push_back(prefix + std::string(name));
-            });
+  logFields(ColumnNames{c});
   return c;
 }
 
 void Walking::logValues(double* v) const {
   if (!out_) return;
-  logFields([&](const char*, double value) { *v++ = value; },
-            [&](const char*, const robot::JointVector& q) { v = std::copy(q.data(), q.data() + robot::kJoints, v); });
+  logFields(ColumnValues{v});
 }
 
 void Walking::observe(const robot::TrueState& truth) {

@@ -83,8 +83,8 @@ class Walking : public Controller {
   // the solution of the solve at t_solve, on `nominal`, into the control plan at t_now (>= t_solve)
   void applySolution(const adjustment::MpcSolution& sol, double t_solve, double t_now, const control::Plan& nominal);
   void estimateExternalWrench(const robot::Sensors& sensors);
-  template <class Field, class Joints>
-  void logFields(Field&& field, Joints&& joints) const;  // every log column: field(name, value), joints(prefix, q)
+  template <class Sink>
+  void logFields(Sink&& sink) const;  // every log column, into ColumnNames or ColumnValues
 
   WalkingParams p_;
   double dt_;
