@@ -81,3 +81,17 @@ TEST(Config, ArraysOfTablesAreReadByIndex) {
   EXPECT_NE(messageOf([&] { c.tables("x.v"); }).find("key 'x.v': expected an array of tables"), std::string::npos);
   EXPECT_NE(messageOf([&] { c.tables("x"); }).find("key 'x'"), std::string::npos);
 }
+
+TEST(Config, GroupsReadKeysRelativeToTheirPrefixAndErrorsNameTheWholeKey) {
+  Config c = Config::fromString("[control.ik]\ncom_kp = 2.0\n[control]\nmeasured_tilt = true\nstray = 1\n");
+  stylewalk::io::ConfigGroup control = c.group("control");
+  stylewalk::io::ConfigGroup ik = control.group("ik");
+  EXPECT_DOUBLE_EQ(ik.number("com_kp", 1.0, 0, 10), 2.0);
+  EXPECT_TRUE(control.boolean("measured_tilt", false));
+  EXPECT_TRUE(ik.contains("com_kp"));
+  EXPECT_FALSE(ik.contains("measured_tilt"));
+  EXPECT_EQ(ik.full("com_kp"), "control.ik.com_kp");
+  EXPECT_NE(messageOf([&] { ik.number("com_kp", 1.0, 0, 1); }).find("'control.ik.com_kp'"), std::string::npos);
+  // what the groups read counts as read; the key nobody read is still named
+  EXPECT_NE(messageOf([&] { c.rejectUnknown(); }).find("'control.stray'"), std::string::npos);
+}

@@ -43,42 +43,42 @@ void pinBlasThreads() {
 
 CentroidalMpcParams CentroidalMpcParams::fromConfig(io::Config& c) {
   CentroidalMpcParams p;
-  const std::string k = "adjustment.";
-  p.knots = c.integer(k + "knots", p.knots, 2, 200);
-  p.sampling_time = c.number(k + "sampling_time", p.sampling_time, 0.005, 0.5);
-  p.adjustment_prevention_time = c.number(k + "adjustment_prevention_time", p.adjustment_prevention_time, 0, 2);
-  p.friction = c.number(k + "friction", p.friction, 0.01, 2);
-  p.corner_half.x() = c.number(k + "corner_half_length", p.corner_half.x(), 0.001, 0.3);
-  p.corner_half.y() = c.number(k + "corner_half_width", p.corner_half.y(), 0.001, 0.2);
-  p.box_x.x() = c.number(k + "box_x_min", p.box_x.x(), -0.5, 0);
-  p.box_x.y() = c.number(k + "box_x_max", p.box_x.y(), 0, 0.5);
-  p.box_y_outward.x() = c.number(k + "box_y_inward", p.box_y_outward.x(), -0.5, 0);
-  p.box_y_outward.y() = c.number(k + "box_y_outward", p.box_y_outward.y(), 0, 0.5);
+  io::ConfigGroup g = c.group("adjustment");
+  p.knots = g.integer("knots", p.knots, 2, 200);
+  p.sampling_time = g.number("sampling_time", p.sampling_time, 0.005, 0.5);
+  p.adjustment_prevention_time = g.number("adjustment_prevention_time", p.adjustment_prevention_time, 0, 2);
+  p.friction = g.number("friction", p.friction, 0.01, 2);
+  p.corner_half.x() = g.number("corner_half_length", p.corner_half.x(), 0.001, 0.3);
+  p.corner_half.y() = g.number("corner_half_width", p.corner_half.y(), 0.001, 0.2);
+  p.box_x.x() = g.number("box_x_min", p.box_x.x(), -0.5, 0);
+  p.box_x.y() = g.number("box_x_max", p.box_x.y(), 0, 0.5);
+  p.box_y_outward.x() = g.number("box_y_inward", p.box_y_outward.x(), -0.5, 0);
+  p.box_y_outward.y() = g.number("box_y_outward", p.box_y_outward.y(), 0, 0.5);
   for (int a = 0; a < 3; ++a) {
     const std::string ax = std::string(1, "xyz"[a]);
-    p.com_weight[a] = c.number(k + "com_weight_" + ax, p.com_weight[a], 0, 1e6);
-    p.force_rate_weight[a] = c.number(k + "force_rate_weight_" + ax, p.force_rate_weight[a], 0, 1e6);
+    p.com_weight[a] = g.number("com_weight_" + ax, p.com_weight[a], 0, 1e6);
+    p.force_rate_weight[a] = g.number("force_rate_weight_" + ax, p.force_rate_weight[a], 0, 1e6);
   }
-  p.angular_momentum_weight = c.number(k + "angular_momentum_weight", p.angular_momentum_weight, 0, 1e6);
-  p.contact_position_weight = c.number(k + "contact_position_weight", p.contact_position_weight, 0, 1e6);
-  p.force_symmetry_weight = c.number(k + "force_symmetry_weight", p.force_symmetry_weight, 0, 1e6);
-  p.force_weight = c.number(k + "force_weight", p.force_weight, 0, 1e6);
-  p.normal_force_per_foot = c.boolean(k + "normal_force_per_foot", p.normal_force_per_foot);
-  p.cbf = c.boolean(k + "cbf", p.cbf);
-  p.com_z_min = c.number(k + "com_z_min", p.com_z_min, 0.2, 1.5);
-  p.com_z_max = c.number(k + "com_z_max", p.com_z_max, 0.2, 1.5);
-  p.cbf_horizon = c.integer(k + "cbf_horizon", p.cbf_horizon, 1, 200);
-  p.cbf_gamma = c.number(k + "cbf_gamma", p.cbf_gamma, 1e-6, 1);
-  p.terminal_capture = c.boolean(k + "terminal_capture", p.terminal_capture);
-  p.terminal_capture_margin = c.number(k + "terminal_capture_margin", p.terminal_capture_margin, 0.05, 2);
-  p.tolerance = c.number(k + "tolerance", p.tolerance, 1e-10, 1);
-  p.max_iterations = c.integer(k + "max_iterations", p.max_iterations, 1, 10000);
-  p.warm_start_mu = c.number(k + "warm_start_mu", p.warm_start_mu, 1e-12, 1);
-  p.acceptable_iterations = c.integer(k + "acceptable_iterations", p.acceptable_iterations, 0, 10000);
-  p.acceptable_tolerance = c.number(k + "acceptable_tolerance", p.acceptable_tolerance, 1e-10, 1);
+  p.angular_momentum_weight = g.number("angular_momentum_weight", p.angular_momentum_weight, 0, 1e6);
+  p.contact_position_weight = g.number("contact_position_weight", p.contact_position_weight, 0, 1e6);
+  p.force_symmetry_weight = g.number("force_symmetry_weight", p.force_symmetry_weight, 0, 1e6);
+  p.force_weight = g.number("force_weight", p.force_weight, 0, 1e6);
+  p.normal_force_per_foot = g.boolean("normal_force_per_foot", p.normal_force_per_foot);
+  p.cbf = g.boolean("cbf", p.cbf);
+  p.com_z_min = g.number("com_z_min", p.com_z_min, 0.2, 1.5);
+  p.com_z_max = g.number("com_z_max", p.com_z_max, 0.2, 1.5);
+  p.cbf_horizon = g.integer("cbf_horizon", p.cbf_horizon, 1, 200);
+  p.cbf_gamma = g.number("cbf_gamma", p.cbf_gamma, 1e-6, 1);
+  p.terminal_capture = g.boolean("terminal_capture", p.terminal_capture);
+  p.terminal_capture_margin = g.number("terminal_capture_margin", p.terminal_capture_margin, 0.05, 2);
+  p.tolerance = g.number("tolerance", p.tolerance, 1e-10, 1);
+  p.max_iterations = g.integer("max_iterations", p.max_iterations, 1, 10000);
+  p.warm_start_mu = g.number("warm_start_mu", p.warm_start_mu, 1e-12, 1);
+  p.acceptable_iterations = g.integer("acceptable_iterations", p.acceptable_iterations, 0, 10000);
+  p.acceptable_tolerance = g.number("acceptable_tolerance", p.acceptable_tolerance, 1e-10, 1);
   p.acceptable_constraint_violation =
-      c.number(k + "acceptable_constraint_violation", p.acceptable_constraint_violation, 1e-12, 1);
-  p.linear_solver = c.string(k + "linear_solver", p.linear_solver);
+      g.number("acceptable_constraint_violation", p.acceptable_constraint_violation, 1e-12, 1);
+  p.linear_solver = g.string("linear_solver", p.linear_solver);
   p.validate();
   return p;
 }

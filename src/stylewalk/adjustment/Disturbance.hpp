@@ -17,11 +17,12 @@ struct DisturbanceParams {
   double threshold = 0.7;  // N/kg: smaller means count as zero (the reference implementation's threshold)
   double max = 2.0;        // N/kg: larger means are scaled down to this norm (a 68 N push on 56.6 kg is 1.2)
   bool window_mean = true; // false: the estimate of the solve tick, as the reference implementation
-  static DisturbanceParams fromConfig(io::Config& c) {
+  // keys external_force_* of the group its owner gives (the walking stack's: estimation)
+  static DisturbanceParams fromConfig(io::ConfigGroup g) {
     DisturbanceParams p;
-    p.threshold = c.number("estimation.external_force_threshold", p.threshold, 0, 100);
-    p.max = c.number("estimation.external_force_max", p.max, 0, 1000);
-    p.window_mean = c.boolean("estimation.external_force_window_mean", p.window_mean);
+    p.threshold = g.number("external_force_threshold", p.threshold, 0, 100);
+    p.max = g.number("external_force_max", p.max, 0, 1000);
+    p.window_mean = g.boolean("external_force_window_mean", p.window_mean);
     return p;
   }
 };

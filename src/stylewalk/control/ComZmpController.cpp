@@ -7,11 +7,12 @@
 namespace stylewalk::control {
 
 ComZmpParams ComZmpParams::fromConfig(io::Config& c) {
+  io::ConfigGroup g = c.group("control.com_zmp");
   ComZmpParams p;
   for (int i = 0; i < 2; ++i) {
     const std::string axis = i == 0 ? "x" : "y";
-    p.com_gain[i] = c.number("control.com_zmp.com_gain_" + axis, p.com_gain[i], 0, 100);
-    p.zmp_gain[i] = c.number("control.com_zmp.zmp_gain_" + axis, p.zmp_gain[i], 0, 100);
+    p.com_gain[i] = g.number("com_gain_" + axis, p.com_gain[i], 0, 100);
+    p.zmp_gain[i] = g.number("zmp_gain_" + axis, p.zmp_gain[i], 0, 100);
   }
   return p;
 }

@@ -7,10 +7,10 @@ namespace stylewalk::control {
 
 FootAdmittanceParams FootAdmittanceParams::fromConfig(io::Config& c) {
   FootAdmittanceParams p;
-  const std::string k = "control.foot_admittance.";
-  p.force_gain = c.number(k + "force_gain", p.force_gain, 0, 0.01);
-  p.leak_time = c.number(k + "leak_time", p.leak_time, 0.01, 100);
-  p.max_height = c.number(k + "max_height", p.max_height, 0, 0.1);
+  io::ConfigGroup g = c.group("control.foot_admittance");
+  p.force_gain = g.number("force_gain", p.force_gain, 0, 0.01);
+  p.leak_time = g.number("leak_time", p.leak_time, 0.01, 100);
+  p.max_height = g.number("max_height", p.max_height, 0, 0.1);
   return p;
 }
 

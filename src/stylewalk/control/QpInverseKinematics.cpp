@@ -9,23 +9,23 @@ using robot::kJoints;
 
 IkParams IkParams::fromConfig(io::Config& c) {
   IkParams p;
-  const std::string k = "control.ik.";
-  p.foot_kp_linear = c.number(k + "foot_kp_linear", p.foot_kp_linear, 0, 1e3);
-  p.foot_kp_angular = c.number(k + "foot_kp_angular", p.foot_kp_angular, 0, 1e3);
-  p.com_kp = c.number(k + "com_kp", p.com_kp, 0, 1e3);
-  p.root_kp = c.number(k + "root_kp", p.root_kp, 0, 1e3);
-  p.chest_kp = c.number(k + "chest_kp", p.chest_kp, 0, 1e3);
-  p.chest_weight = c.number(k + "chest_weight", p.chest_weight, 0, 1e6);
-  p.chest_tilt_weight = c.number(k + "chest_tilt_weight", p.chest_tilt_weight, 0, 1e6);
-  p.root_tilt_weight = c.number(k + "root_tilt_weight", p.root_tilt_weight, 0, 1e6);
-  p.root_yaw_weight = c.number(k + "root_yaw_weight", p.root_yaw_weight, 0, 1e6);
-  p.angular_momentum_weight = c.number(k + "angular_momentum_weight", p.angular_momentum_weight, 0, 1e6);
-  p.joint_kp = c.number(k + "joint_kp", p.joint_kp, 0, 1e3);
-  p.joint_weight = c.number(k + "joint_weight", p.joint_weight, 1e-6, 1e6);
-  p.arm_joint_weight = c.number(k + "arm_joint_weight", p.arm_joint_weight, 1e-6, 1e6);
-  p.hip_yaw_joint_weight = c.number(k + "hip_yaw_joint_weight", p.hip_yaw_joint_weight, 0, 1e6);
-  p.limit_gain = c.number(k + "limit_gain", p.limit_gain, 0, 1);
-  p.max_joint_velocity = c.number(k + "max_joint_velocity", p.max_joint_velocity, 0.01, 100);
+  io::ConfigGroup g = c.group("control.ik");
+  p.foot_kp_linear = g.number("foot_kp_linear", p.foot_kp_linear, 0, 1e3);
+  p.foot_kp_angular = g.number("foot_kp_angular", p.foot_kp_angular, 0, 1e3);
+  p.com_kp = g.number("com_kp", p.com_kp, 0, 1e3);
+  p.root_kp = g.number("root_kp", p.root_kp, 0, 1e3);
+  p.chest_kp = g.number("chest_kp", p.chest_kp, 0, 1e3);
+  p.chest_weight = g.number("chest_weight", p.chest_weight, 0, 1e6);
+  p.chest_tilt_weight = g.number("chest_tilt_weight", p.chest_tilt_weight, 0, 1e6);
+  p.root_tilt_weight = g.number("root_tilt_weight", p.root_tilt_weight, 0, 1e6);
+  p.root_yaw_weight = g.number("root_yaw_weight", p.root_yaw_weight, 0, 1e6);
+  p.angular_momentum_weight = g.number("angular_momentum_weight", p.angular_momentum_weight, 0, 1e6);
+  p.joint_kp = g.number("joint_kp", p.joint_kp, 0, 1e3);
+  p.joint_weight = g.number("joint_weight", p.joint_weight, 1e-6, 1e6);
+  p.arm_joint_weight = g.number("arm_joint_weight", p.arm_joint_weight, 1e-6, 1e6);
+  p.hip_yaw_joint_weight = g.number("hip_yaw_joint_weight", p.hip_yaw_joint_weight, 0, 1e6);
+  p.limit_gain = g.number("limit_gain", p.limit_gain, 0, 1);
+  p.max_joint_velocity = g.number("max_joint_velocity", p.max_joint_velocity, 0.01, 100);
   return p;
 }
 

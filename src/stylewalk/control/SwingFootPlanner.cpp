@@ -5,10 +5,11 @@
 namespace stylewalk::control {
 
 SwingFootParams SwingFootParams::fromConfig(io::Config& c) {
+  io::ConfigGroup g = c.group("control.swing_foot");
   SwingFootParams p;
-  p.step_height = c.number("control.swing_foot.step_height", p.step_height, 0.0, 0.3);
-  p.apex_fraction = c.number("control.swing_foot.apex_fraction", p.apex_fraction, 0.1, 0.9);
-  const std::string order = c.string("control.swing_foot.interpolation", "min_acceleration");
+  p.step_height = g.number("step_height", p.step_height, 0.0, 0.3);
+  p.apex_fraction = g.number("apex_fraction", p.apex_fraction, 0.1, 0.9);
+  const std::string order = g.string("interpolation", "min_acceleration");
   if (order == "min_jerk") {
     p.order = math::SplineOrder::MinJerk;
   } else if (order != "min_acceleration") {

@@ -5,13 +5,14 @@
 namespace stylewalk::control {
 
 TrajectoryControlParams TrajectoryControlParams::fromConfig(io::Config& c) {
+  io::ConfigGroup g = c.group("control");
   TrajectoryControlParams p;
   p.swing = SwingFootParams::fromConfig(c);
   p.com_zmp = ComZmpParams::fromConfig(c);
   p.ik = IkParams::fromConfig(c);
   p.admittance = FootAdmittanceParams::fromConfig(c);
-  p.measured_tilt = c.boolean("control.measured_tilt", p.measured_tilt);
-  p.estimated_base = c.boolean("control.estimated_base", p.estimated_base);
+  p.measured_tilt = g.boolean("measured_tilt", p.measured_tilt);
+  p.estimated_base = g.boolean("estimated_base", p.estimated_base);
   return p;
 }
 

@@ -3,16 +3,17 @@
 namespace stylewalk::estimation {
 
 ExternalWrenchParams ExternalWrenchParams::fromConfig(io::Config& c) {
+  io::ConfigGroup g = c.group("estimation");
   ExternalWrenchParams p;
-  const std::string source = c.string("estimation.external_force_source", "momentum");
+  const std::string source = g.string("external_force_source", "momentum");
   if (source == "arm_ft") {
     p.source = Source::ArmFt;
   } else if (source != "momentum") {
-    throw io::InputError("config " + c.origin() + ": key 'estimation.external_force_source': must be 'momentum' or "
-                         "'arm_ft', got '" + source + "'");
+    throw io::InputError("config " + c.origin() + ": key '" + g.full("external_force_source") +
+                         "': must be 'momentum' or 'arm_ft', got '" + source + "'");
   }
-  p.arm_filter_time = c.number("estimation.external_force_filter_time", p.arm_filter_time, 0, 1);
-  p.observer_time = c.number("estimation.momentum_observer_time", p.observer_time, 0.004, 1);
+  p.arm_filter_time = g.number("external_force_filter_time", p.arm_filter_time, 0, 1);
+  p.observer_time = g.number("momentum_observer_time", p.observer_time, 0.004, 1);
   return p;
 }
 

@@ -22,12 +22,12 @@ KalmanParams KalmanParams::fromVector(const Eigen::Matrix<double, kSize, 1>& xi)
 namespace {
 constexpr const char* kKeys[KalmanParams::kSize] = {"lambda", "q_pos", "q_vel", "q_acc", "r"};
 
-KalmanParams readParams(io::Config& c, const std::string& table, const KalmanParams& def) {
+KalmanParams readParams(io::ConfigGroup table, const KalmanParams& def) {
   Eigen::Matrix<double, KalmanParams::kSize, 1> xi = def.asVector();
   for (int k = 0; k < KalmanParams::kSize; ++k) {
     // λ and R must be positive (1e-300 stands for "> 0" in the config's closed range)
     const double lo = (k == 0 || k == 4) ? 1e-300 : 0.0;
-    xi[k] = c.number(table + "." + kKeys[k], xi[k], lo, 1e12);
+    xi[k] = table.number(kKeys[k], xi[k], lo, 1e12);
   }
   return KalmanParams::fromVector(xi);
 }
@@ -42,10 +42,11 @@ std::filesystem::path JointKalmanParams::shippedHistoryPath() {
 }
 
 JointKalmanParams JointKalmanParams::fromConfig(io::Config& c) {
-  const std::string key = "estimation.kalman.tuning";
-  const std::filesystem::path tuning = c.path(key, shippedTuningPath());  // "": none
+  io::ConfigGroup g = c.group("estimation.kalman");
+  const std::string key = g.full("tuning");
+  const std::filesystem::path tuning = g.path("tuning", shippedTuningPath());  // "": none
   JointKalmanParams p;
-  const KalmanParams defaults = readParams(c, "estimation.kalman", KalmanParams{});
+  const KalmanParams defaults = readParams(g, KalmanParams{});
   p.joints.fill(defaults);
   if (!tuning.empty()) {
     if (!std::filesystem::is_regular_file(tuning)) {
@@ -53,20 +54,20 @@ JointKalmanParams JointKalmanParams::fromConfig(io::Config& c) {
     }
     io::Config t = io::Config::fromFile(tuning);  // only per-joint tables, e.g. what tune-kf writes
     for (int i = 0; i < robot::kJoints; ++i) {
-      p.joints[i] = readParams(t, "estimation.kalman.joints." + std::string(robot::kJointNames[i]), p.joints[i]);
+      p.joints[i] = readParams(t.group(g.full("joints." + std::string(robot::kJointNames[i]))), p.joints[i]);
     }
     t.rejectUnknown();
   }
   p.tuning = tuning;
   // the history: given, or beside the tuning file as tune-kf writes them (the shipped one has its own name)
-  const std::string history_key = "estimation.kalman.tuning_history";
-  if (!c.string(history_key, "").empty()) {
-    p.tuning_history = c.path(history_key, {});
+  const std::string history_key = g.full("tuning_history");
+  if (!g.string("tuning_history", "").empty()) {
+    p.tuning_history = g.path("tuning_history", {});
     if (!std::filesystem::is_regular_file(p.tuning_history)) {
       throw io::InputError("config " + c.origin() + ": key '" + history_key + "': no such file " +
                            p.tuning_history.string());
     }
-  } else if (c.contains("estimation.kalman.joints")) {
+  } else if (g.contains("joints")) {
     // the config's own tables win over the tuning file: their history is the one beside the config (tune-kf's
     // output folder passed as --config OUT/kalman.toml), if any
     const auto beside = std::filesystem::path(c.origin()).parent_path() / "history.csv";
@@ -77,7 +78,7 @@ JointKalmanParams JointKalmanParams::fromConfig(io::Config& c) {
     if (std::filesystem::is_regular_file(beside)) p.tuning_history = beside;
   }
   for (int i = 0; i < robot::kJoints; ++i) {
-    p.joints[i] = readParams(c, "estimation.kalman.joints." + std::string(robot::kJointNames[i]), p.joints[i]);
+    p.joints[i] = readParams(g.group("joints." + std::string(robot::kJointNames[i])), p.joints[i]);
   }
   return p;
 }

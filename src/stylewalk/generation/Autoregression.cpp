@@ -9,17 +9,17 @@ namespace stylewalk::generation {
 
 AutoregressionParams AutoregressionParams::fromConfig(io::Config& c) {
   AutoregressionParams p;
-  const std::string k = "generation.";
-  p.foot_corner_x = c.number(k + "foot_corner_x", p.foot_corner_x, 0.01, 0.2);
-  p.foot_corner_y = c.number(k + "foot_corner_y", p.foot_corner_y, 0.01, 0.1);
-  p.stopped_tolerance = c.number(k + "stopped_tolerance", p.stopped_tolerance, 0, 1);
-  p.position_blending = c.number(k + "position_blending", p.position_blending, 0.1, 10);
-  p.direction_blending = c.number(k + "direction_blending", p.direction_blending, 0.1, 10);
-  p.inference_threads = c.integer(k + "inference_threads", p.inference_threads, 1, Mann::kMaxThreads);
-  const std::string yaw = c.string(k + "base_yaw", "predicted");
+  io::ConfigGroup g = c.group("generation");
+  p.foot_corner_x = g.number("foot_corner_x", p.foot_corner_x, 0.01, 0.2);
+  p.foot_corner_y = g.number("foot_corner_y", p.foot_corner_y, 0.01, 0.1);
+  p.stopped_tolerance = g.number("stopped_tolerance", p.stopped_tolerance, 0, 1);
+  p.position_blending = g.number("position_blending", p.position_blending, 0.1, 10);
+  p.direction_blending = g.number("direction_blending", p.direction_blending, 0.1, 10);
+  p.inference_threads = g.integer("inference_threads", p.inference_threads, 1, Mann::kMaxThreads);
+  const std::string yaw = g.string("base_yaw", "predicted");
   if (yaw == "predicted") p.base_yaw = BaseYaw::Predicted;
   else if (yaw == "support_foot") p.base_yaw = BaseYaw::SupportFoot;
-  else throw io::InputError(k + "base_yaw: '" + yaw + "' is neither \"support_foot\" nor \"predicted\"");
+  else throw io::InputError(g.full("base_yaw") + ": '" + yaw + "' is neither \"support_foot\" nor \"predicted\"");
   return p;
 }
 

@@ -8,27 +8,27 @@ namespace stylewalk::generation {
 
 JoystickParams JoystickParams::fromConfig(io::Config& c) {
   JoystickParams p;
-  const std::string k = "generation.joystick.";
-  const std::string builder = c.string(k + "builder", "data");
+  io::ConfigGroup g = c.group("generation.joystick");
+  const std::string builder = g.string("builder", "data");
   if (builder == "authors") p.builder = JoystickBuilder::Authors;
-  else if (builder != "data") throw io::InputError(k + "builder: '" + builder + "' is neither \"data\" nor \"authors\"");
-  p.forward_speed = c.number(k + "forward_speed", p.forward_speed, 0, 3);
-  p.backward_speed = c.number(k + "backward_speed", p.backward_speed, 0, 3);
-  p.lateral_speed = c.number(k + "lateral_speed", p.lateral_speed, 0, 3);
-  p.turn_yaw_rate = c.number(k + "turn_yaw_rate", p.turn_yaw_rate, 0, 3);
-  p.spot_yaw_rate = c.number(k + "spot_yaw_rate", p.spot_yaw_rate, 0, 3);
-  p.base_vel_norm = c.number(k + "base_vel_norm", p.base_vel_norm, 0, 3);
-  p.ellipsoid_forward_axis = c.number(k + "ellipsoid_forward_axis", p.ellipsoid_forward_axis, 0, 10);
-  p.ellipsoid_side_axis = c.number(k + "ellipsoid_side_axis", p.ellipsoid_side_axis, 0, 10);
-  p.ellipsoid_backward_axis = c.number(k + "ellipsoid_backward_axis", p.ellipsoid_backward_axis, 0, 10);
-  p.ellipsoid_scaling_factor = c.number(k + "ellipsoid_scaling_factor", p.ellipsoid_scaling_factor, 0, 10);
-  p.max_facing_angle_forward = c.number(k + "max_facing_angle_forward", p.max_facing_angle_forward, 0, M_PI);
-  p.max_facing_angle_backward = c.number(k + "max_facing_angle_backward", p.max_facing_angle_backward, 0, M_PI);
+  else if (builder != "data") throw io::InputError(g.full("builder") + ": '" + builder + "' is neither \"data\" nor \"authors\"");
+  p.forward_speed = g.number("forward_speed", p.forward_speed, 0, 3);
+  p.backward_speed = g.number("backward_speed", p.backward_speed, 0, 3);
+  p.lateral_speed = g.number("lateral_speed", p.lateral_speed, 0, 3);
+  p.turn_yaw_rate = g.number("turn_yaw_rate", p.turn_yaw_rate, 0, 3);
+  p.spot_yaw_rate = g.number("spot_yaw_rate", p.spot_yaw_rate, 0, 3);
+  p.base_vel_norm = g.number("base_vel_norm", p.base_vel_norm, 0, 3);
+  p.ellipsoid_forward_axis = g.number("ellipsoid_forward_axis", p.ellipsoid_forward_axis, 0, 10);
+  p.ellipsoid_side_axis = g.number("ellipsoid_side_axis", p.ellipsoid_side_axis, 0, 10);
+  p.ellipsoid_backward_axis = g.number("ellipsoid_backward_axis", p.ellipsoid_backward_axis, 0, 10);
+  p.ellipsoid_scaling_factor = g.number("ellipsoid_scaling_factor", p.ellipsoid_scaling_factor, 0, 10);
+  p.max_facing_angle_forward = g.number("max_facing_angle_forward", p.max_facing_angle_forward, 0, M_PI);
+  p.max_facing_angle_backward = g.number("max_facing_angle_backward", p.max_facing_angle_backward, 0, M_PI);
   p.max_facing_angle_side_opposite =
-      c.number(k + "max_facing_angle_side_opposite", p.max_facing_angle_side_opposite, 0, M_PI);
-  p.max_facing_angle_side_same = c.number(k + "max_facing_angle_side_same", p.max_facing_angle_side_same, 0, M_PI);
-  p.forward_direction_threshold = c.number(k + "forward_direction_threshold", p.forward_direction_threshold, -1, 1);
-  p.side_direction_threshold = c.number(k + "side_direction_threshold", p.side_direction_threshold, 0, 1);
+      g.number("max_facing_angle_side_opposite", p.max_facing_angle_side_opposite, 0, M_PI);
+  p.max_facing_angle_side_same = g.number("max_facing_angle_side_same", p.max_facing_angle_side_same, 0, M_PI);
+  p.forward_direction_threshold = g.number("forward_direction_threshold", p.forward_direction_threshold, -1, 1);
+  p.side_direction_threshold = g.number("side_direction_threshold", p.side_direction_threshold, 0, 1);
   return p;
 }
 

@@ -15,26 +15,26 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 
 MannGeneratorParams MannGeneratorParams::fromConfig(io::Config& c) {
   MannGeneratorParams p;
-  const std::string k = "generation.";
-  p.spatial_scaling = c.number(k + "spatial_scaling", p.spatial_scaling, 0.05, 2);
-  p.time_scaling = c.number(k + "time_scaling", p.time_scaling, 0.25, 10);
-  p.horizon = c.number(k + "horizon", p.horizon, 0.1, 10);
-  p.mpc_period = c.number(k + "mpc_period", p.mpc_period, 0.005, 1);
+  io::ConfigGroup g = c.group("generation");
+  p.spatial_scaling = g.number("spatial_scaling", p.spatial_scaling, 0.05, 2);
+  p.time_scaling = g.number("time_scaling", p.time_scaling, 0.25, 10);
+  p.horizon = g.number("horizon", p.horizon, 0.1, 10);
+  p.mpc_period = g.number("mpc_period", p.mpc_period, 0.005, 1);
   p.autoregression = AutoregressionParams::fromConfig(c);
-  p.contacts.contact_height = c.number(k + "contact_height", p.contacts.contact_height, 0, 0.2);
-  p.contacts.release_height = c.number(k + "release_height", p.contacts.release_height, 0, 0.2);
-  p.contacts.switch_on_after = c.number(k + "switch_on_after", p.contacts.switch_on_after, 0, 1);
-  p.contacts.switch_off_after = c.number(k + "switch_off_after", p.contacts.switch_off_after, 0, 1);
-  p.contacts.release_speed = c.number(k + "release_speed", p.contacts.release_speed, 0, 100);
-  p.contacts.contact_speed = c.number(k + "contact_speed", p.contacts.contact_speed, 0, 100);
-  const std::string scaling = c.string(k + "footstep_scaling", "relative");
+  p.contacts.contact_height = g.number("contact_height", p.contacts.contact_height, 0, 0.2);
+  p.contacts.release_height = g.number("release_height", p.contacts.release_height, 0, 0.2);
+  p.contacts.switch_on_after = g.number("switch_on_after", p.contacts.switch_on_after, 0, 1);
+  p.contacts.switch_off_after = g.number("switch_off_after", p.contacts.switch_off_after, 0, 1);
+  p.contacts.release_speed = g.number("release_speed", p.contacts.release_speed, 0, 100);
+  p.contacts.contact_speed = g.number("contact_speed", p.contacts.contact_speed, 0, 100);
+  const std::string scaling = g.string("footstep_scaling", "relative");
   if (scaling == "per_foot") p.footstep_scaling = MannGeneratorParams::FootstepScaling::PerFoot;
-  else if (scaling != "relative") throw io::InputError(k + "footstep_scaling: '" + scaling + "' is neither \"per_foot\" nor \"relative\"");
-  p.min_step_length = c.number(k + "min_step_length", p.min_step_length, 0, 1);
-  p.min_step_yaw = c.number(k + "min_step_yaw", p.min_step_yaw, 0, M_PI);
-  p.min_swing_time = c.number(k + "min_swing_time", p.min_swing_time, 0, 1);
+  else if (scaling != "relative") throw io::InputError(g.full("footstep_scaling") + ": '" + scaling + "' is neither \"per_foot\" nor \"relative\"");
+  p.min_step_length = g.number("min_step_length", p.min_step_length, 0, 1);
+  p.min_step_yaw = g.number("min_step_yaw", p.min_step_yaw, 0, M_PI);
+  p.min_swing_time = g.number("min_swing_time", p.min_swing_time, 0, 1);
   p.joystick = JoystickParams::fromConfig(c);
-  p.command_reference = c.path(k + "command_reference", p.command_reference);  // "": none
+  p.command_reference = g.path("command_reference", p.command_reference);  // "": none
   p.validate();
   return p;
 }

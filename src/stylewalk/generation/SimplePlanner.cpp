@@ -14,20 +14,20 @@ using control::kRight;
 
 SimplePlannerParams SimplePlannerParams::fromConfig(io::Config& c) {
   SimplePlannerParams p;
-  const std::string k = "planner.simple.";
-  p.forward_steps = c.integer(k + "forward_steps", p.forward_steps, 0, 1000);
-  p.step_length = c.number(k + "step_length", p.step_length, 0, 0.4);
-  p.turn_angle = c.number(k + "turn_angle_deg", p.turn_angle * 180 / M_PI, -360, 360) * M_PI / 180;
-  p.turn_per_step = c.number(k + "turn_per_step_deg", p.turn_per_step * 180 / M_PI, 1, 45) * M_PI / 180;
-  p.turn_step_length = c.number(k + "turn_step_length", p.turn_step_length, 0, 0.3);
-  p.lateral_steps = c.integer(k + "lateral_steps", p.lateral_steps, 0, 100);
-  p.lateral_step = c.number(k + "lateral_step", p.lateral_step, -0.2, 0.2);
-  p.swing_time = c.number(k + "swing_time", p.swing_time, 0.2, 3);
-  p.double_support_time = c.number(k + "double_support_time", p.double_support_time, 0.02, 3);
-  p.initial_wait = c.number(k + "initial_wait", p.initial_wait, 0.5, 10);
-  p.final_wait = c.number(k + "final_wait", p.final_wait, 0.5, 10);
-  p.com_height = c.number(k + "com_height", p.com_height, 0.5, 0.8);
-  p.sample_time = c.number(k + "sample_time", p.sample_time, 0.002, 0.1);
+  io::ConfigGroup g = c.group("planner.simple");
+  p.forward_steps = g.integer("forward_steps", p.forward_steps, 0, 1000);
+  p.step_length = g.number("step_length", p.step_length, 0, 0.4);
+  p.turn_angle = g.number("turn_angle_deg", p.turn_angle * 180 / M_PI, -360, 360) * M_PI / 180;
+  p.turn_per_step = g.number("turn_per_step_deg", p.turn_per_step * 180 / M_PI, 1, 45) * M_PI / 180;
+  p.turn_step_length = g.number("turn_step_length", p.turn_step_length, 0, 0.3);
+  p.lateral_steps = g.integer("lateral_steps", p.lateral_steps, 0, 100);
+  p.lateral_step = g.number("lateral_step", p.lateral_step, -0.2, 0.2);
+  p.swing_time = g.number("swing_time", p.swing_time, 0.2, 3);
+  p.double_support_time = g.number("double_support_time", p.double_support_time, 0.02, 3);
+  p.initial_wait = g.number("initial_wait", p.initial_wait, 0.5, 10);
+  p.final_wait = g.number("final_wait", p.final_wait, 0.5, 10);
+  p.com_height = g.number("com_height", p.com_height, 0.5, 0.8);
+  p.sample_time = g.number("sample_time", p.sample_time, 0.002, 0.1);
   return p;
 }
 

@@ -134,6 +134,8 @@ bool Config::isNumber(const std::string& key) const {
   return n && (n->is_integer() || n->is_floating_point());
 }
 
+ConfigGroup Config::group(const std::string& prefix) { return {*this, prefix}; }
+
 namespace {
 void collectLeaves(const toml::table& t, const std::string& prefix, std::vector<std::string>& out) {
   for (const auto& [k, v] : t) {

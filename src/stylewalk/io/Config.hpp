@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include <toml++/toml.h>
@@ -17,6 +18,8 @@ namespace stylewalk::io {
 struct InputError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
+
+class ConfigGroup;
 
 class Config {
  public:
@@ -45,6 +48,9 @@ class Config {
   // documented defaults and the code's disagree.
   const std::vector<std::string>& differingDefaults() const { return differing_; }
   const std::string& origin() const { return origin_; }
+  // The keys under `prefix` (e.g. "control.ik"), read by their names relative to it: each block reads its own
+  // group, and the block that owns it says which.
+  ConfigGroup group(const std::string& prefix);
 
  private:
   const toml::node* find(const std::string& key);
@@ -56,6 +62,27 @@ class Config {
   std::filesystem::path dir_;
   std::set<std::string> used_;
   std::vector<std::string> differing_;
+};
+
+// A view of the keys under one prefix: the same getters as Config, with names relative to the prefix (errors and
+// rejectUnknown() still name the whole key).
+class ConfigGroup {
+ public:
+  ConfigGroup(Config& c, std::string prefix) : c_(&c), prefix_(std::move(prefix)) {}
+  double number(const std::string& key, double def, double lo, double hi) { return c_->number(full(key), def, lo, hi); }
+  int integer(const std::string& key, int def, int lo, int hi) { return c_->integer(full(key), def, lo, hi); }
+  bool boolean(const std::string& key, bool def) { return c_->boolean(full(key), def); }
+  std::string string(const std::string& key, const std::string& def) { return c_->string(full(key), def); }
+  std::filesystem::path path(const std::string& key, const std::filesystem::path& def) { return c_->path(full(key), def); }
+  int tables(const std::string& key) { return c_->tables(full(key)); }
+  bool contains(const std::string& key) const { return c_->contains(full(key)); }
+  ConfigGroup group(const std::string& sub) const { return {*c_, full(sub)}; }
+  std::string full(const std::string& key) const { return prefix_.empty() ? key : prefix_ + "." + key; }
+  const std::string& origin() const { return c_->origin(); }
+
+ private:
+  Config* c_;
+  std::string prefix_;
 };
 
 }  // namespace stylewalk::io

@@ -218,21 +218,22 @@ void printProgress(std::ostream& os, int epoch, int epochs, double fraction, dou
 }  // namespace
 
 TrainParams TrainParams::fromConfig(io::Config& c) {
+  io::ConfigGroup g = c.group("learn");
   TrainParams p;
-  p.epochs = c.integer("learn.epochs", p.epochs, 1, 100000);
-  p.batch_size = c.integer("learn.batch_size", p.batch_size, 1, 1 << 20);
-  p.seed = static_cast<std::uint64_t>(c.integer("learn.seed", static_cast<int>(p.seed), 0, 1 << 30));
-  p.shuffle = c.boolean("learn.shuffle", p.shuffle);
-  p.learning_rate = c.number("learn.learning_rate", p.learning_rate, 1e-8, 1.0);
-  p.weight_decay = c.number("learn.weight_decay", p.weight_decay, 0.0, 10.0);
-  p.restart_period = c.integer("learn.restart_period", p.restart_period, 1, 100000);
-  p.restart_multiplier = c.integer("learn.restart_multiplier", p.restart_multiplier, 1, 100);
-  p.dropout = c.number("learn.dropout", p.dropout, 0.0, 0.95);
-  p.experts = c.integer("learn.experts", p.experts, 1, 64);
-  p.gating_hidden = c.integer("learn.gating_hidden", p.gating_hidden, 1, 4096);
-  p.expert_hidden = c.integer("learn.expert_hidden", p.expert_hidden, 1, 8192);
-  p.checkpoint_every = c.integer("learn.checkpoint_every", p.checkpoint_every, 1, 100000);
-  p.threads = c.integer("learn.threads", p.threads, 1, 256);
+  p.epochs = g.integer("epochs", p.epochs, 1, 100000);
+  p.batch_size = g.integer("batch_size", p.batch_size, 1, 1 << 20);
+  p.seed = static_cast<std::uint64_t>(g.integer("seed", static_cast<int>(p.seed), 0, 1 << 30));
+  p.shuffle = g.boolean("shuffle", p.shuffle);
+  p.learning_rate = g.number("learning_rate", p.learning_rate, 1e-8, 1.0);
+  p.weight_decay = g.number("weight_decay", p.weight_decay, 0.0, 10.0);
+  p.restart_period = g.integer("restart_period", p.restart_period, 1, 100000);
+  p.restart_multiplier = g.integer("restart_multiplier", p.restart_multiplier, 1, 100);
+  p.dropout = g.number("dropout", p.dropout, 0.0, 0.95);
+  p.experts = g.integer("experts", p.experts, 1, 64);
+  p.gating_hidden = g.integer("gating_hidden", p.gating_hidden, 1, 4096);
+  p.expert_hidden = g.integer("expert_hidden", p.expert_hidden, 1, 8192);
+  p.checkpoint_every = g.integer("checkpoint_every", p.checkpoint_every, 1, 100000);
+  p.threads = g.integer("threads", p.threads, 1, 256);
   p.validate();
   return p;
 }

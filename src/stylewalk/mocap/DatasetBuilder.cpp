@@ -15,11 +15,12 @@ namespace stylewalk::mocap {
 namespace fs = std::filesystem;
 
 DatasetParams DatasetParams::fromConfig(io::Config& c) {
+  io::ConfigGroup g = c.group("mocap.dataset");
   DatasetParams p;
-  p.validation_fraction = c.number("mocap.dataset.validation_fraction", p.validation_fraction, 0.0, 0.9);
-  p.contact_height = c.number("mocap.dataset.contact_height", p.contact_height, 0.0, 0.1);
-  p.mirror = c.boolean("mocap.dataset.mirror", p.mirror);
-  p.threads = c.integer("mocap.dataset.threads", p.threads, 1, 64);
+  p.validation_fraction = g.number("validation_fraction", p.validation_fraction, 0.0, 0.9);
+  p.contact_height = g.number("contact_height", p.contact_height, 0.0, 0.1);
+  p.mirror = g.boolean("mirror", p.mirror);
+  p.threads = g.integer("threads", p.threads, 1, 64);
   return p;
 }
 

@@ -33,15 +33,16 @@ std::vector<LinkTargets> resample(const std::vector<LinkTargets>& t, double sour
 }
 
 RetargetParams RetargetParams::fromConfig(io::Config& c) {
+  io::ConfigGroup g = c.group("mocap.retarget");
   RetargetParams p;
-  p.shoulder_roll_min = c.number("mocap.retarget.shoulder_roll_min", p.shoulder_roll_min, -0.3, 1.5);
-  p.max_iterations = c.integer("mocap.retarget.max_iterations", p.max_iterations, 1, 100);
-  p.tolerance = c.number("mocap.retarget.tolerance", p.tolerance, 1e-9, 0.1);
-  p.damping = c.number("mocap.retarget.damping", p.damping, 1e-9, 10.0);
-  p.foot_length = c.number("mocap.retarget.foot_length", p.foot_length, 0.05, 0.5);
-  p.foot_width = c.number("mocap.retarget.foot_width", p.foot_width, 0.02, 0.3);
-  p.lift_height = c.number("mocap.retarget.lift_height", p.lift_height, 0.001, 0.2);
-  p.stance_yaw_weight = c.number("mocap.retarget.stance_yaw_weight", p.stance_yaw_weight, 0.0, 1e4);
+  p.shoulder_roll_min = g.number("shoulder_roll_min", p.shoulder_roll_min, -0.3, 1.5);
+  p.max_iterations = g.integer("max_iterations", p.max_iterations, 1, 100);
+  p.tolerance = g.number("tolerance", p.tolerance, 1e-9, 0.1);
+  p.damping = g.number("damping", p.damping, 1e-9, 10.0);
+  p.foot_length = g.number("foot_length", p.foot_length, 0.05, 0.5);
+  p.foot_width = g.number("foot_width", p.foot_width, 0.02, 0.3);
+  p.lift_height = g.number("lift_height", p.lift_height, 0.001, 0.2);
+  p.stance_yaw_weight = g.number("stance_yaw_weight", p.stance_yaw_weight, 0.0, 1e4);
   return p;
 }
 

@@ -12,22 +12,23 @@ using robot::kJointNames;
 using robot::kJoints;
 
 PlantParams PlantParams::fromConfig(io::Config& c) {
+  io::ConfigGroup g = c.group("plant");
   PlantParams p;
-  p.physics_dt = c.number("plant.physics_dt", p.physics_dt, 1e-4, 0.01);
-  p.control_dt = c.number("plant.control_dt", p.control_dt, 1e-4, 0.1);
-  p.fall_height = c.number("plant.fall_height", p.fall_height, 0.0, 1.0);
-  p.servo_integral_time = c.number("plant.servo_integral_time", p.servo_integral_time, 0.0, 10.0);
-  p.seed = static_cast<unsigned>(c.integer("plant.seed", static_cast<int>(p.seed), 0, 1 << 30));
+  p.physics_dt = g.number("physics_dt", p.physics_dt, 1e-4, 0.01);
+  p.control_dt = g.number("control_dt", p.control_dt, 1e-4, 0.1);
+  p.fall_height = g.number("fall_height", p.fall_height, 0.0, 1.0);
+  p.servo_integral_time = g.number("servo_integral_time", p.servo_integral_time, 0.0, 10.0);
+  p.seed = static_cast<unsigned>(g.integer("seed", static_cast<int>(p.seed), 0, 1 << 30));
   NoiseParams& n = p.noise;
-  n.encoder_resolution_rad = c.number("plant.noise.encoder_resolution_rad", n.encoder_resolution_rad, 0, 0.1);
-  n.encoder_std_rad = c.number("plant.noise.encoder_std_rad", n.encoder_std_rad, 0, 0.1);
-  n.ft_force_std_n = c.number("plant.noise.ft_force_std_n", n.ft_force_std_n, 0, 100);
-  n.ft_torque_std_nm = c.number("plant.noise.ft_torque_std_nm", n.ft_torque_std_nm, 0, 10);
-  n.ft_force_bias_n = c.number("plant.noise.ft_force_bias_n", n.ft_force_bias_n, 0, 100);
-  n.ft_torque_bias_nm = c.number("plant.noise.ft_torque_bias_nm", n.ft_torque_bias_nm, 0, 10);
-  n.gyro_std_rads = c.number("plant.noise.gyro_std_rads", n.gyro_std_rads, 0, 1);
-  n.acc_std_ms2 = c.number("plant.noise.acc_std_ms2", n.acc_std_ms2, 0, 10);
-  n.orientation_std_rad = c.number("plant.noise.orientation_std_rad", n.orientation_std_rad, 0, 0.5);
+  n.encoder_resolution_rad = g.number("noise.encoder_resolution_rad", n.encoder_resolution_rad, 0, 0.1);
+  n.encoder_std_rad = g.number("noise.encoder_std_rad", n.encoder_std_rad, 0, 0.1);
+  n.ft_force_std_n = g.number("noise.ft_force_std_n", n.ft_force_std_n, 0, 100);
+  n.ft_torque_std_nm = g.number("noise.ft_torque_std_nm", n.ft_torque_std_nm, 0, 10);
+  n.ft_force_bias_n = g.number("noise.ft_force_bias_n", n.ft_force_bias_n, 0, 100);
+  n.ft_torque_bias_nm = g.number("noise.ft_torque_bias_nm", n.ft_torque_bias_nm, 0, 10);
+  n.gyro_std_rads = g.number("noise.gyro_std_rads", n.gyro_std_rads, 0, 1);
+  n.acc_std_ms2 = g.number("noise.acc_std_ms2", n.acc_std_ms2, 0, 10);
+  n.orientation_std_rad = g.number("noise.orientation_std_rad", n.orientation_std_rad, 0, 0.5);
   p.substeps();  // validates the ratio
   return p;
 }

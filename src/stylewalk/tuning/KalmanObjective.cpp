@@ -8,10 +8,11 @@
 namespace stylewalk::tuning {
 
 ObjectiveParams ObjectiveParams::fromConfig(io::Config& c) {
+  io::ConfigGroup g = c.group("estimation.tuning");
   ObjectiveParams p;
-  p.w_jerk = c.number("estimation.tuning.w_jerk", p.w_jerk, 0, 1e6);
-  p.w_acc = c.number("estimation.tuning.w_acc", p.w_acc, 0, 1e6);
-  p.drift_window_s = c.number("estimation.tuning.drift_window", p.drift_window_s, 0.002, 1e4);
+  p.w_jerk = g.number("w_jerk", p.w_jerk, 0, 1e6);
+  p.w_acc = g.number("w_acc", p.w_acc, 0, 1e6);
+  p.drift_window_s = g.number("drift_window", p.drift_window_s, 0.002, 1e4);
   return p;
 }
 

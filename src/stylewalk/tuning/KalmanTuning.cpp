@@ -18,16 +18,16 @@ namespace stylewalk::tuning {
 
 TuningParams TuningParams::fromConfig(io::Config& c) {
   TuningParams p;
-  const std::string t = "estimation.tuning.";
-  p.ga.generations = c.integer(t + "generations", p.ga.generations, 1, 100000);
-  p.population = c.integer(t + "population", p.population, 4, 100000);
-  p.ga.parents = c.integer(t + "parents", p.ga.parents, 2, 100000);
-  p.ga.tournament = c.integer(t + "tournament", p.ga.tournament, 1, 1000);
-  p.ga.mutation_rate = c.number(t + "mutation_rate", p.ga.mutation_rate, 0, 1);
-  p.ga.mutation_range = c.number(t + "mutation_range", p.ga.mutation_range, 0, 100);
-  p.ga.elitism = c.number(t + "elitism", p.ga.elitism, 0, 0.9);
-  p.seed = c.integer(t + "seed", p.seed, 0, 1 << 30);
-  p.threads = c.integer(t + "threads", p.threads, 1, 256);
+  io::ConfigGroup g = c.group("estimation.tuning");
+  p.ga.generations = g.integer("generations", p.ga.generations, 1, 100000);
+  p.population = g.integer("population", p.population, 4, 100000);
+  p.ga.parents = g.integer("parents", p.ga.parents, 2, 100000);
+  p.ga.tournament = g.integer("tournament", p.ga.tournament, 1, 1000);
+  p.ga.mutation_rate = g.number("mutation_rate", p.ga.mutation_rate, 0, 1);
+  p.ga.mutation_range = g.number("mutation_range", p.ga.mutation_range, 0, 100);
+  p.ga.elitism = g.number("elitism", p.ga.elitism, 0, 0.9);
+  p.seed = g.integer("seed", p.seed, 0, 1 << 30);
+  p.threads = g.integer("threads", p.threads, 1, 256);
   p.objective = ObjectiveParams::fromConfig(c);
   return p;
 }

@@ -18,14 +18,15 @@ std::filesystem::path defaultMannModelPath() {
 }
 
 MannPlannerParams MannPlannerParams::fromConfig(io::Config& c) {
+  io::ConfigGroup g = c.group("planner.mann");
   MannPlannerParams p;
-  if (!c.string("planner.mann.model", "").empty()) p.model = c.path("planner.mann.model", {});  // empty: shipped
-  p.joystick = c.string("planner.mann.joystick", p.joystick);
-  if (!generation::JoystickSchedule::isSpec(p.joystick)) p.joystick = c.path("planner.mann.joystick", {}).string();  // a schedule file, relative to the config
-  p.start_time = c.number("planner.mann.start_time", p.start_time, 0.5, 60);
-  p.duration = c.number("planner.mann.duration", p.duration, 0.1, 3600);
-  p.com_height = c.number("planner.mann.com_height", p.com_height, 0.5, 0.8);
-  p.standing_centre_time = c.number("planner.mann.standing_centre_time", p.standing_centre_time, 0, 10);
+  if (!g.string("model", "").empty()) p.model = g.path("model", {});  // empty: shipped
+  p.joystick = g.string("joystick", p.joystick);
+  if (!generation::JoystickSchedule::isSpec(p.joystick)) p.joystick = g.path("joystick", {}).string();  // a schedule file, relative to the config
+  p.start_time = g.number("start_time", p.start_time, 0.5, 60);
+  p.duration = g.number("duration", p.duration, 0.1, 3600);
+  p.com_height = g.number("com_height", p.com_height, 0.5, 0.8);
+  p.standing_centre_time = g.number("standing_centre_time", p.standing_centre_time, 0, 10);
   p.generator = generation::MannGeneratorParams::fromConfig(c);
   return p;
 }

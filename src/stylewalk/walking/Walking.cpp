@@ -24,11 +24,11 @@ E choose(const std::string& s, std::initializer_list<std::pair<std::string_view,
 
 // A config key read by `parse`; its error names the file and the key.
 template <class Parse>
-auto parseKey(io::Config& c, const std::string& key, const std::string& def, Parse parse) {
+auto parseKey(io::ConfigGroup g, const std::string& key, const std::string& def, Parse parse) {
   try {
-    return parse(c.string(key, def));
+    return parse(g.string(key, def));
   } catch (const io::InputError& e) {
-    throw io::InputError("config " + c.origin() + ": key '" + key + "': " + e.what());
+    throw io::InputError("config " + g.origin() + ": key '" + g.full(key) + "': " + e.what());
   }
 }
 
@@ -54,22 +54,24 @@ PlannerKind parsePlannerKind(const std::string& s) {
 }
 
 WalkingParams WalkingParams::fromConfig(io::Config& c) {
+  // the walking stack's own keys live in the groups of the layers they tune
+  io::ConfigGroup control = c.group("control"), estimation = c.group("estimation"), adjustment = c.group("adjustment");
   WalkingParams p;
-  p.planner_kind = parseKey(c, "planner.source", "simple", parsePlannerKind);
+  p.planner_kind = parseKey(c.group("planner"), "source", "simple", parsePlannerKind);
   p.planner = generation::SimplePlannerParams::fromConfig(c);
   p.mann = MannPlannerParams::fromConfig(c);
   p.control = control::TrajectoryControlParams::fromConfig(c);
   p.mpc = adjustment::CentroidalMpcParams::fromConfig(c);
-  p.adjust = parseKey(c, "adjustment.mode", "none", parseAdjustMode);
-  p.min_foot_force = c.number("control.min_foot_force", p.min_foot_force, 0, 500);
-  p.velocity_window = c.number("estimation.velocity_window", p.velocity_window, 0.002, 0.12);
-  p.velocity_filter_time = c.number("estimation.velocity_filter_time", p.velocity_filter_time, 0, 1);
-  p.feedback_gain[0] = c.number("adjustment.feedback_gain_position", p.feedback_gain[0], 0, 1);
-  p.feedback_gain[1] = c.number("adjustment.feedback_gain_velocity", p.feedback_gain[1], 0, 1);
-  p.feedback_gain[2] = c.number("adjustment.feedback_gain_angular_momentum", p.feedback_gain[2], 0, 1);
+  p.adjust = parseKey(adjustment, "mode", "none", parseAdjustMode);
+  p.min_foot_force = control.number("min_foot_force", p.min_foot_force, 0, 500);
+  p.velocity_window = estimation.number("velocity_window", p.velocity_window, 0.002, 0.12);
+  p.velocity_filter_time = estimation.number("velocity_filter_time", p.velocity_filter_time, 0, 1);
+  p.feedback_gain[0] = adjustment.number("feedback_gain_position", p.feedback_gain[0], 0, 1);
+  p.feedback_gain[1] = adjustment.number("feedback_gain_velocity", p.feedback_gain[1], 0, 1);
+  p.feedback_gain[2] = adjustment.number("feedback_gain_angular_momentum", p.feedback_gain[2], 0, 1);
   p.external_wrench = estimation::ExternalWrenchParams::fromConfig(c);
-  p.disturbance = adjustment::DisturbanceParams::fromConfig(c);
-  p.joint_velocity = parseKey(c, "estimation.joint_velocity", "finite_differences", parseJointVelocitySource);
+  p.disturbance = adjustment::DisturbanceParams::fromConfig(estimation);
+  p.joint_velocity = parseKey(estimation, "joint_velocity", "finite_differences", parseJointVelocitySource);
   p.kalman = estimation::JointKalmanParams::fromConfig(c);
   return p;
 }
