@@ -24,7 +24,7 @@ stylewalk_test(test_mann SOURCES generation/test_mann.cpp generation/test_mann_s
 stylewalk_test(test_learn SOURCES learn/test_training.cpp LIBS stylewalk_learn LABEL unit)
 stylewalk_test(test_train_cli SOURCES learn/test_train_cli.cpp LIBS stylewalk_generation LABEL cli)
 add_dependencies(test_train_cli stylewalk)
-stylewalk_test(test_io SOURCES io/test_config.cpp io/test_dataset.cpp io/test_files.cpp io/test_plot.cpp LIBS stylewalk_io LABEL unit)
+stylewalk_test(test_io SOURCES io/test_config.cpp io/test_dataset.cpp io/test_files.cpp io/test_plot.cpp io/test_worker.cpp LIBS stylewalk_io LABEL unit)
 stylewalk_test(test_robot SOURCES robot/test_model.cpp robot/test_robot_model.cpp LIBS stylewalk_robot LABEL unit)
 stylewalk_test(test_sim SOURCES sim/test_push.cpp sim/test_plant.cpp sim/test_renderer.cpp LIBS stylewalk_sim LABEL unit)
 stylewalk_test(test_walking SOURCES walking/test_stand.cpp walking/test_walk.cpp walking/test_walk_mann.cpp

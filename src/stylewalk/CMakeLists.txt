@@ -4,7 +4,7 @@ target_link_libraries(stylewalk_math PUBLIC Eigen3::Eigen)
 
 # One library per layer; arrows point down the stack only (see README "Layout").
 add_library(stylewalk_io
-  io/Config.cpp io/Dataset.cpp io/Files.cpp io/Image.cpp io/Plot.cpp io/TickLog.cpp io/Timing.cpp)
+  io/Config.cpp io/Dataset.cpp io/Files.cpp io/Image.cpp io/Plot.cpp io/TickLog.cpp io/Timing.cpp io/Worker.cpp)
 target_include_directories(stylewalk_io PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(stylewalk_io PUBLIC Eigen3::Eigen tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)
 

@@ -280,7 +280,6 @@ TEST(MannGenerator, ThreadedGenerationEqualsLockstep) {
   auto threaded = params();
   threaded.autoregression.inference_threads = 2;
   gen::AsyncMannGenerator async(test::testMannWeights(), model(), threaded);
-  async.start();
   auto x = async.generator().initialState(robot::initialPosture(), standingBase());
   const char* inputs[] = {"forward", "left", "left", "stop"};
   for (const char* name : inputs) {

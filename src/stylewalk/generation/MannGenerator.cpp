@@ -230,57 +230,18 @@ const GeneratedTrajectory& MannPlanner::next(const JoystickInput& joystick) {
 
 AsyncMannGenerator::AsyncMannGenerator(MannWeights weights, const robot::MjModelPtr& model,
                                        const MannGeneratorParams& p)
-    : gen_(std::move(weights), model, p) {}
-
-AsyncMannGenerator::~AsyncMannGenerator() {
-  {
-    std::lock_guard lock(mutex_);
-    stop_ = true;
-  }
-  cv_.notify_all();
-  if (thread_.joinable()) thread_.join();
-}
-
-void AsyncMannGenerator::start() {
-  if (!thread_.joinable()) thread_ = std::thread([this] { work(); });
-}
+    : gen_(std::move(weights), model, p), worker_([this] { gen_.generate(x0_, joystick_, out_); }) {}
 
 void AsyncMannGenerator::request(const GenerationState& x0, const JoystickInput& joystick) {
-  std::unique_lock lock(mutex_);
-  cv_.wait(lock, [this] { return !pending_; });  // the previous one is finished
+  worker_.wait();
   x0_ = x0;
   joystick_ = joystick;
-  pending_ = true;
-  done_ = false;
-  cv_.notify_all();
+  worker_.submit();
 }
 
 const GeneratedTrajectory& AsyncMannGenerator::result() {
-  std::unique_lock lock(mutex_);
-  cv_.wait(lock, [this] { return done_; });
+  worker_.wait();
   return out_;
-}
-
-bool AsyncMannGenerator::ready() {
-  std::lock_guard lock(mutex_);
-  return done_;
-}
-
-void AsyncMannGenerator::work() {
-  std::unique_lock lock(mutex_);
-  while (true) {
-    cv_.wait(lock, [this] { return pending_ || stop_; });
-    if (stop_) return;
-    lock.unlock();
-    const auto t0 = std::chrono::steady_clock::now();
-    gen_.generate(x0_, joystick_, out_);  // x0_, joystick_ and out_ are the worker's while pending
-    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-    lock.lock();
-    last_ms_ = ms;
-    pending_ = false;
-    done_ = true;
-    cv_.notify_all();
-  }
 }
 
 }  // namespace stylewalk::generation

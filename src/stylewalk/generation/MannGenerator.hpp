@@ -9,16 +9,14 @@
 //      runs the generation in its own thread);
 //  C3  the knots resampled at T_MPC into control::Plan (toPlan).
 #include <array>
-#include <condition_variable>
 #include <memory>
-#include <mutex>
-#include <thread>
 #include <vector>
 
 #include "stylewalk/control/Plan.hpp"
 #include "stylewalk/generation/Autoregression.hpp"
 #include "stylewalk/generation/CommandTracking.hpp"
 #include "stylewalk/generation/MannSchedule.hpp"
+#include "stylewalk/io/Worker.hpp"
 
 namespace stylewalk::generation {
 
@@ -130,28 +128,20 @@ class MannPlanner {
 class AsyncMannGenerator {
  public:
   AsyncMannGenerator(MannWeights weights, const robot::MjModelPtr& model, const MannGeneratorParams& p);
-  ~AsyncMannGenerator();
-  AsyncMannGenerator(const AsyncMannGenerator&) = delete;
-  AsyncMannGenerator& operator=(const AsyncMannGenerator&) = delete;
-  void start();  // launches the thread
+  // waits for the previous trajectory, then hands the next one over (x0 and joystick are copied first)
   void request(const GenerationState& x0, const JoystickInput& joystick);
   const GeneratedTrajectory& result();  // valid until the next request (waits for it)
-  bool ready();                          // the requested trajectory is done (result() would not wait)
-  double lastMs() const { return last_ms_; }  // computation time of the trajectory result() returned, ms
+  bool ready() { return worker_.idle(); }  // the requested trajectory is done (result() would not wait)
+  double lastMs() { return worker_.lastMs(); }  // computation time of the trajectory result() returned, ms
+  // the generator itself: the owner's only while no trajectory is being generated
   MannTrajectoryGenerator& generator() { return gen_; }
 
  private:
-  void work();
-
   MannTrajectoryGenerator gen_;
-  std::thread thread_;
-  std::mutex mutex_;
-  std::condition_variable cv_;
   GenerationState x0_;
   JoystickInput joystick_;
   GeneratedTrajectory out_;
-  bool pending_ = false, done_ = false, stop_ = false;
-  double last_ms_ = 0;  // written by the worker before done_, read after result()
+  io::Worker worker_;  // last: its thread starts once the rest exists (the hand-over protocol: io/Worker.hpp)
 };
 
 }  // namespace stylewalk::generation

@@ -3,7 +3,6 @@
 #include <dlfcn.h>
 
 #include <algorithm>
-#include <chrono>
 
 namespace stylewalk::walking {
 
@@ -16,22 +15,22 @@ void reserveFor(std::vector<T>& v, const std::vector<T>& like) {
 }
 }  // namespace
 
-AsyncAdjustment::AsyncAdjustment(adjustment::CentroidalMpc& mpc, const control::Plan& nominal) : mpc_(mpc) {
+AsyncAdjustment::AsyncAdjustment(adjustment::CentroidalMpc& mpc, const control::Plan& nominal)
+    : mpc_(mpc),
+      worker_([this] {
+                mpc_.setMaxIterations(max_iterations_);
+                solution_ = &mpc_.solve(t_, state_, nominal_, adjusted_);
+              },
+              [] {
+                // OpenMP's thread count is per thread: the one CentroidalMpc pinned to 1 is the constructing
+                // thread's, so pin this one too (MUMPS must not share threads with OpenMP, see CentroidalMpc.cpp)
+                if (auto omp = reinterpret_cast<void (*)(int)>(dlsym(RTLD_DEFAULT, "omp_set_num_threads"))) omp(1);
+              }) {
   for (int f = 0; f < 2; ++f) {
     reserveFor(nominal_.feet[f].steps, nominal.feet[f].steps);
     reserveFor(adjusted_[f].steps, nominal.feet[f].steps);
   }
   reserveFor(nominal_.centroidal.samples, nominal.centroidal.samples);
-  thread_ = std::thread([this] { work(); });
-}
-
-AsyncAdjustment::~AsyncAdjustment() {
-  {
-    std::lock_guard lock(mutex_);
-    stop_ = true;
-  }
-  cv_.notify_all();
-  thread_.join();
 }
 
 void AsyncAdjustment::request(double t, const adjustment::MpcState& state, int max_iterations,
@@ -49,41 +48,13 @@ void AsyncAdjustment::request(double t, const adjustment::MpcState& state, int m
   nominal_.centroidal.samples = nominal.centroidal.samples;
   nominal_.posture = nominal.posture;  // the solve reads contacts and centroidal references only
   busy_ = true;
-  {
-    std::lock_guard lock(mutex_);
-    pending_ = true;
-  }
-  cv_.notify_one();
+  worker_.submit();
 }
 
 const adjustment::MpcSolution* AsyncAdjustment::ready() {
-  if (!busy_ || !done_.load(std::memory_order_acquire)) return nullptr;
-  done_.store(false, std::memory_order_relaxed);
+  if (!busy_ || !worker_.idle()) return nullptr;
   busy_ = false;
   return solution_;
-}
-
-void AsyncAdjustment::wait() {
-  while (busy_ && !done_.load(std::memory_order_acquire)) std::this_thread::sleep_for(std::chrono::microseconds(200));
-}
-
-void AsyncAdjustment::work() {
-  // OpenMP's thread count is per thread: the one CentroidalMpc pinned to 1 is the constructing thread's, so pin
-  // this one too (MUMPS must not share threads with OpenMP, see CentroidalMpc.cpp)
-  if (auto omp = reinterpret_cast<void (*)(int)>(dlsym(RTLD_DEFAULT, "omp_set_num_threads"))) omp(1);
-  std::unique_lock lock(mutex_);
-  while (true) {
-    cv_.wait(lock, [this] { return pending_ || stop_; });
-    if (stop_) return;
-    pending_ = false;
-    lock.unlock();
-    const auto t0 = std::chrono::steady_clock::now();
-    mpc_.setMaxIterations(max_iterations_);
-    solution_ = &mpc_.solve(t_, state_, nominal_, adjusted_);
-    solve_ms_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-    done_.store(true, std::memory_order_release);
-    lock.lock();
-  }
 }
 
 }  // namespace stylewalk::walking

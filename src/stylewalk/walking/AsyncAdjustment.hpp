@@ -3,19 +3,12 @@
 // its solution once it is ready; until then the control layer keeps following the previous plan, so a late plan
 // arrives late, as on a robot. One solve at a time.
 //
-// What is shared, and how: the inputs of a solve (time, initial state, iteration limit, the nominal plan and the
-// adjusted contacts) are copied by the control thread into buffers of this object, which the worker reads while
-// it solves; the solution lives in the CentroidalMpc, which only the worker touches while a solve runs. The
-// control thread writes the buffers only while no solve runs (busy() false) and reads the solution only after
-// ready() saw the worker's release of `done_` (acquire), so the two threads never access the same data at once.
-// The mutex guards only the hand-over flag the worker sleeps on. The buffers keep their capacity between solves:
-// no allocation in the 500 Hz loop once they have held the largest plan.
-#include <atomic>
-#include <condition_variable>
-#include <mutex>
-#include <thread>
-
+// The hand-over is io::Worker's: the control thread copies the inputs of a solve (time, initial state, iteration
+// limit, the nominal plan and the adjusted contacts) into buffers of this object while the worker is idle and
+// reads the solution, which lives in the CentroidalMpc, once it is idle again. The buffers keep their capacity
+// between solves: no allocation in the 500 Hz loop once they have held the largest plan.
 #include "stylewalk/adjustment/CentroidalMpc.hpp"
+#include "stylewalk/io/Worker.hpp"
 
 namespace stylewalk::walking {
 
@@ -23,9 +16,6 @@ class AsyncAdjustment {
  public:
   // `mpc` must outlive this object; `nominal` gives the buffers their capacity.
   AsyncAdjustment(adjustment::CentroidalMpc& mpc, const control::Plan& nominal);
-  ~AsyncAdjustment();
-  AsyncAdjustment(const AsyncAdjustment&) = delete;
-  AsyncAdjustment& operator=(const AsyncAdjustment&) = delete;
 
   // Control thread. A solve was handed over and its solution not yet taken.
   bool busy() const { return busy_; }
@@ -37,27 +27,20 @@ class AsyncAdjustment {
   const adjustment::MpcSolution* ready();
   double time() const { return t_; }                        // of the solve
   const control::Plan& nominal() const { return nominal_; } // the nominal plan it was given
-  double solveMs() const { return solve_ms_; }              // its computation time (wall clock, in the worker)
-  void wait();  // blocks until no solve runs (end of a run)
+  double solveMs() { return worker_.lastMs(); }             // its computation time (wall clock, in the worker)
+  void wait() { worker_.wait(); }  // blocks until no solve runs (end of a run)
 
  private:
-  void work();
-
   adjustment::CentroidalMpc& mpc_;
-  std::thread thread_;
-  std::mutex mutex_;
-  std::condition_variable cv_;
-  bool pending_ = false, stop_ = false;  // guarded by mutex_
-  std::atomic<bool> done_{false};        // worker -> control thread: the solution is ready
-  bool busy_ = false;                    // control thread only
-  // the solve's inputs and outputs: the control thread's while !busy_, the worker's while it solves
+  bool busy_ = false;  // a solve was handed over and its solution not yet taken
+  // the solve's inputs and output: the control thread's while the worker is idle
   double t_ = 0;
   adjustment::MpcState state_;
   int max_iterations_ = 0;
   control::Plan nominal_;
   control::ContactSequence adjusted_[2];
   const adjustment::MpcSolution* solution_ = nullptr;
-  double solve_ms_ = 0;
+  io::Worker worker_;  // last: its thread starts once the buffers exist, and stops before they go
 };
 
 }  // namespace stylewalk::walking

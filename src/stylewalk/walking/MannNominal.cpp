@@ -52,7 +52,6 @@ MannNominal::MannNominal(const MannPlannerParams& p, const robot::MjModelPtr& mo
   knots_.emplace_back();
   knots_.back().t = p.start_time;
   knots_.back().base_position = x0.base;
-  generator_.start();
   generator_.request(x0, joystick_.at(0.0));
 }
 

@@ -1,0 +1,38 @@
+#pragma once
+// One job at a time in its own thread: the one hand-over protocol of every background part of the stack (the
+// NMPC's solves, the network's trajectories). The owner writes the job's inputs while the worker is idle, hands
+// them over with submit(), and reads the job's outputs once idle() is true again. The mutex orders each hand-over
+// both ways, so the two threads never touch the job's data at once; a job allocates only what it allocates itself.
+#include <condition_variable>
+#include <functional>
+#include <mutex>
+#include <thread>
+
+namespace stylewalk::io {
+
+class Worker {
+ public:
+  // `job` runs in the worker's thread once per submit(); `on_start` once, first, in that thread (thread-local
+  // settings such as a library's thread count).
+  explicit Worker(std::function<void()> job, std::function<void()> on_start = nullptr);
+  ~Worker();  // lets a running job finish, then stops the thread
+  Worker(const Worker&) = delete;
+  Worker& operator=(const Worker&) = delete;
+
+  void submit();       // owner, only while idle(): runs the job once
+  bool idle();         // owner: nothing handed over, or the last job done (its outputs are the owner's again)
+  void wait();         // owner: blocks until idle()
+  double lastMs();     // owner, while idle(): the wall time of the last job, ms
+
+ private:
+  void loop(const std::function<void()>& on_start);
+
+  std::function<void()> job_;
+  std::mutex mutex_;
+  std::condition_variable cv_;
+  bool pending_ = false, stop_ = false;  // guarded by mutex_
+  double last_ms_ = 0;                   // guarded by mutex_
+  std::thread thread_;                   // last: starts once the rest is constructed
+};
+
+}  // namespace stylewalk::io

@@ -1,0 +1,58 @@
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <stdexcept>
+#include <thread>
+
+#include "stylewalk/io/Worker.hpp"
+
+using stylewalk::io::Worker;
+
+// The owner's inputs reach the job and the job's outputs reach the owner, one job per hand-over, in order.
+TEST(Worker, EachSubmitRunsTheJobOnceOnTheOwnersInputs) {
+  int input = 0;
+  long output = 0;
+  std::thread::id job_thread, start_thread;
+  Worker w([&] { output = output * 10 + input, job_thread = std::this_thread::get_id(); },
+           [&] { start_thread = std::this_thread::get_id(); });
+  for (int i = 1; i <= 5; ++i) {
+    w.wait();
+    input = i;
+    w.submit();
+  }
+  w.wait();
+  EXPECT_EQ(output, 12345);
+  EXPECT_NE(job_thread, std::this_thread::get_id());
+  EXPECT_EQ(job_thread, start_thread);
+  EXPECT_GE(w.lastMs(), 0.0);
+}
+
+// idle() is false while a job runs and true once it is done; submitting into a running job is a logic error.
+TEST(Worker, IdleTellsWhetherAJobRunsAndASecondSubmitIsRefused) {
+  std::atomic<bool> release{false};
+  Worker w([&] {
+    while (!release) std::this_thread::yield();
+  });
+  EXPECT_TRUE(w.idle());
+  w.submit();
+  EXPECT_FALSE(w.idle());
+  EXPECT_THROW(w.submit(), std::logic_error);
+  release = true;
+  w.wait();
+  EXPECT_TRUE(w.idle());
+}
+
+// Destroying a worker while its job runs lets the job finish first.
+TEST(Worker, DestructionWaitsForTheRunningJob) {
+  std::atomic<bool> started{false}, finished{false};
+  {
+    Worker w([&] {
+      started = true;
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      finished = true;
+    });
+    w.submit();
+    while (!started) std::this_thread::yield();
+  }
+  EXPECT_TRUE(finished);
+}
