@@ -44,7 +44,7 @@ target_link_libraries(stylewalk_generation PUBLIC stylewalk_control)
 add_library(stylewalk_learn learn/Training.cpp)
 target_link_libraries(stylewalk_learn PUBLIC stylewalk_generation stylewalk_io PRIVATE ${TORCH_LIBRARIES})
 
-add_library(stylewalk_walking walking/Runner.cpp walking/Walking.cpp walking/MannNominal.cpp walking/AsyncAdjustment.cpp
+add_library(stylewalk_walking walking/Runner.cpp walking/Walking.cpp walking/MannNominal.cpp walking/AsyncAdjustment.cpp walking/Adjustment.cpp
   walking/Report.cpp)
 target_link_libraries(stylewalk_walking PUBLIC stylewalk_sim stylewalk_io stylewalk_control stylewalk_estimation
   stylewalk_generation stylewalk_adjustment)

@@ -84,9 +84,7 @@ Walking::Walking(robot::MjModelPtr model, const WalkingParams& p, double control
       control_(model, p.control),
       wrench_(p.external_wrench, static_cast<int>(std::lround(p.velocity_window / control_dt)), p.velocity_filter_time,
               control_.ik().totalMass(), control_dt),
-      disturbance_(p.disturbance),
-      control_timing_(control_dt * 1e3),
-      adjustment_timing_(p.mpc.sampling_time * 1e3) {
+      control_timing_(control_dt * 1e3) {
   plan_ = generation::planFromStandingPosture(p.planner, model);
   walk_start_ = std::min(plan_.plan.feet[0].steps.front().t_off, plan_.plan.feet[1].steps.front().t_off);
   if (p.planner_kind == PlannerKind::Mann) {
@@ -117,12 +115,10 @@ Walking::Walking(robot::MjModelPtr model, const WalkingParams& p, double control
   arm_ft_[0] = odometry_.frameId("l_arm_ft");
   arm_ft_[1] = odometry_.frameId("r_arm_ft");
   if (p.adjust != AdjustMode::None) {
-    mpc_ = std::make_unique<adjustment::CentroidalMpc>(p.mpc);
-    if (p.threaded) async_ = std::make_unique<AsyncAdjustment>(*mpc_, plan_.plan);
-    ticks_per_mpc_ = static_cast<int>(std::lround(p.mpc.sampling_time / control_dt));
-    if (ticks_per_mpc_ < 1 || std::abs(ticks_per_mpc_ * control_dt - p.mpc.sampling_time) > 1e-9) {
-      throw io::InputError("adjustment.sampling_time must be a multiple of plant.control_dt");
-    }
+    adjustment_ = std::make_unique<Adjustment>(
+        AdjustmentParams{p.mpc, p.adjust, p.feedback_gain, p.disturbance, p.threaded, p.inject_failures_from,
+                         p.inject_failures_for},
+        control_dt, plan_.plan);
   }
 }
 
@@ -163,7 +159,7 @@ void Walking::regenerate(double t) {
       C[i] = s;
     }
   }
-  if (!mpc_) control_plan_.centroidal = plan_.plan.centroidal;
+  if (!adjustment_) control_plan_.centroidal = plan_.plan.centroidal;
   control_plan_.posture = plan_.plan.posture;
   control_plan_.postures = plan_.plan.postures;
 }
@@ -184,83 +180,8 @@ void Walking::estimateExternalWrench(const robot::Sensors& s) {
   r.com = odometry_.com(), r.com_velocity = odometry_.comVelocity();
   const bool settled = s.t >= 0.3, learning = s.t < walk_start_ - 0.3;  // standing still: learn the biases
   wrench_.step(r, learning, settled);
-  disturbance_.add(wrench_.force());  // external_force_ is its window mean at the next solve
   // about the CoM, per unit mass, where the force counts at all
   external_torque_ = wrench_.force().norm() >= p_.disturbance.threshold ? wrench_.torque(r) : Eigen::Vector3d::Zero();
-}
-
-adjustment::MpcState Walking::adjustmentState(double t) {
-  // rhp: the state the previous solution predicted for now (the nominal plan's before the first solve);
-  // mpc: the measured state, blended with that prediction per quantity (1 = measured alone, 0 = predicted)
-  const control::CentroidalSample s = control_plan_.centroidal.at(t);
-  const Eigen::Vector3d k = p_.adjust == AdjustMode::Rhp ? Eigen::Vector3d::Zero()
-                            : tick_ == 0                  ? Eigen::Vector3d::Ones()
-                                                          : p_.feedback_gain;
-  adjustment::MpcState state;
-  state.com = s.com + k[0] * (odometry_.com() - s.com);
-  state.com_vel = s.com_vel + k[1] * (odometry_.comVelocity() - s.com_vel);
-  state.ang_mom = s.ang_mom + k[2] * (odometry_.angularMomentum() - s.ang_mom);
-  state.external_force = external_force_ = disturbance_.take();
-  state.external_torque = external_torque_;
-  return state;
-}
-
-int Walking::adjustmentIterations(double t) const {
-  const bool injected = t >= p_.inject_failures_from && t < p_.inject_failures_from + p_.inject_failures_for;
-  return injected ? 0 : p_.mpc.max_iterations;
-}
-
-double Walking::adjust(double t) {
-  const auto t0 = std::chrono::steady_clock::now();
-  const adjustment::MpcState state = adjustmentState(t);
-  mpc_->setMaxIterations(adjustmentIterations(t));
-  applySolution(mpc_->solve(t, state, plan_.plan, control_plan_.feet), t, t, plan_.plan);
-  const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-  adjustment_timing_.add(ms);
-  return ms;
-}
-
-void Walking::adjustThreaded(double t) {
-  if (const adjustment::MpcSolution* sol = async_->ready()) {  // late or not: it applies from now on
-    applySolution(*sol, async_->time(), t, async_->nominal());
-    adjustment_timing_.add(async_->solveMs());
-  }
-  if (tick_ % ticks_per_mpc_ == 0) adjust_due_ = true;
-  if (adjust_due_ && !async_->busy()) {  // a solve that overran its period is followed by the next at once
-    async_->request(t, adjustmentState(t), adjustmentIterations(t), plan_.plan, control_plan_.feet);
-    adjust_due_ = false;
-  }
-}
-
-void Walking::applySolution(const adjustment::MpcSolution& sol, double t_solve, double t_now,
-                            const control::Plan& nominal) {
-  failed_solves_ += sol.ok ? 0 : 1;
-  // adjusted landings of the steps that have not landed yet (a failed solve changes none)
-  for (int i = 0; i < 2 && sol.ok; ++i) {
-    const int idx = sol.landing_step[i];
-    auto& steps = control_plan_.feet[i].steps;
-    if (idx < 0 || idx >= static_cast<int>(steps.size()) || steps[idx].t_on <= t_now) continue;
-    steps[idx].position = sol.landing[i];
-    const double d = (sol.landing[i] - nominal.feet[i].steps[idx].position).head<2>().norm();
-    if (d > max_adjustment_) {
-      max_adjustment_ = d;
-      max_adjustment_at_ = {{"t_s", t_solve}, {"foot", i == 0 ? "left" : "right"}, {"step", idx}};
-    }
-  }
-  // centroidal references for the control layer: the NMPC's predicted (mpc) or integrated (rhp) trajectory
-  auto& ref = control_plan_.centroidal;
-  const int N = static_cast<int>(sol.com.size()) - 1;
-  ref.t0 = t_solve, ref.dt = p_.mpc.sampling_time;
-  ref.samples.resize(N + 1);
-  for (int k = 0; k <= N; ++k) {
-    // the height stays the nominal one: the IK's root-height task is hard, and a few millimetres of NMPC height
-    // drift straighten the knees into an infeasible IK
-    const control::CentroidalSample nominal_k = nominal.centroidal.at(t_solve + k * ref.dt);
-    ref.samples[k].com << sol.com[k].head<2>(), nominal_k.com.z();
-    ref.samples[k].com_vel << sol.com_vel[k].head<2>(), nominal_k.com_vel.z();
-    ref.samples[k].ang_mom = sol.ang_mom[k];
-    ref.samples[k].zmp = sol.zmps[std::min(k, N - 1)];
-  }
 }
 
 void Walking::step(const robot::Sensors& sensors, robot::JointVector& s_ref, robot::JointVector& ds_ref) {
@@ -285,10 +206,10 @@ void Walking::step(const robot::Sensors& sensors, robot::JointVector& s_ref, rob
                            sensors.gyro, kalman ? &kalman_.velocity() : nullptr);
   estimateExternalWrench(sensors);
   double adjustment_ms = 0;
-  if (async_) {
-    adjustThreaded(t);
-  } else if (mpc_ && tick_ % ticks_per_mpc_ == 0) {
-    adjustment_ms = adjust(t);
+  if (adjustment_) {
+    const AdjustmentFeedback fb{odometry_.com(), odometry_.comVelocity(), odometry_.angularMomentum(),
+                                wrench_.force(), external_torque_};
+    adjustment_ms = adjustment_->step(t, fb, plan_.plan, control_plan_);
   }
   ++tick_;
   const Eigen::Vector3d force[2] = {sensors.l_foot.force, sensors.r_foot.force};
@@ -310,14 +231,12 @@ void Walking::step(const robot::Sensors& sensors, robot::JointVector& s_ref, rob
 }
 
 void Walking::finish() {
-  if (!async_) return;
-  async_->wait();  // the solve in flight at the end counts in the timing (it is not applied)
-  if (async_->ready()) adjustment_timing_.add(async_->solveMs());
+  if (adjustment_) adjustment_->finish();  // the solve in flight at the end counts in the timing
 }
 
 void Walking::addTimings(io::TimingTable& t) const {
   t.insert_or_assign("control", control_timing_);
-  if (mpc_) t.insert_or_assign("adjustment", adjustment_timing_);
+  if (adjustment_) t.insert_or_assign("adjustment", adjustment_->timing());
   if (mann_) t.insert_or_assign("generation", mann_->timing());
 }
 
@@ -343,7 +262,8 @@ void Walking::logFields(Sink&& sink) const {
   sink.field("l_foot_des_yaw", math::yawOf(o.feet[0].pose.linear()));
   sink.field("r_foot_des_yaw", math::yawOf(o.feet[1].pose.linear()));
   sink.field("ik_status", static_cast<double>(o.ik_status));
-  sink.field("ext_fx", external_force_.x()), sink.field("ext_fy", external_force_.y()), sink.field("ext_fz", external_force_.z());
+  const Eigen::Vector3d ext = adjustment_ ? adjustment_->externalForce() : Eigen::Vector3d::Zero();
+  sink.field("ext_fx", ext.x()), sink.field("ext_fy", ext.y()), sink.field("ext_fz", ext.z());
   sink.field("obs_fx", wrench_.observed().x()), sink.field("obs_fy", wrench_.observed().y());
   for (int k = 0; k < 2; ++k) {
     const Eigen::Vector3d& a = wrench_.armForceWorld(k);
@@ -351,7 +271,7 @@ void Walking::logFields(Sink&& sink) const {
     sink.field(k == 0 ? "l_arm_fy" : "r_arm_fy", a.y());
     sink.field(k == 0 ? "l_arm_fz" : "r_arm_fz", a.z());
   }
-  sink.field("mpc_failed_solves", static_cast<double>(failed_solves_));
+  sink.field("mpc_failed_solves", static_cast<double>(adjustment_ ? adjustment_->failedSolves() : 0));
   sink.joints("posture_", posture_);  // the nominal (postural)
 }
 
@@ -414,9 +334,8 @@ void Walking::addSummary(nlohmann::json& s, const robot::TrueState& end) const {
   s["ik_failures"] = control_.ik().failures();
   s["ik_fallbacks"] = control_.ik().fallbacks();
   s["swing_replans"] = control_.swingReplans();
-  s["solver_failures"] = mpc_ ? mpc_->failures() : 0;
-  s["max_step_adjustment_m"] = max_adjustment_;
-  s["max_step_adjustment_at"] = max_adjustment_at_;
+  s["solver_failures"] = 0, s["max_step_adjustment_m"] = 0.0, s["max_step_adjustment_at"] = nullptr;
+  if (adjustment_) adjustment_->addSummary(s);
   nlohmann::json rmse = nlohmann::json::object();
   for (int i = 0; i < robot::kJoints && postural_samples_ > 0; ++i)
     rmse[std::string(robot::kJointNames[i])] = std::sqrt(postural_sq_[i] / static_cast<double>(postural_samples_));
@@ -436,10 +355,6 @@ void Walking::addSummary(nlohmann::json& s, const robot::TrueState& end) const {
   s["joint_velocity_source"] = p_.joint_velocity == JointVelocitySource::Kalman ? "kalman" : "finite_differences";
   auto pathOrNull = [](const std::filesystem::path& f) { return f.empty() ? nlohmann::json() : nlohmann::json(f.string()); };
   s["kalman_tuning"] = {{"file", pathOrNull(p_.kalman.tuning)}, {"history", pathOrNull(p_.kalman.tuning_history)}};
-  if (mpc_) {
-    s["mpc_problem"] = {{"variables", mpc_->variables()}, {"constraints", mpc_->constraints()},
-                        {"jacobian_nonzeros", mpc_->jacobianNonzeros()}, {"hessian_nonzeros", mpc_->hessianNonzeros()}};
-  }
 }
 
 }  // namespace stylewalk::walking

@@ -3,20 +3,17 @@
 // every delta_DNN: MannNominal), optionally adjusted every T_MPC by the centroidal NMPC (`mpc`: fed back the
 // measured centroidal state; `rhp`: fed back its own integrated state, with the measured external wrench),
 // tracked by the trajectory control layer, with legged odometry and the foot F/T ZMP as feedback.
-#include "stylewalk/adjustment/CentroidalMpc.hpp"
-#include "stylewalk/adjustment/Disturbance.hpp"
 #include "stylewalk/control/TrajectoryController.hpp"
 #include "stylewalk/estimation/JointKalmanFilter.hpp"
 #include "stylewalk/estimation/LeggedOdometry.hpp"
 #include "stylewalk/estimation/ExternalWrench.hpp"
 #include "stylewalk/generation/SimplePlanner.hpp"
-#include "stylewalk/walking/AsyncAdjustment.hpp"
+#include "stylewalk/walking/Adjustment.hpp"
 #include "stylewalk/walking/MannNominal.hpp"
 #include "stylewalk/walking/Controller.hpp"
 
 namespace stylewalk::walking {
 
-enum class AdjustMode { None, Mpc, Rhp };
 enum class PlannerKind { Simple, Mann };
 enum class JointVelocitySource { FiniteDifferences, Kalman };
 
@@ -76,12 +73,6 @@ class Walking : public Controller {
   int anchorFoot(double t, const robot::Sensors& sensors);
   void regenerate(double t);  // MANN: the next generated trajectory into the nominal and the control plan
   int landings(double t) const;  // touchdowns of the control plan up to t
-  double adjust(double t);        // lockstep: one NMPC solve in this tick; returns its time, ms
-  void adjustThreaded(double t);  // threaded: take a finished solve, hand the next one over when due
-  adjustment::MpcState adjustmentState(double t);  // the initial state of a solve at t (takes the disturbance)
-  int adjustmentIterations(double t) const;        // the iteration limit of that solve (fault injection)
-  // the solution of the solve at t_solve, on `nominal`, into the control plan at t_now (>= t_solve)
-  void applySolution(const adjustment::MpcSolution& sol, double t_solve, double t_now, const control::Plan& nominal);
   void estimateExternalWrench(const robot::Sensors& sensors);
   template <class Sink>
   void logFields(Sink&& sink) const;  // every log column, into ColumnNames or ColumnValues
@@ -103,25 +94,18 @@ class Walking : public Controller {
   estimation::JointVelocityEstimator kalman_;
   control::TrajectoryController control_;
   estimation::ExternalWrenchEstimator wrench_;  // after control_: it takes the model's mass from it
-  std::unique_ptr<adjustment::CentroidalMpc> mpc_;
-  std::unique_ptr<AsyncAdjustment> async_;  // threaded: the NMPC's thread (declared after mpc_: stops first)
-  bool adjust_due_ = false;                 // threaded: a solve is due and waits for the previous one
+  std::unique_ptr<Adjustment> adjustment_;  // none without adjustment (the nominal is followed as it is)
   control::ControlFeedback feedback_;
   const control::ControlOutput* out_ = nullptr;
   robot::Frame arm_ft_[2];
-  Eigen::Vector3d external_force_ = Eigen::Vector3d::Zero(), external_torque_ = Eigen::Vector3d::Zero();
-  adjustment::DisturbanceWindow disturbance_;  // the estimate between two solves -> external_force_
+  Eigen::Vector3d external_torque_ = Eigen::Vector3d::Zero();
   int anchor_ = 0;  // the odometry's anchor foot (0 = left)
   long tick_ = 0;
   robot::JointVector posture_ = robot::JointVector::Zero();  // the nominal posture of the last step()
-  int ticks_per_mpc_ = 25;
-  io::TimingStats control_timing_, adjustment_timing_;
+  io::TimingStats control_timing_;
   // measured joints vs the nominal posture (the IK postural) from walk_start_ on: sums of squares, samples
   robot::JointVector postural_sq_ = robot::JointVector::Zero();
   long postural_samples_ = 0;
-  double max_adjustment_ = 0;
-  long failed_solves_ = 0;  // NMPC solutions applied that had not converged (the log's mpc_failed_solves)
-  nlohmann::json max_adjustment_at_ = nullptr;
 };
 
 }  // namespace stylewalk::walking
