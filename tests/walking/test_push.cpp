@@ -30,8 +30,8 @@ PushOutcome push(sw::walking::WalkingParams params, double force, const std::str
   const auto model = sw::robot::loadModel(sw::robot::defaultModelPath());
   sw::sim::Plant plant(model, sw::sim::PlantParams{});
   sw::walking::Walking walker(model, params, plant.params().control_dt);
-  const auto& steps = walker.plan().plan.feet[sw::control::kLeft].steps;
-  const int next = walker.plan().plan.feet[sw::control::kLeft].nextAfter(kPushTime);
+  const auto& steps = walker.nominal().feet[sw::control::kLeft].steps;
+  const int next = walker.nominal().feet[sw::control::kLeft].nextAfter(kPushTime);
   EXPECT_GE(next, 0);
   if (next < 0) return {};
   const double t_on = steps[next].t_on;

@@ -39,7 +39,11 @@ MannNominal::MannNominal(const MannPlannerParams& p, const robot::MjModelPtr& mo
       schedule_(generation::regenerationSchedule(p.generator.mpc_period, generation::kNetworkPeriod,
                                                  p.generator.time_scaling)),
       next_t_(p.start_time),
-      timing_(schedule_.period * 1e3) {
+      timing_(schedule_.period * 1e3),
+      tracking_(joystick_, p.start_time, generation::trackingParams(p.generator)),
+      truth_kinematics_(model) {
+  truth_soles_[0] = truth_kinematics_.frame("l_sole");
+  truth_soles_[1] = truth_kinematics_.frame("r_sole");
   const generation::GenerationState x0 = generator_.generator().initialState(posture, base, p.start_time);
   const robot::JointVector standing = posture;  // `posture` may be plan.posture
   plan = {};
@@ -124,6 +128,33 @@ void MannNominal::centreStandingCom(control::Plan& plan) const {
     s.com_vel.head<2>() *= 1 - a;
     s.zmp += a * (mid - s.zmp);
   }
+}
+
+int MannNominal::steps(const control::Plan& control, double t) const {
+  int n = 0;
+  for (const auto& seq : control.feet)
+    for (const auto& step : seq.steps) n += step.t_on > 0 && step.t_on <= t;
+  return n;
+}
+
+void MannNominal::observe(const robot::TrueState& truth) {
+  constexpr double kFootDown = 20.0;  // N: a foot carrying at least this is on the ground
+  // the heading is the feet's mean yaw: the pelvis turns by up to 45 deg within a step, the feet do not
+  truth_kinematics_.setState(truth.base_pos, truth.base_quat, truth.s);
+  const double heading = math::meanAngle(math::yawOf(truth_kinematics_.framePose(truth_soles_[0]).linear()),
+                                         math::yawOf(truth_kinematics_.framePose(truth_soles_[1]).linear()));
+  tracking_.add(truth.t, truth.base_pos.head<2>(), heading,
+                truth.l_contacts > 0 && truth.l_contact_force.z() > kFootDown,
+                truth.r_contacts > 0 && truth.r_contact_force.z() > kFootDown);
+}
+
+void MannNominal::addSummary(nlohmann::json& s, double t_end) const {
+  s["mann"] = {{"model", std::filesystem::absolute(p_.model).string()}, {"joystick", p_.joystick},
+               {"start_time_s", p_.start_time}, {"time_scaling", p_.generator.time_scaling},
+               {"spatial_scaling", p_.generator.spatial_scaling},
+               {"regeneration_period_s", period()}, {"regenerations", regenerations_}};
+  s["joystick_schedule"] = joystick_.toJson(t_end - p_.start_time);
+  s["tracking"] = tracking_.summary();
 }
 
 Eigen::Vector3d MannNominal::baseAt(double t) const {

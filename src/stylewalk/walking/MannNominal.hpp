@@ -11,6 +11,8 @@
 
 #include "stylewalk/generation/MannGenerator.hpp"
 #include "stylewalk/io/Timing.hpp"
+#include "stylewalk/robot/RobotModel.hpp"
+#include "stylewalk/walking/NominalSource.hpp"
 
 namespace stylewalk::walking {
 
@@ -33,7 +35,7 @@ struct MannPlannerParams {
   static MannPlannerParams fromConfig(io::Config& c);  // keys planner.mann.* and generation.*
 };
 
-class MannNominal {
+class MannNominal final : public NominalSource {
  public:
   // Standing still in `posture` with the base at `base` until p.start_time; `plan` receives the standing plan.
   MannNominal(const MannPlannerParams& p, const robot::MjModelPtr& model, const robot::JointVector& posture,
@@ -41,8 +43,18 @@ class MannNominal {
   MannNominal(const MannNominal&) = delete;
   MannNominal& operator=(const MannNominal&) = delete;
 
+  const char* name() const override { return "mann"; }
+  double walkStart() const override { return p_.start_time; }
+  double duration() const override { return p_.duration; }
+  bool changes(double t) override { return due(t) && ready(); }
   // At (or after) the next regeneration time: the new trajectory replaces the future of `plan`. True if it did.
-  bool update(double t, control::Plan& plan);
+  bool update(double t, control::Plan& plan) override;
+  int steps(const control::Plan& control, double t) const override;  // touchdowns of `control` up to t
+  Eigen::Vector2d finalBase(double t) const override { return baseAt(t).head<2>(); }
+  void observe(const robot::TrueState& truth) override;  // how the robot followed the joystick
+  void addSummary(nlohmann::json& s, double t_end) const override;  // "mann", "joystick_schedule", "tracking"
+  void addTimings(io::TimingTable& t) const override { t.insert_or_assign("generation", timing_); }
+
   bool due(double t) const { return t >= next_t_ - 1e-9; }  // a regeneration is due at t
   // The due trajectory can be merged now: always when waiting (lockstep: update() waits for the thread, so a run
   // is deterministic); otherwise only once the thread has it (threaded: a late trajectory arrives late).
@@ -70,6 +82,9 @@ class MannNominal {
   int regenerations_ = 0;
   bool waiting_ = true;
   io::TimingStats timing_;
+  generation::CommandTracker tracking_;
+  robot::RobotModel truth_kinematics_;  // the true soles, whose mean yaw is the heading
+  robot::Frame truth_soles_[2];
 };
 
 }  // namespace stylewalk::walking

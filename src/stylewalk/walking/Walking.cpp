@@ -85,40 +85,36 @@ Walking::Walking(robot::MjModelPtr model, const WalkingParams& p, double control
       wrench_(p.external_wrench, static_cast<int>(std::lround(p.velocity_window / control_dt)), p.velocity_filter_time,
               control_.ik().totalMass(), control_dt),
       control_timing_(control_dt * 1e3) {
-  plan_ = generation::planFromStandingPosture(p.planner, model);
-  walk_start_ = std::min(plan_.plan.feet[0].steps.front().t_off, plan_.plan.feet[1].steps.front().t_off);
+  generation::SimplePlan standing = generation::planFromStandingPosture(p.planner, model);
+  nominal_ = standing.plan;
   if (p.planner_kind == PlannerKind::Mann) {
     if (p.adjust != AdjustMode::None && std::abs(p.mann.generator.mpc_period - p.mpc.sampling_time) > 1e-9) {
       throw io::InputError("generation.mpc_period must equal adjustment.sampling_time (T_MPC)");
     }
-    mann_ = std::make_unique<MannNominal>(p.mann, model, plan_.plan.posture, plan_.start_base, plan_.plan);
-    mann_->setWaiting(!p.threaded);
-    tracking_ = std::make_unique<generation::CommandTracker>(mann_->joystick(), p.mann.start_time,
-                                                             generation::trackingParams(p.mann.generator));
-    truth_kinematics_ = std::make_unique<robot::RobotModel>(model);
-    truth_soles_[0] = truth_kinematics_->frame("l_sole");
-    truth_soles_[1] = truth_kinematics_->frame("r_sole");
-    const double covered = p.mann.generator.horizon - mann_->period() - p.mpc.knots * p.mpc.sampling_time;
+    auto mann = std::make_unique<MannNominal>(p.mann, model, standing.plan.posture, standing.start_base, nominal_);
+    mann->setWaiting(!p.threaded);
+    const double covered = p.mann.generator.horizon - mann->period() - p.mpc.knots * p.mpc.sampling_time;
     if (p.adjust != AdjustMode::None && covered < -1e-9) {
       throw io::InputError("generation.horizon must cover the regeneration period plus the NMPC horizon (" +
-                           std::to_string(mann_->period() + p.mpc.knots * p.mpc.sampling_time) + " s)");
+                           std::to_string(mann->period() + p.mpc.knots * p.mpc.sampling_time) + " s)");
     }
-    walk_start_ = p.mann.start_time;
-    plan_.end_time = p.mann.duration;
+    source_ = std::move(mann);
+  } else {
+    source_ = std::make_unique<ScriptedNominal>(standing);
   }
-  control_plan_ = plan_.plan;
+  control_plan_ = nominal_;
   for (int f = 0; f < 2; ++f) {
-    control_plan_.feet[f].steps.reserve(plan_.plan.feet[f].steps.capacity());
-    adjustment_offsets_[f].reserve(plan_.plan.feet[f].steps.capacity());
+    control_plan_.feet[f].steps.reserve(nominal_.feet[f].steps.capacity());
+    adjustment_offsets_[f].reserve(nominal_.feet[f].steps.capacity());
   }
-  control_.reset(plan_.start_base, plan_.plan.posture);
+  control_.reset(standing.start_base, nominal_.posture);
   arm_ft_[0] = odometry_.frameId("l_arm_ft");
   arm_ft_[1] = odometry_.frameId("r_arm_ft");
   if (p.adjust != AdjustMode::None) {
     adjustment_ = std::make_unique<Adjustment>(
         AdjustmentParams{p.mpc, p.adjust, p.feedback_gain, p.disturbance, p.threaded, p.inject_failures_from,
                          p.inject_failures_for},
-        control_dt, plan_.plan);
+        control_dt, nominal_);
   }
 }
 
@@ -135,17 +131,17 @@ int Walking::anchorFoot(double t, const robot::Sensors& sensors) {
 }
 
 void Walking::regenerate(double t) {
-  if (!mann_->due(t) || !mann_->ready()) return;  // threaded: a late trajectory is merged when it arrives
+  if (!source_->changes(t)) return;  // threaded: a late trajectory is merged when it arrives
   // the NMPC's adjustments of the steps the nominal already had survive its replacement
   for (int f = 0; f < 2; ++f) {
-    const auto &C = control_plan_.feet[f].steps, &N = plan_.plan.feet[f].steps;
+    const auto &C = control_plan_.feet[f].steps, &N = nominal_.feet[f].steps;
     adjustment_offsets_[f].resize(C.size());
     for (size_t i = 0; i < C.size(); ++i) adjustment_offsets_[f][i] = C[i].position - N[i].position;
   }
-  if (!mann_->update(t, plan_.plan)) return;
+  if (!source_->update(t, nominal_)) return;
   for (int f = 0; f < 2; ++f) {
     auto& C = control_plan_.feet[f].steps;
-    const auto& N = plan_.plan.feet[f].steps;
+    const auto& N = nominal_.feet[f].steps;
     const size_t kept = C.size();
     C.resize(N.size());
     for (size_t i = 0; i < N.size(); ++i) {
@@ -159,16 +155,9 @@ void Walking::regenerate(double t) {
       C[i] = s;
     }
   }
-  if (!adjustment_) control_plan_.centroidal = plan_.plan.centroidal;
-  control_plan_.posture = plan_.plan.posture;
-  control_plan_.postures = plan_.plan.postures;
-}
-
-int Walking::landings(double t) const {
-  int n = 0;
-  for (const auto& seq : control_plan_.feet)
-    for (const auto& step : seq.steps) n += step.t_on > 0 && step.t_on <= t;
-  return n;
+  if (!adjustment_) control_plan_.centroidal = nominal_.centroidal;
+  control_plan_.posture = nominal_.posture;
+  control_plan_.postures = nominal_.postures;
 }
 
 void Walking::estimateExternalWrench(const robot::Sensors& s) {
@@ -178,7 +167,7 @@ void Walking::estimateExternalWrench(const robot::Sensors& s) {
   r.arm_force[0] = s.l_arm.force, r.arm_force[1] = s.r_arm.force;
   for (int k = 0; k < 2; ++k) r.arm_frame[k] = odometry_.frame(arm_ft_[k]);
   r.com = odometry_.com(), r.com_velocity = odometry_.comVelocity();
-  const bool settled = s.t >= 0.3, learning = s.t < walk_start_ - 0.3;  // standing still: learn the biases
+  const bool settled = s.t >= 0.3, learning = s.t < source_->walkStart() - 0.3;  // standing still: learn the biases
   wrench_.step(r, learning, settled);
   // about the CoM, per unit mass, where the force counts at all
   external_torque_ = wrench_.force().norm() >= p_.disturbance.threshold ? wrench_.torque(r) : Eigen::Vector3d::Zero();
@@ -187,9 +176,9 @@ void Walking::estimateExternalWrench(const robot::Sensors& s) {
 void Walking::step(const robot::Sensors& sensors, robot::JointVector& s_ref, robot::JointVector& ds_ref) {
   const auto t_start = std::chrono::steady_clock::now();
   const double t = sensors.t;
-  if (mann_) regenerate(t);
+  regenerate(t);
   posture_ = control_plan_.postureAt(t);
-  if (t >= walk_start_) {
+  if (t >= source_->walkStart()) {
     postural_sq_ += (sensors.s - posture_).cwiseAbs2();
     ++postural_samples_;
   }
@@ -209,7 +198,7 @@ void Walking::step(const robot::Sensors& sensors, robot::JointVector& s_ref, rob
   if (adjustment_) {
     const AdjustmentFeedback fb{odometry_.com(), odometry_.comVelocity(), odometry_.angularMomentum(),
                                 wrench_.force(), external_torque_};
-    adjustment_ms = adjustment_->step(t, fb, plan_.plan, control_plan_);
+    adjustment_ms = adjustment_->step(t, fb, nominal_, control_plan_);
   }
   ++tick_;
   const Eigen::Vector3d force[2] = {sensors.l_foot.force, sensors.r_foot.force};
@@ -237,7 +226,7 @@ void Walking::finish() {
 void Walking::addTimings(io::TimingTable& t) const {
   t.insert_or_assign("control", control_timing_);
   if (adjustment_) t.insert_or_assign("adjustment", adjustment_->timing());
-  if (mann_) t.insert_or_assign("generation", mann_->timing());
+  source_->addTimings(t);
 }
 
 // Every column once, as (name, value) pairs, so that names and values cannot drift apart; the joints' columns
@@ -288,7 +277,6 @@ void Walking::logValues(double* v) const {
 
 void Walking::observe(const robot::TrueState& truth) {
   constexpr long kEvery = 10;          // ticks between samples (50 Hz at the 500 Hz control)
-  constexpr double kFootDown = 20.0;   // N: a foot carrying at least this is on the ground
   if (tick_ % kEvery != 0) return;
   const Eigen::Isometry3d& odom = odometry_.base();
   last_drift_m_ = (odom.translation().head<2>() - truth.base_pos.head<2>()).norm();
@@ -300,32 +288,18 @@ void Walking::observe(const robot::TrueState& truth) {
     drift_per_minute_.push_back(
         {{"t_s", minute}, {"position_error_m", last_drift_m_}, {"yaw_error_deg", last_drift_yaw_ * 180 / M_PI}});
   }
-  if (!tracking_) return;
-  // the heading is the feet's mean yaw: the pelvis turns by up to 45 deg within a step, the feet do not
-  truth_kinematics_->setState(truth.base_pos, truth.base_quat, truth.s);
-  const double heading = math::meanAngle(math::yawOf(truth_kinematics_->framePose(truth_soles_[0]).linear()),
-                                         math::yawOf(truth_kinematics_->framePose(truth_soles_[1]).linear()));
-  tracking_->add(truth.t, truth.base_pos.head<2>(), heading,
-                 truth.l_contacts > 0 && truth.l_contact_force.z() > kFootDown,
-                 truth.r_contacts > 0 && truth.r_contact_force.z() > kFootDown);
+  source_->observe(truth);
 }
 
 void Walking::addSummary(nlohmann::json& s, const robot::TrueState& end) const {
-  s["planner"] = mann_ ? "mann" : "simple";
+  s["planner"] = source_->name();
   s["adjust"] = adjustModeName(p_.adjust);
-  s["steps"] = mann_ ? landings(end.t) : plan_.swings;
+  s["steps"] = source_->steps(control_plan_, end.t);
   s["plan_end_time_s"] = duration();
-  const Eigen::Vector2d final_base = mann_ ? Eigen::Vector2d(mann_->baseAt(end.t).head<2>()) : plan_.final_base_xy;
+  const Eigen::Vector2d final_base = source_->finalBase(end.t);
   s["plan_final_base_xy"] = {final_base.x(), final_base.y()};
   s["final_base_error_m"] = (end.base_pos.head<2>() - final_base).norm();
-  if (mann_) {
-    s["mann"] = {{"model", std::filesystem::absolute(p_.mann.model).string()}, {"joystick", p_.mann.joystick},
-                 {"start_time_s", p_.mann.start_time}, {"time_scaling", p_.mann.generator.time_scaling},
-                 {"spatial_scaling", p_.mann.generator.spatial_scaling},
-                 {"regeneration_period_s", mann_->period()}, {"regenerations", mann_->regenerations()}};
-    s["joystick_schedule"] = mann_->joystick().toJson(end.t - p_.mann.start_time);
-    s["tracking"] = tracking_->summary();
-  }
+  source_->addSummary(s, end.t);
   s["odometry_drift"] = {{"per_minute", drift_per_minute_},
                          {"final_position_error_m", last_drift_m_},
                          {"final_yaw_error_deg", last_drift_yaw_ * 180 / M_PI},
@@ -342,7 +316,7 @@ void Walking::addSummary(nlohmann::json& s, const robot::TrueState& end) const {
   s["postural_rmse_rad"] = rmse;  // measured joints vs the nominal posture (the network's, with mann), walking
   nlohmann::json steps = nlohmann::json::array();  // every step on the ground by the end: nominal and adjusted
   for (int f = 0; f < 2; ++f) {
-    const auto &C = control_plan_.feet[f].steps, &N = plan_.plan.feet[f].steps;
+    const auto &C = control_plan_.feet[f].steps, &N = nominal_.feet[f].steps;
     for (size_t i = 0; i < C.size() && C[i].t_on <= end.t; ++i) {
       steps.push_back({{"foot", f == 0 ? "left" : "right"},
                        {"t_on", std::isfinite(C[i].t_on) ? nlohmann::json(C[i].t_on) : nlohmann::json()},
