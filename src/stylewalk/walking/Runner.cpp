@@ -133,6 +133,125 @@ nlohmann::json nextStepAlongPush(const nlohmann::json& footsteps, double t_push,
   return {{"foot", next->at("foot")}, {"t_on", next->at("t_on")}, {"towards_push_m", towards}};
 }
 
+
+// What a run measures of the true motion, tick by tick (the summary's contact, slip, drift, limit and
+// joint-velocity figures).
+class RunMetrics {
+ public:
+  RunMetrics(const sim::Plant& plant, double settle_s)
+      : kinematics_(plant.model()),
+        slip_(kinematics_),
+        base0_(plant.truth().base_pos),
+        com0_(plant.truth().com),
+        t0_(plant.time()),
+        settle_s_(settle_s) {}
+  // Before the plant's step: the controller's joint velocity estimates against the true ones.
+  void velocities(const sim::Plant& plant, const Controller::JointVelocityEstimates& e) {
+    if (!e.kalman || !e.finite_differences || plant.time() - t0_ < settle_s_ || plant.fallen()) return;
+    velocity_sq_[0] += (*e.kalman - plant.truth().ds).squaredNorm();
+    velocity_sq_[1] += (*e.finite_differences - plant.truth().ds).squaredNorm();
+    velocity_samples_ += robot::kJoints;
+  }
+  // After it: `ref` was commanded; the true soles' columns go to `soles` (SlipMeter::update).
+  void tick(const sim::Plant& plant, const robot::JointVector& ref, double* soles) {
+    const robot::TrueState& t = plant.truth();
+    slip_.update(t, soles, !plant.fallen());
+    limit_violations_ += ((ref - kinematics_.jointLower()).minCoeff() < -1e-9 ||
+                          (kinematics_.jointUpper() - ref).minCoeff() < -1e-9);
+    max_com_drift_ = std::max(max_com_drift_, (t.com - com0_).head<2>().norm());
+    if (t.t - t0_ >= settle_s_ && !plant.fallen()) {
+      min_contacts_[0] = std::min(min_contacts_[0], t.l_contacts);
+      min_contacts_[1] = std::min(min_contacts_[1], t.r_contacts);
+    }
+  }
+  void addTo(nlohmann::json& s, const robot::TrueState& end) const {
+    s["distance_m"] = (end.base_pos - base0_).head<2>().norm();
+    s["com_drift_xy_m"] = (end.com - com0_).head<2>().norm();
+    s["max_com_drift_xy_m"] = max_com_drift_;
+    s["min_foot_contacts"] = {{"left", min_contacts_[0] == kNone ? 0 : min_contacts_[0]},
+                              {"right", min_contacts_[1] == kNone ? 0 : min_contacts_[1]}};
+    s["max_stance_slip_m"] = slip_.maxSlip();
+    s["max_stance_yaw_slip_deg"] = slip_.maxYawSlip() * 180 / M_PI;
+    s["joint_limit_violations"] = limit_violations_;
+    if (velocity_samples_ > 0) {
+      const double kf = std::sqrt(velocity_sq_[0] / velocity_samples_), fd = std::sqrt(velocity_sq_[1] / velocity_samples_);
+      s["joint_velocity_rmse_rad_s"] = {{"kalman", kf}, {"finite_differences", fd}, {"ratio", kf / fd}};
+    }
+  }
+
+ private:
+  static constexpr int kNone = 1 << 20;  // no sample yet
+  robot::RobotModel kinematics_;  // of the true state
+  SlipMeter slip_;
+  Eigen::Vector3d base0_, com0_;
+  double t0_, settle_s_;
+  double max_com_drift_ = 0;
+  int min_contacts_[2] = {kNone, kNone};
+  long limit_violations_ = 0;
+  double velocity_sq_[2] = {0, 0};  // squared joint velocity errors of the estimates (kalman, finite differences)
+  long velocity_samples_ = 0;
+};
+
+// Realtime runs: each tick starts at its wall-clock slot; a late tick is followed by the next one at once.
+class Pacer {
+ public:
+  explicit Pacer(double dt) : dt_(dt), wall0_(std::chrono::steady_clock::now()) {}
+  void waitForSlot(long k) {  // after tick k
+    const auto slot_end = wall0_ + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                       std::chrono::duration<double>((k + 1) * dt_));
+    const double lag = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - slot_end).count();
+    if (lag > 0) ++late_ticks_, max_lag_ms_ = std::max(max_lag_ms_, lag);
+    std::this_thread::sleep_until(slot_end);
+  }
+  nlohmann::json summary() const { return {{"late_ticks", late_ticks_}, {"max_ms", max_lag_ms_}}; }
+
+ private:
+  double dt_;
+  std::chrono::steady_clock::time_point wall0_;
+  double max_lag_ms_ = 0;  // how far a tick ended after its slot
+  long late_ticks_ = 0;
+};
+
+// The pushes of a run as summary.json lists them: survived = no fall within 3 s of the push's end.
+nlohmann::json pushSummary(const sim::Plant& plant, const RunOptions& o, double t_end_of_run) {
+  nlohmann::json pushes = nlohmann::json::array();
+  for (const auto& p : o.pushes) {
+    const double t_end = p.t_s + p.duration_s;
+    pushes.push_back({{"t_s", p.t_s},
+                      {"force_n", p.force_n},
+                      {"duration_s", p.duration_s},
+                      {"dir_deg", p.dir_deg},
+                      {"body", p.body},
+                      {"label", p.label},
+                      {"applied", t_end_of_run > p.t_s},
+                      {"survived", !(plant.fallen() && plant.fallTime() <= t_end + 3.0) && t_end_of_run > p.t_s},
+                      {"observed_after_s", std::clamp(t_end_of_run - t_end, 0.0, 3.0)}});
+  }
+  return pushes;
+}
+
+// The per-layer timings and their deadline misses (null: the layer did not run).
+void addTimings(nlohmann::json& s, const io::TimingTable& timing) {
+  const nlohmann::json timings = io::summarize(timing);
+  nlohmann::json misses = nlohmann::json::object();
+  for (const char* layer : {"control", "adjustment", "generation"})
+    misses[layer] = timings.contains(layer) ? timings[layer]["deadline_misses"] : nlohmann::json(nullptr);
+  s["timing"] = timings;
+  s["deadline_misses"] = misses;
+}
+
+// "s, rtf R, pushes N/M[, FELL at T s]": the progress line's note.
+std::string progressNote(const sim::Plant& plant, const RunOptions& o, double t0,
+                         std::chrono::steady_clock::time_point wall0) {
+  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  const auto pushed = std::count_if(o.pushes.begin(), o.pushes.end(), [&](const sim::Push& p) { return p.t_s < plant.time(); });
+  std::ostringstream note;
+  note << "s, rtf " << std::fixed << std::setprecision(2) << (wall_s > 0 ? (plant.time() - t0) / wall_s : 0.0)
+       << ", pushes " << pushed << "/" << o.pushes.size();
+  if (plant.fallen()) note << ", FELL at " << std::setprecision(1) << plant.fallTime() << " s";
+  return note.str();
+}
+
 }  // namespace
 
 nlohmann::json run(sim::Plant& plant, Controller& controller, const RunOptions& o) {
@@ -145,99 +264,46 @@ nlohmann::json run(sim::Plant& plant, Controller& controller, const RunOptions& 
   io::TickLog log(o.out / "log.csv", columns);
   std::vector<double> row(columns.size());
   const size_t sole_columns = std::find(columns.begin(), columns.end(), "l_sole_x") - columns.begin();
-  robot::RobotModel truth_kinematics(plant.model());
-  SlipMeter slip(truth_kinematics);
-  long limit_violations = 0;
+  RunMetrics metrics(plant, o.settle_s);
   const double dt = plant.params().control_dt;
   io::TimingTable timing;
   timing.emplace("control", io::TimingStats(dt * 1e3));
   robot::JointVector ref = plant.truth().s, ref_vel = robot::JointVector::Zero();
 
-  const Eigen::Vector3d base0 = plant.truth().base_pos, com0 = plant.truth().com;
   const double t0 = plant.time();
-  double max_com_drift = 0;
-  int min_contacts[2] = {1 << 20, 1 << 20};
   const auto wall0 = std::chrono::steady_clock::now();
+  Pacer pacer(dt);
   const long ticks = std::lround(o.duration_s / dt);
   const long log_every = std::max(1L, std::lround(1.0 / (o.log_rate_hz * dt)));
-  double velocity_sq[2] = {0, 0};  // squared joint velocity errors of the estimates (kalman, finite differences)
-  long velocity_samples = 0;
-  double max_lag_ms = 0;  // realtime: how far a tick ended after its wall-clock slot
-  long late_ticks = 0;
   io::ProgressBar bar(o.progress, o.command, static_cast<int>(std::ceil(o.duration_s)));
-  const auto progressNote = [&] {
-    const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-    const auto pushed = std::count_if(o.pushes.begin(), o.pushes.end(), [&](const sim::Push& p) { return p.t_s < plant.time(); });
-    std::ostringstream note;
-    note << "s, rtf " << std::fixed << std::setprecision(2) << (wall_s > 0 ? (plant.time() - t0) / wall_s : 0.0)
-         << ", pushes " << pushed << "/" << o.pushes.size();
-    if (plant.fallen()) note << ", FELL at " << std::setprecision(1) << plant.fallTime() << " s";
-    return note.str();
-  };
   int interrupted = 0;
   for (long k = 0; k < ticks; ++k) {
     if (o.interrupt && (interrupted = o.interrupt->load()) != 0) break;
-    if (o.progress && k % 250 == 0) bar.update(static_cast<int>(plant.time() - t0), progressNote());
+    if (o.progress && k % 250 == 0) bar.update(static_cast<int>(plant.time() - t0), progressNote(plant, o, t0, wall0));
     {
       io::ScopedTimer timer(timing.at("control"));
       controller.step(plant.sensors(), ref, ref_vel);
     }
-    const auto estimates = controller.jointVelocityEstimates();
-    if (estimates.kalman && estimates.finite_differences && plant.time() - t0 >= o.settle_s && !plant.fallen()) {
-      velocity_sq[0] += (*estimates.kalman - plant.truth().ds).squaredNorm();
-      velocity_sq[1] += (*estimates.finite_differences - plant.truth().ds).squaredNorm();
-      velocity_samples += robot::kJoints;
-    }
+    metrics.velocities(plant, controller.jointVelocityEstimates());
     plant.step(ref, ref_vel);
     fillRow(plant, ref, row);
-    const robot::TrueState& t = plant.truth();
-    if (!plant.fallen()) controller.observe(t);  // the metrics end at a fall
-    slip.update(t, row.data() + sole_columns, !plant.fallen());
+    if (!plant.fallen()) controller.observe(plant.truth());  // the metrics end at a fall
+    metrics.tick(plant, ref, row.data() + sole_columns);
     if (k % log_every == 0) {
       controller.logValues(row.data() + own_columns);
       log.row(row);
     }
-    limit_violations += ((ref - truth_kinematics.jointLower()).minCoeff() < -1e-9 ||
-                         (truth_kinematics.jointUpper() - ref).minCoeff() < -1e-9);
-    max_com_drift = std::max(max_com_drift, (t.com - com0).head<2>().norm());
-    if (t.t - t0 >= o.settle_s && !plant.fallen()) {
-      min_contacts[0] = std::min(min_contacts[0], t.l_contacts);
-      min_contacts[1] = std::min(min_contacts[1], t.r_contacts);
-    }
     if (plant.fallen() && plant.time() - plant.fallTime() >= o.stop_after_fall_s) break;
-    if (o.realtime) {  // the next tick starts at its wall-clock time
-      const auto slot_end = wall0 + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                                        std::chrono::duration<double>((k + 1) * dt));
-      const double lag = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - slot_end).count();
-      if (lag > 0) ++late_ticks, max_lag_ms = std::max(max_lag_ms, lag);
-      std::this_thread::sleep_until(slot_end);
-    }
+    if (o.realtime) pacer.waitForSlot(k);
   }
   controller.finish();
-  bar.finish(static_cast<int>(plant.time() - t0), progressNote());
+  bar.finish(static_cast<int>(plant.time() - t0), progressNote(plant, o, t0, wall0));
   log.commit();
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-  controller.addTimings(timing);
-  const nlohmann::json timings = io::summarize(timing);
-  nlohmann::json misses = nlohmann::json::object();  // per layer (null: the layer did not run)
-  for (const char* layer : {"control", "adjustment", "generation"})
-    misses[layer] = timings.contains(layer) ? timings[layer]["deadline_misses"] : nlohmann::json(nullptr);
 
+  // the summary
   const robot::TrueState& end = plant.truth();
   const double sim_time = plant.time() - t0;
-  nlohmann::json pushes = nlohmann::json::array();
-  for (const auto& p : o.pushes) {
-    const double t_end = p.t_s + p.duration_s;
-    pushes.push_back({{"t_s", p.t_s},
-                      {"force_n", p.force_n},
-                      {"duration_s", p.duration_s},
-                      {"dir_deg", p.dir_deg},
-                      {"body", p.body},
-                      {"label", p.label},
-                      {"applied", t0 + sim_time > p.t_s},
-                      {"survived", !(plant.fallen() && plant.fallTime() <= t_end + 3.0) && t0 + sim_time > p.t_s},
-                      {"observed_after_s", std::clamp(t0 + sim_time - t_end, 0.0, 3.0)}});
-  }
   nlohmann::json s = {
       {"command", o.command},
       {"fell", plant.fallen()},
@@ -245,17 +311,7 @@ nlohmann::json run(sim::Plant& plant, Controller& controller, const RunOptions& 
       {"sim_time_s", sim_time},
       {"wall_time_s", wall},
       {"realtime_factor", wall > 0 ? sim_time / wall : 0.0},
-      {"distance_m", (end.base_pos - base0).head<2>().norm()},
-      {"com_drift_xy_m", (end.com - com0).head<2>().norm()},
-      {"max_com_drift_xy_m", max_com_drift},
-      {"min_foot_contacts", {{"left", min_contacts[0] == (1 << 20) ? 0 : min_contacts[0]},
-                             {"right", min_contacts[1] == (1 << 20) ? 0 : min_contacts[1]}}},
-      {"max_stance_slip_m", slip.maxSlip()},
-      {"max_stance_yaw_slip_deg", slip.maxYawSlip() * 180 / M_PI},
-      {"joint_limit_violations", limit_violations},
-      {"pushes", pushes},
-      {"timing", timings},
-      {"deadline_misses", misses},
+      {"pushes", pushSummary(plant, o, t0 + sim_time)},
       {"realtime", o.realtime},
       {"log", "log.csv"},
       {"log_rate_hz", 1.0 / (static_cast<double>(log_every) * dt)},
@@ -263,12 +319,11 @@ nlohmann::json run(sim::Plant& plant, Controller& controller, const RunOptions& 
                                             (sim_time / 60.0)
                                       : 0.0},
   };
-  if (o.realtime) s["realtime_lag"] = {{"late_ticks", late_ticks}, {"max_ms", max_lag_ms}};
+  metrics.addTo(s, end);
+  controller.addTimings(timing);
+  addTimings(s, timing);
+  if (o.realtime) s["realtime_lag"] = pacer.summary();
   if (interrupted) s["interrupted"] = {{"signal", interrupted}, {"at_s", plant.time()}};
-  if (velocity_samples > 0) {
-    const double kf = std::sqrt(velocity_sq[0] / velocity_samples), fd = std::sqrt(velocity_sq[1] / velocity_samples);
-    s["joint_velocity_rmse_rad_s"] = {{"kalman", kf}, {"finite_differences", fd}, {"ratio", kf / fd}};
-  }
   controller.addSummary(s, end);
   for (size_t i = 0; i < o.pushes.size() && s.contains("footsteps"); ++i)
     if (const Eigen::Vector3d& f = plant.pushForceWorld(first_push + i); f.head<2>().norm() > 0)
