@@ -30,14 +30,15 @@ TEST(MeasuredZmp, FromTwoFeetWithSaturation) {
   Eigen::Vector3d f[2] = {{0, 0, 300}, {0, 0, 100}};
   Eigen::Vector3d tau[2] = {{300 * -0.01, -300 * 0.02, 0}, {0, 0, 0}};
   Eigen::Vector2d zmp;
-  ASSERT_TRUE(control::measuredZmp(f, tau, sole, {}, 10, zmp));
+  const control::FootRectangle rect{0.118, 0.05};
+  ASSERT_TRUE(control::measuredZmp(f, tau, sole, rect, 10, zmp));
   EXPECT_NEAR(zmp.x(), 0.75 * 0.02, 1e-12);
   EXPECT_NEAR(zmp.y(), 0.75 * 0.09 + 0.25 * -0.1, 1e-12);
   tau[0] = {0, -300 * 0.5, 0};  // a CoP 0.5 m ahead is saturated to the toe
-  ASSERT_TRUE(control::measuredZmp(f, tau, sole, {}, 10, zmp));
-  EXPECT_NEAR(zmp.x(), 0.75 * control::FootRectangle{}.half_length, 1e-12);
+  ASSERT_TRUE(control::measuredZmp(f, tau, sole, rect, 10, zmp));
+  EXPECT_NEAR(zmp.x(), 0.75 * rect.half_length, 1e-12);
   f[0].z() = f[1].z() = 1;  // unloaded feet
-  EXPECT_FALSE(control::measuredZmp(f, tau, sole, {}, 10, zmp));
+  EXPECT_FALSE(control::measuredZmp(f, tau, sole, rect, 10, zmp));
 }
 
 TEST(FootAdmittance, TheOverloadedFootRisesInDoubleSupport) {

@@ -132,3 +132,11 @@ TEST_F(RobotModelTest, ComVelocityAndMomentumAgreeWithMujocoSubtreeMomenta) {
 TEST_F(RobotModelTest, UnknownFrameIsAnError) {
   EXPECT_THROW(model.frame("no_such_frame"), std::exception);
 }
+
+// The sole's size is the foot box of the MJCF (both feet alike), what the measured ZMP and the contact
+// statistics use.
+TEST_F(RobotModelTest, SoleHalfSizeIsTheFootBoxOfTheModel) {
+  const Eigen::Vector2d half = model.soleHalfSize();
+  EXPECT_DOUBLE_EQ(half.x(), 0.118125);
+  EXPECT_DOUBLE_EQ(half.y(), 0.05);
+}

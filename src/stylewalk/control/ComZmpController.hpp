@@ -25,9 +25,10 @@ class ComZmpController {
   ComZmpParams p_;
 };
 
-// Half sizes of the rectangle to which a foot's local ZMP is saturated (the controller's foot, 0.2333 x 0.0971).
+// Half sizes of the rectangle to which a foot's local ZMP is saturated: the model's sole
+// (robot::RobotModel::soleHalfSize).
 struct FootRectangle {
-  double half_length = 0.11665, half_width = 0.04855;
+  double half_length = 0, half_width = 0;
 };
 
 // ZMP in the world ground plane from the two foot wrenches (ground reaction in each sole frame, about its

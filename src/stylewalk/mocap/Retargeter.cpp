@@ -39,8 +39,8 @@ RetargetParams RetargetParams::fromConfig(io::Config& c) {
   p.max_iterations = g.integer("max_iterations", p.max_iterations, 1, 100);
   p.tolerance = g.number("tolerance", p.tolerance, 1e-9, 0.1);
   p.damping = g.number("damping", p.damping, 1e-9, 10.0);
-  p.foot_length = g.number("foot_length", p.foot_length, 0.05, 0.5);
-  p.foot_width = g.number("foot_width", p.foot_width, 0.02, 0.3);
+  p.foot_length = g.number("foot_length", p.foot_length, 0, 0.5);
+  p.foot_width = g.number("foot_width", p.foot_width, 0, 0.3);
   p.lift_height = g.number("lift_height", p.lift_height, 0.001, 0.2);
   p.stance_yaw_weight = g.number("stance_yaw_weight", p.stance_yaw_weight, 0.0, 1e4);
   return p;
@@ -50,6 +50,8 @@ Retargeter::Retargeter(robot::MjModelPtr model, const RetargetParams& p)
     : p_(p), model_(std::move(model)), qp_(kUnknowns, 0, 0), solver_(kUnknowns, 0, 0) {
   for (int i = 0; i < kLinks; ++i) frames_[i] = model_.frame(kLinkNames[i]);
   soles_ = {model_.frame("l_sole"), model_.frame("r_sole")};
+  if (p_.foot_length <= 0) p_.foot_length = 2 * model_.soleHalfSize().x();
+  if (p_.foot_width <= 0) p_.foot_width = 2 * model_.soleHalfSize().y();
   model_.setState(kZero, Eigen::Quaterniond::Identity(), robot::JointVector::Zero());
   for (int i = 0; i < kLinks; ++i) rest_[i] = model_.framePose(frames_[i]).linear();
   lower_ = model_.jointLower();

@@ -26,8 +26,10 @@ struct RetargetParams {
   int max_iterations = 10;          // Gauss-Newton steps (one QP each) per frame
   double tolerance = 1e-4;          // rad, stop when the joint step is smaller (infinity norm)
   double damping = 1e-4;            // weight of the step size (Levenberg-Marquardt), per rad^2
-  double foot_length = 0.23625;     // m, sole rectangle of the model (foot box), centred on the sole frame
-  double foot_width = 0.100;        // m
+  // m, the sole rectangle whose corners are the contact vertices, centred on the sole frame; 0: the model's
+  // foot box (robot::RobotModel::soleHalfSize, twice)
+  double foot_length = 0;
+  double foot_width = 0;
   double lift_height = 0.02;        // m, above: the foot swings; below minus this: it takes the support anyway
   // The support foot keeps the yaw it had when it took the support (the human pivots on the ground when
   // turning on the spot; the robot's foot would slide): its target yaw is held and its weight multiplied by

@@ -6,6 +6,21 @@
 
 namespace stylewalk::robot {
 
+Eigen::Vector2d RobotModel::soleHalfSize() const {
+  const mjModel* m = model_.get();
+  Eigen::Vector2d size[2];
+  const char* names[2] = {"l_foot", "r_foot"};
+  for (int f = 0; f < 2; ++f) {
+    const int g = mj_name2id(m, mjOBJ_GEOM, names[f]);
+    if (g < 0 || m->geom_type[g] != mjGEOM_BOX) {
+      throw io::InputError(std::string("model has no box geom '") + names[f] + "' (the sole)");
+    }
+    size[f] << m->geom_size[3 * g], m->geom_size[3 * g + 1];
+  }
+  if (size[0] != size[1]) throw io::InputError("model: the geoms 'l_foot' and 'r_foot' differ in size");
+  return size[0];
+}
+
 RobotModel::RobotModel(MjModelPtr model) : model_(std::move(model)), data_(mj_makeData(model_.get())) {
   const mjModel* m = model_.get();
   if (m->nv != kDofs || m->jnt_type[0] != mjJNT_FREE) {

@@ -39,6 +39,9 @@ class RobotModel {
   const JointVector& jointLower() const { return lower_; }
   const JointVector& jointUpper() const { return upper_; }
   double totalMass() const { return mass_; }
+  // Half length (x) and half width (y) of the sole: the foot's box geom ("l_foot", "r_foot", the same size),
+  // centred on the sole frame. Throws io::InputError for a model without them.
+  Eigen::Vector2d soleHalfSize() const;
 
   // Sets the state and runs forward kinematics; all getters below refer to the last state set.
   void setState(const Eigen::Vector3d& base_pos, const Eigen::Quaterniond& base_quat, const Vector6d& base_twist,

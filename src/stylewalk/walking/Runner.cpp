@@ -8,7 +8,6 @@
 #include <sstream>
 #include <thread>
 
-#include "stylewalk/control/ComZmpController.hpp"
 #include "stylewalk/io/Files.hpp"
 #include "stylewalk/io/Progress.hpp"
 #include "stylewalk/io/TickLog.hpp"
@@ -71,8 +70,8 @@ void fillRow(const sim::Plant& plant, const robot::JointVector& ref, std::vector
 class SlipMeter {
  public:
   explicit SlipMeter(robot::RobotModel& kin) : kin_(kin), soles_{kin_.frame("l_sole"), kin_.frame("r_sole")} {
-    const control::FootRectangle r;
-    for (int c = 0; c < 4; ++c) corner_[c] = {(c & 1 ? -1 : 1) * r.half_length, (c & 2 ? -1 : 1) * r.half_width, 0};
+    const Eigen::Vector2d r = kin_.soleHalfSize();
+    for (int c = 0; c < 4; ++c) corner_[c] = {(c & 1 ? -1 : 1) * r.x(), (c & 2 ? -1 : 1) * r.y(), 0};
   }
   // Writes x, y, z, yaw, tilt (angle of the sole normal from vertical) of both true soles.
   void update(const robot::TrueState& t, double* out, bool measure) {

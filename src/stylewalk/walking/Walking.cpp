@@ -108,6 +108,13 @@ Walking::Walking(robot::MjModelPtr model, const WalkingParams& p, double control
     adjustment_offsets_[f].reserve(nominal_.feet[f].steps.capacity());
   }
   control_.reset(standing.start_base, nominal_.posture);
+  const Eigen::Vector2d sole = robot::RobotModel(model).soleHalfSize();
+  sole_ = {sole.x(), sole.y()};
+  const Eigen::Vector2d& corner = p.mpc.corner_half;
+  if (p.adjust != AdjustMode::None && (corner.x() > sole.x() + 1e-9 || corner.y() > sole.y() + 1e-9)) {
+    throw io::InputError("adjustment.corner_half_length / corner_half_width must lie within the model's sole (" +
+                         std::to_string(sole.x()) + " x " + std::to_string(sole.y()) + " m)");
+  }
   arm_ft_[0] = odometry_.frameId("l_arm_ft");
   arm_ft_[1] = odometry_.frameId("r_arm_ft");
   if (p.adjust != AdjustMode::None) {
@@ -204,7 +211,7 @@ void Walking::step(const robot::Sensors& sensors, robot::JointVector& s_ref, rob
   const Eigen::Vector3d force[2] = {sensors.l_foot.force, sensors.r_foot.force};
   const Eigen::Vector3d torque[2] = {sensors.l_foot.torque, sensors.r_foot.torque};
   const Eigen::Isometry3d soles[2] = {odometry_.sole(0), odometry_.sole(1)};
-  feedback_.zmp_valid = control::measuredZmp(force, torque, soles, {}, p_.min_foot_force, feedback_.zmp);
+  feedback_.zmp_valid = control::measuredZmp(force, torque, soles, sole_, p_.min_foot_force, feedback_.zmp);
   feedback_.com_xy = odometry_.com().head<2>();
   feedback_.feet[0] = {sensors.l_foot.force, sensors.l_foot.torque};
   feedback_.feet[1] = {sensors.r_foot.force, sensors.r_foot.torque};

@@ -94,6 +94,7 @@ class Walking : public Controller {
   control::ControlFeedback feedback_;
   const control::ControlOutput* out_ = nullptr;
   robot::Frame arm_ft_[2];
+  control::FootRectangle sole_;  // the model's, for the measured ZMP
   Eigen::Vector3d external_torque_ = Eigen::Vector3d::Zero();
   int anchor_ = 0;  // the odometry's anchor foot (0 = left)
   long tick_ = 0;
