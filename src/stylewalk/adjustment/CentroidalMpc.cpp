@@ -39,6 +39,15 @@ void pinBlasThreads() {
   }();
   (void)done;
 }
+// The step of `seq` in contact at t, or the one that lands next; for a foot in the air whose landing is not
+// planned yet (a long swing, the network has not generated the step), the one it lifted off from: its contact
+// position stays where it was (not the sequence's first step, whose box would make the problem infeasible).
+int stepAtNextOrLast(const control::ContactSequence& seq, double t) {
+  const int a = seq.activeAt(t);
+  if (a >= 0) return a;
+  const int n = seq.nextAfter(t);
+  return n >= 0 ? n : static_cast<int>(seq.steps.size()) - 1;
+}
 }  // namespace
 
 CentroidalMpcParams CentroidalMpcParams::fromConfig(io::Config& c) {
@@ -101,6 +110,14 @@ struct CentroidalMpc::Impl : CentroidalMpc::Evaluator {
     double target = 0, w = 0;
     int slot[kMaxTerms * (kMaxTerms + 1) / 2];  // Hessian slots of the pairs (a >= b): a = 0..n-1, b = 0..a
   };
+  // The cost's terms (eq. 8): each is a block of consecutive residuals of one knot k (and foot i), recorded when
+  // the problem is built, so that the targets and weights of each solve are set per term, not by loop order.
+  enum class Term { Com, AngularMomentum, ContactPosition, VelocityRegularisation, NormalForce, ForceSymmetry, ForceRate };
+  struct CostBlock {
+    Term term;
+    int k, i;             // knot, foot (-1: none)
+    size_t first, count;  // residuals[first, first + count)
+  };
 
   CentroidalMpcParams p;
   int N, nx_total, n_vars, m_cons;
@@ -114,6 +131,7 @@ struct CentroidalMpc::Impl : CentroidalMpc::Evaluator {
   Eigen::Matrix<double, kNx, 1> x0;
   Eigen::Vector3d fext = Eigen::Vector3d::Zero(), text = Eigen::Vector3d::Zero();
   std::vector<Residual> residuals;
+  std::vector<CostBlock> blocks;
   // derivative structure
   std::vector<int> jac_rows, jac_cols, hess_rows, hess_cols;
   std::vector<std::array<int, 24>> hess_dyn_slots;  // per (k, i, j): 12 (beta, p) + 12 (beta, c) slots
@@ -209,6 +227,13 @@ struct CentroidalMpc::Impl : CentroidalMpc::Evaluator {
   void evalConstraints(const double* X, double* g) const;
   void buildResidualSkeleton();
   void buildHessianPattern();
+  // the stages of a solve: the horizon's contacts and references, the initial state, the cost's targets and
+  // weights, the warm start
+  void setHorizon(double t, const control::Plan& nominal, const control::ContactSequence adjusted[2]);
+  void setInitialState(double t, const MpcState& s, const control::ContactSequence adjusted[2]);
+  void setCost();
+  void setBlock(const CostBlock& b);
+  void warmStart();
   void hessianValues(const double* X, double sigma, const double* lam, double* values) const;
 
   // Evaluator
@@ -366,11 +391,15 @@ void CentroidalMpc::Impl::buildResidualSkeleton() {
     r.n = 1, r.idx[0] = idx, r.coef[0] = 1;
     residuals.push_back(r);
   };
+  auto block = [&](Term term, int k, int i, auto&& add) {  // the residuals `add` appends, as one named block
+    const size_t first = residuals.size();
+    add();
+    blocks.push_back({term, k, i, first, residuals.size() - first});
+  };
   for (int k = 0; k <= N; ++k) {
-    for (int a = 0; a < 3; ++a) one(sx(k) + a);       // CoM
-    for (int a = 0; a < 3; ++a) one(sx(k) + 6 + a);   // angular momentum
-    for (int i = 0; i < 2; ++i)
-      for (int a = 0; a < 3; ++a) one(pi(k, i) + a);  // contact position
+    block(Term::Com, k, -1, [&] { for (int a = 0; a < 3; ++a) one(sx(k) + a); });
+    block(Term::AngularMomentum, k, -1, [&] { for (int a = 0; a < 3; ++a) one(sx(k) + 6 + a); });
+    for (int i = 0; i < 2; ++i) block(Term::ContactPosition, k, i, [&] { for (int a = 0; a < 3; ++a) one(pi(k, i) + a); });
   }
   // The force terms are written in the foot frame, where a corner force is L beta with constant L (the
   // symmetry term equals the world one; the rate term does too while the x and y weights are equal).
@@ -380,30 +409,77 @@ void CentroidalMpc::Impl::buildResidualSkeleton() {
   };
   for (int k = 0; k < N; ++k)
     for (int i = 0; i < 2; ++i) {
-      for (int a = 0; a < 3; ++a) one(vi(k, i) + a);  // velocity regularisation
-      for (int j = 0; j < (p.normal_force_per_foot ? 1 : 4); ++j) {
-        Residual r;  // nominal normal force: on the mean of the foot's corners, or per corner
-        if (p.normal_force_per_foot) {
-          for (int q = 0; q < 4; ++q) addForce(r, bi(k, i, q), 2, 0.25);
-        } else {
-          addForce(r, bi(k, i, j), 2, 1.0);
-        }
-        residuals.push_back(r);
-      }
-      for (int j = 0; j < 4; ++j)
-        for (int a = 0; a < 3; ++a) {  // symmetry: f_j - mean_j f
-          Residual r;
-          for (int q = 0; q < 4; ++q) addForce(r, bi(k, i, q), a, (q == j ? 1.0 : 0.0) - 0.25);
+      block(Term::VelocityRegularisation, k, i, [&] { for (int a = 0; a < 3; ++a) one(vi(k, i) + a); });
+      block(Term::NormalForce, k, i, [&] {
+        for (int j = 0; j < (p.normal_force_per_foot ? 1 : 4); ++j) {
+          Residual r;  // nominal normal force: on the mean of the foot's corners, or per corner
+          if (p.normal_force_per_foot) {
+            for (int q = 0; q < 4; ++q) addForce(r, bi(k, i, q), 2, 0.25);
+          } else {
+            addForce(r, bi(k, i, j), 2, 1.0);
+          }
           residuals.push_back(r);
         }
-      for (int j = 0; j < 4; ++j)
-        for (int a = 0; a < 3; ++a) {  // rate of change (k = 0 against the previous solution's first force)
-          Residual r;
-          addForce(r, bi(k, i, j), a, 1.0);
-          if (k > 0) addForce(r, bi(k - 1, i, j), a, -1.0);
-          residuals.push_back(r);
-        }
+      });
+      block(Term::ForceSymmetry, k, i, [&] {
+        for (int j = 0; j < 4; ++j)
+          for (int a = 0; a < 3; ++a) {  // f_j - mean_j f; residual 3 j + a
+            Residual r;
+            for (int q = 0; q < 4; ++q) addForce(r, bi(k, i, q), a, (q == j ? 1.0 : 0.0) - 0.25);
+            residuals.push_back(r);
+          }
+      });
+      block(Term::ForceRate, k, i, [&] {
+        for (int j = 0; j < 4; ++j)
+          for (int a = 0; a < 3; ++a) {  // k = 0 against the previous solution's first force; residual 3 j + a
+            Residual r;
+            addForce(r, bi(k, i, j), a, 1.0);
+            if (k > 0) addForce(r, bi(k - 1, i, j), a, -1.0);
+            residuals.push_back(r);
+          }
+      });
     }
+}
+
+void CentroidalMpc::Impl::setBlock(const CostBlock& b) {
+  Residual* r = &residuals[b.first];
+  const int k = b.k, i = b.i;
+  const double e = i >= 0 && k < N && en[k][i] ? 1.0 : 0.0;  // the force terms count only for a foot in contact
+  switch (b.term) {
+    case Term::Com: {
+      const double wz = 0.5 * p.com_weight.z() * std::exp(-k) + 0.5 * p.com_weight.z();
+      const double wc[3] = {p.com_weight.x(), p.com_weight.y(), wz};
+      for (int a = 0; a < 3; ++a) r[a].target = cref[k][a], r[a].w = wc[a];
+      break;
+    }
+    case Term::AngularMomentum:
+      for (int a = 0; a < 3; ++a) r[a].target = 0, r[a].w = p.angular_momentum_weight;
+      break;
+    case Term::ContactPosition:
+      for (int a = 0; a < 3; ++a) r[a].target = pnom[k][i][a], r[a].w = p.contact_position_weight;
+      break;
+    case Term::VelocityRegularisation:
+      for (int a = 0; a < 3; ++a) r[a].target = 0, r[a].w = p.velocity_regularisation;
+      break;
+    case Term::NormalForce:
+      for (size_t j = 0; j < b.count; ++j) r[j].target = kG * share[k][i] / 4.0, r[j].w = e * p.force_weight;
+      break;
+    case Term::ForceSymmetry:
+      for (size_t q = 0; q < b.count; ++q) r[q].target = 0, r[q].w = e * p.force_symmetry_weight;
+      break;
+    case Term::ForceRate:
+      for (size_t q = 0; q < b.count; ++q) {
+        const int j = static_cast<int>(q) / 3, a = static_cast<int>(q) % 3;
+        // k = 0: against the first force of the previous solution (shifted), if any
+        r[q].target = k == 0 && have_solution ? localForce(x.data(), 1, i, j)[a] : 0.0;
+        r[q].w = (k == 0 && !have_solution) ? 0.0 : e * p.force_rate_weight[a];
+      }
+      break;
+  }
+}
+
+void CentroidalMpc::Impl::setCost() {
+  for (const CostBlock& b : blocks) setBlock(b);
 }
 
 void CentroidalMpc::Impl::buildHessianPattern() {
@@ -679,122 +755,102 @@ int CentroidalMpc::jacobianNonzeros() const { return static_cast<int>(impl_->jac
 int CentroidalMpc::hessianNonzeros() const { return static_cast<int>(impl_->hess_rows.size()); }
 const CentroidalMpc::Evaluator& CentroidalMpc::evaluator() const { return *impl_; }
 
-namespace {
-// The step of `seq` in contact at t, or the one that lands next; for a foot in the air whose landing is not
-// planned yet (a long swing, the network has not generated the step), the one it lifted off from: its contact
-// position stays where it was (not the sequence's first step, whose box would make the problem infeasible).
-int stepAtNextOrLast(const control::ContactSequence& seq, double t) {
-  const int a = seq.activeAt(t);
-  if (a >= 0) return a;
-  const int n = seq.nextAfter(t);
-  return n >= 0 ? n : static_cast<int>(seq.steps.size()) - 1;
-}
-}  // namespace
-
-const MpcSolution& CentroidalMpc::solve(double t, const MpcState& s, const control::Plan& nominal,
-                                        const control::ContactSequence adjusted[2]) {
-  Impl& P = *impl_;
-  const int N = P.N;
-  const double T = p_.sampling_time;
-  // --- contact schedule, nominal positions and normal-force shares along the horizon
+void CentroidalMpc::Impl::setHorizon(double t, const control::Plan& nominal, const control::ContactSequence adjusted[2]) {
+  const double T = p.sampling_time;
+  // contact schedule and nominal positions
   for (int k = 0; k <= N; ++k) {
     const double tk = t + k * T;
     for (int i = 0; i < 2; ++i) {
       const auto& seq = nominal.feet[i];
-      P.en[k][i] = seq.activeAt(tk) >= 0;
+      en[k][i] = seq.activeAt(tk) >= 0;
       const int idx = stepAtNextOrLast(seq, tk);
       // a contact that has landed by now keeps where it really landed; future ones are nominal
       const auto& step = seq.steps[idx].t_on <= t ? adjusted[i].steps[idx] : seq.steps[idx];
-      P.pnom[k][i] = step.position;
-      P.yaw[k][i] = step.yaw;
+      pnom[k][i] = step.position;
+      yaw[k][i] = step.yaw;
     }
   }
+  // which contacts can move, and the normal-force shares
   for (int k = 0; k < N; ++k) {
     const double t1 = t + (k + 1) * T;
     for (int i = 0; i < 2; ++i) {
       const auto& seq = nominal.feet[i];
       const bool air = seq.activeAt(t1) < 0;
       const int next = seq.nextAfter(t1);
-      P.frozen[k][i] = !(air && next >= 0 && seq.steps[next].t_on - t1 > p_.adjustment_prevention_time);
+      frozen[k][i] = !(air && next >= 0 && seq.steps[next].t_on - t1 > p.adjustment_prevention_time);
     }
     const double tk = t + k * T;
-    const bool l = P.en[k][0], r = P.en[k][1];
+    const bool l = en[k][0], r = en[k][1];
     if (l && r) {
       // double support: the share of each foot follows the nominal ZMP along the segment between the feet, i.e.
       // the paper's linear interpolation across the transition for a plan whose ZMP moves linearly between them
-      const Eigen::Vector2d pl = P.pnom[k][0].head<2>(), pr = P.pnom[k][1].head<2>(), d = pl - pr;
+      const Eigen::Vector2d pl = pnom[k][0].head<2>(), pr = pnom[k][1].head<2>(), d = pl - pr;
       const Eigen::Vector2d z = nominal.centroidal.at(tk).zmp;
       const double w = std::clamp((z - pr).dot(d) / std::max(d.squaredNorm(), 1e-9), 0.0, 1.0);
-      P.share[k] = {w, 1 - w};
+      share[k] = {w, 1 - w};
     } else {
-      P.share[k] = {l ? 1.0 : 0.0, r ? 1.0 : 0.0};
+      share[k] = {l ? 1.0 : 0.0, r ? 1.0 : 0.0};
     }
   }
-  for (int k = 0; k <= N; ++k) P.cref[k] = nominal.centroidal.at(t + k * T).com;
-  // --- initial state: measured or integrated centroidal state, current contact positions
-  P.x0.segment<3>(0) = s.com, P.x0.segment<3>(3) = s.com_vel, P.x0.segment<3>(6) = s.ang_mom;
-  for (int i = 0; i < 2; ++i) {
-    P.x0.segment<3>(9 + 3 * i) = adjusted[i].steps[stepAtNextOrLast(adjusted[i], t)].position;
-  }
-  P.fext = s.external_force, P.text = s.external_torque;
-  // --- cost targets and weights
-  size_t r = 0;
-  auto set = [&](double target, double w) { P.residuals[r].target = target, P.residuals[r].w = w, ++r; };
-  for (int k = 0; k <= N; ++k) {
-    const double wz = 0.5 * p_.com_weight.z() * std::exp(-k) + 0.5 * p_.com_weight.z();
-    const double wc[3] = {p_.com_weight.x(), p_.com_weight.y(), wz};
-    for (int a = 0; a < 3; ++a) set(P.cref[k][a], wc[a]);
-    for (int a = 0; a < 3; ++a) set(0.0, p_.angular_momentum_weight);
-    for (int i = 0; i < 2; ++i)
-      for (int a = 0; a < 3; ++a) set(P.pnom[k][i][a], p_.contact_position_weight);
-  }
-  for (int k = 0; k < N; ++k)
-    for (int i = 0; i < 2; ++i) {
-      const double e = P.en[k][i] ? 1.0 : 0.0;
-      for (int a = 0; a < 3; ++a) set(0.0, p_.velocity_regularisation);
-      for (int j = 0; j < (p_.normal_force_per_foot ? 1 : 4); ++j) set(kG * P.share[k][i] / 4.0, e * p_.force_weight);
-      for (int j = 0; j < 4; ++j)
-        for (int a = 0; a < 3; ++a) set(0.0, e * p_.force_symmetry_weight);
-      for (int j = 0; j < 4; ++j)
-        for (int a = 0; a < 3; ++a) {
-          // k = 0: against the first force of the previous solution (shifted), if any
-          const double prev = k == 0 && P.have_solution ? P.localForce(P.x.data(), 1, i, j)[a] : 0.0;
-          set(prev, (k == 0 && !P.have_solution) ? 0.0 : e * p_.force_rate_weight[a]);
-        }
-    }
-  // --- warm start: the previous solution shifted by one knot; else the references
-  if (P.have_solution) {
+  for (int k = 0; k <= N; ++k) cref[k] = nominal.centroidal.at(t + k * T).com;
+}
+
+void CentroidalMpc::Impl::setInitialState(double t, const MpcState& s, const control::ContactSequence adjusted[2]) {
+  // measured or integrated centroidal state, current contact positions
+  x0.segment<3>(0) = s.com, x0.segment<3>(3) = s.com_vel, x0.segment<3>(6) = s.ang_mom;
+  for (int i = 0; i < 2; ++i) x0.segment<3>(9 + 3 * i) = adjusted[i].steps[stepAtNextOrLast(adjusted[i], t)].position;
+  fext = s.external_force, text = s.external_torque;
+}
+
+void CentroidalMpc::Impl::warmStart() {
+  // the previous solution shifted by one knot; else the references
+  if (have_solution) {
     // primal and bound multipliers per knot, constraint multipliers per knot block
-    for (Eigen::VectorXd* v : {&P.x, &P.zl, &P.zu}) {
-      for (int k = 0; k < N; ++k) v->segment<kNx>(P.sx(k)) = v->segment<kNx>(P.sx(k + 1));
-      for (int k = 0; k + 1 < N; ++k) v->segment<kNu>(P.su(k)) = v->segment<kNu>(P.su(k + 1));
+    for (Eigen::VectorXd* v : {&x, &zl, &zu}) {
+      for (int k = 0; k < N; ++k) v->segment<kNx>(sx(k)) = v->segment<kNx>(sx(k + 1));
+      for (int k = 0; k + 1 < N; ++k) v->segment<kNu>(su(k)) = v->segment<kNu>(su(k + 1));
     }
-    Eigen::VectorXd& l = P.lambda;
-    for (int k = 0; k + 1 < N; ++k) l.segment<kNx>(P.rowDyn(k)) = l.segment<kNx>(P.rowDyn(k + 1));
-    for (int k = 0; k < N; ++k) l.segment<6>(P.rowBox(k, 0)) = l.segment<6>(P.rowBox(k + 1, 0));
-    for (int k = 0; k + 1 < P.cbfRows(); ++k) l[P.rowCbf(k)] = l[P.rowCbf(k + 1)];
-    P.x.segment<kNx>(0) = P.x0;
+    Eigen::VectorXd& l = lambda;
+    for (int k = 0; k + 1 < N; ++k) l.segment<kNx>(rowDyn(k)) = l.segment<kNx>(rowDyn(k + 1));
+    for (int k = 0; k < N; ++k) l.segment<6>(rowBox(k, 0)) = l.segment<6>(rowBox(k + 1, 0));
+    for (int k = 0; k + 1 < cbfRows(); ++k) l[rowCbf(k)] = l[rowCbf(k + 1)];
+    x.segment<kNx>(0) = x0;
   } else {
     for (int k = 0; k <= N; ++k) {
-      P.x.segment<3>(P.sx(k)) = P.cref[k];
-      P.x.segment<3>(P.sx(k) + 3).setZero();
-      P.x.segment<3>(P.sx(k) + 6).setZero();
-      for (int i = 0; i < 2; ++i) P.x.segment<3>(P.pi(k, i)) = P.pnom[k][i];
+      x.segment<3>(sx(k)) = cref[k];
+      x.segment<3>(sx(k) + 3).setZero();
+      x.segment<3>(sx(k) + 6).setZero();
+      for (int i = 0; i < 2; ++i) x.segment<3>(pi(k, i)) = pnom[k][i];
     }
-    P.x.segment<kNx>(0) = P.x0;
+    x.segment<kNx>(0) = x0;
   }
   for (int k = 0; k < N; ++k)  // forces consistent with the contact schedule
     for (int i = 0; i < 2; ++i)
       for (int j = 0; j < 4; ++j) {
-        auto beta = P.x.segment<kNe>(P.bi(k, i, j));  // the normal force is the sum of the edge weights
-        if (!P.en[k][i]) {
+        auto beta = x.segment<kNe>(bi(k, i, j));  // the normal force is the sum of the edge weights
+        if (!en[k][i]) {
           beta.setZero();
-        } else if (!P.have_solution || beta.sum() <= 0) {
-          beta.setConstant(kG * std::max(P.share[k][i], 0.1) / (4.0 * kNe));
+        } else if (!have_solution || beta.sum() <= 0) {
+          beta.setConstant(kG * std::max(share[k][i], 0.1) / (4.0 * kNe));
         }
       }
+  if (have_solution) rollout(x.data());
+}
 
-  if (P.have_solution) P.rollout(P.x.data());
+const MpcSolution& CentroidalMpc::solve(double t, const MpcState& s, const control::Plan& nominal,
+                                        const control::ContactSequence adjusted[2]) {
+  Impl& P = *impl_;
+  P.setHorizon(t, nominal, adjusted);
+  P.setInitialState(t, s, adjusted);
+  P.setCost();  // before the warm start: the rate term's k = 0 target is the previous solution's force
+  P.warmStart();
+  optimize();
+  readSolution(t, nominal);
+  return sol_;
+}
+
+void CentroidalMpc::optimize() {
+  Impl& P = *impl_;
   auto opt = P.app->Options();
   opt->SetIntegerValue("max_iter", p_.max_iterations);
   const bool warm = P.have_solution && !cold_;
@@ -823,8 +879,11 @@ const MpcSolution& CentroidalMpc::solve(double t, const MpcState& s, const contr
     P.x = x_before;  // keep the shifted previous plan (or the reference guess on the first solve)
   }
   P.have_solution = P.have_solution || sol_.ok;
+}
 
-  // --- outputs
+void CentroidalMpc::readSolution(double t, const control::Plan& nominal) {
+  const Impl& P = *impl_;
+  const int N = P.N;
   sol_.com.resize(N + 1), sol_.com_vel.resize(N + 1), sol_.ang_mom.resize(N + 1);
   for (int k = 0; k <= N; ++k) {
     sol_.com[k] = P.x.segment<3>(P.sx(k));
@@ -837,7 +896,7 @@ const MpcSolution& CentroidalMpc::solve(double t, const MpcState& s, const contr
     for (int k = 1; k <= N; ++k) {
       if (P.en[k][i] && !P.en[k - 1][i]) {
         sol_.landing[i] = P.x.segment<3>(P.pi(k, i));
-        sol_.landing_step[i] = nominal.feet[i].activeAt(t + k * T);
+        sol_.landing_step[i] = nominal.feet[i].activeAt(t + k * p_.sampling_time);
         break;
       }
     }
@@ -857,7 +916,6 @@ const MpcSolution& CentroidalMpc::solve(double t, const MpcState& s, const contr
     sol_.zmps[k] = fz > 1e-9 ? Eigen::Vector2d(cop / fz) : sol_.com[k].head<2>();
   }
   sol_.zmp = sol_.zmps[0];
-  return sol_;
 }
 
 }  // namespace stylewalk::adjustment

@@ -137,6 +137,8 @@ class CentroidalMpc {
   struct Impl;  // the NLP (CentroidalMpc.cpp)
 
  private:
+  void optimize();                                      // Ipopt on the prepared problem -> sol_'s status
+  void readSolution(double t, const control::Plan& nominal);  // the trajectory, landings and ZMPs -> sol_
   CentroidalMpcParams p_;
   std::unique_ptr<Impl> impl_;
   MpcSolution sol_;
