@@ -13,3 +13,8 @@ inline const CLI::Validator kFinite(
       return std::string();
     },
     "", "FINITE");
+
+// A simulated or generated time, s: finite, at most a day (beyond, the tick count overflows long before the
+// output would fit on a disk).
+inline constexpr double kMaxDuration = 86400;
+inline const CLI::Validator kDuration = kFinite & CLI::Range(0.0, kMaxDuration);

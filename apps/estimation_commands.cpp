@@ -32,7 +32,7 @@ EstimationCommands::EstimationCommands(CLI::App& app) : a_(std::make_shared<Args
   auto& a = *a_;
   record_ = app.add_subcommand("record-joints", "walk the scripted plan repeatedly and record a 1 kHz joint dataset");
   record_->add_option("--out", a.out, "output folder: joints.json, joints.f32")->required();
-  record_->add_option("--duration", a.duration, "recorded simulated time, s")->check(kFinite & CLI::PositiveNumber);
+  record_->add_option("--duration", a.duration, "recorded simulated time, s")->check(kDuration & CLI::PositiveNumber);
   record_->add_option("--config", a.config, "TOML configuration (plant, planner, control keys)");
   tune_ = app.add_subcommand("tune-kf", "GA tuning of the joint Kalman filters on a record-joints dataset");
   tune_->add_option("DATA", a.data, "dataset folder (joints.json, joints.f32)")->required();

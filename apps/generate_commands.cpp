@@ -87,7 +87,7 @@ Json stepSummary(const std::vector<Landing>& landings) {
 GenerateCommand::GenerateCommand(CLI::App& app) {
   auto* c = cmd_ = app.add_subcommand("generate", "generate walking with the MANN from a joystick (no physics)");
   c->add_option("--joystick", a_.joystick, "forward, backward, left, right, stop, spot-left, spot-right, random:SEED or a schedule SCHEDULE.toml");
-  c->add_option("--duration", a_.duration, "robot time to generate, s")->check(kFinite & CLI::PositiveNumber);
+  c->add_option("--duration", a_.duration, "robot time to generate, s")->check(kDuration & CLI::PositiveNumber);
   c->add_option("--out", a_.out, "output folder: log.csv, summary.json, render/")->required();
   c->add_option("--model", a_.model, "MANN model file (default models/mann/default.mann)");
   c->add_option("--config", a_.config, "TOML configuration (keys generation.*, documented in config/default.toml)");

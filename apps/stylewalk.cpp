@@ -42,7 +42,7 @@ void addRunOptions(CLI::App* cmd, RunArgs& a, double default_duration) {
   cmd->add_option("--config", a.config, "TOML configuration (keys documented in config/default.toml)");
   cmd->add_option("--out", a.out, "output folder: log.csv and summary.json")->required();
   cmd->add_option("--duration", a.duration, "simulated time, s (walk: 0 = until the plan ends)")
-      ->check(kFinite & CLI::NonNegativeNumber);
+      ->check(kDuration);
   cmd->add_option("--push", a.pushes, "t=S,f=N,dur=S,dir=left|right|forward|backward|DEG,body=NAME (repeatable)");
   cmd->add_option("--retime-push", a.retimed, "LABEL=S: the config's push LABEL starts at S s instead (repeatable)");
   cmd->add_option("--log-rate", a.log_rate_hz, "rows of log.csv per simulated second (500: every tick; 50: 1/10 the size)")

@@ -367,6 +367,9 @@ TEST(Cli, NonFiniteNumbersAreNamed) {
   expectRejected("stand --duration inf" + out, "--duration", d / "out");
   expectRejected("walk --log-rate nan" + out, "--log-rate", d / "out");
   expectRejected("generate --duration nan --no-render" + out, "--duration", d / "out");
+  // out of range: longer than a day of simulated or generated time
+  expectRejected("walk --duration 1e9" + out, "--duration", d / "out");
+  expectRejected("generate --duration 1e300 --no-render" + out, "--duration", d / "out");
   expectRejected("stand --push t=nan,f=30,dur=0.1,dir=left" + out, "t must be a finite number", d / "out");
   expectRejected("stand --push t=1,f=inf,dur=0.1,dir=left" + out, "f must be a finite number", d / "out");
   expectRejected("stand --push t=1,f=30,dur=0.1,dir=nan" + out, "dir must be a finite number", d / "out");

@@ -104,6 +104,13 @@ TEST(Bvh, MalformedFilesNameFileLineAndWhatWasExpected) {
   expectError(replaced(s, "Frame Time: 0.02", "Frame Time: 0"), "23", "positive frame time");
   expectError(replaced(s, "OFFSET 0 20 0", "OFFSET 0 20"), "13", "an OFFSET coordinate (a number), got 'CHANNELS'");
   expectError("", "1", "expected 'HIERARCHY', got end of file");
+  expectError(replaced(s, "Frames: 2", "Frames: 0"), "22", "the frame count (an integer in [1, 10000000]), got 0");
+  // a binary file: its bytes are not echoed raw, and a long token is cut
+  const std::string binary = std::string("\x89PNG\x01\x02") + std::string(100, 'A');
+  const std::string m = errorOf(binary);
+  EXPECT_NE(m.find("got '\\x89PNG"), std::string::npos) << m;
+  EXPECT_NE(m.find("... (106 bytes)"), std::string::npos) << m;
+  for (const char c : m) EXPECT_TRUE(c >= 0x20 && c < 0x7f) << m;
 }
 
 TEST(Bvh, ReadingAMissingFileIsAnInputError) {

@@ -32,27 +32,47 @@ class Tokens {
     std::string quoted(1, '\'');
     quoted.append(word).push_back('\'');
     const auto t = next(quoted);
-    if (t != word) fail("expected " + quoted + ", got '" + std::string(t) + "'");
+    if (t != word) fail("expected " + quoted + ", got '" + shown(t) + "'");
   }
   double number(std::string_view what) {
     const auto t = next(what);
     double v = 0;
     const auto [end, ec] = std::from_chars(t.data(), t.data() + t.size(), v);
     if (ec != std::errc() || end != t.data() + t.size() || !std::isfinite(v))
-      fail("expected " + std::string(what) + " (a number), got '" + std::string(t) + "'");
+      fail("expected " + std::string(what) + " (a number), got '" + shown(t) + "'");
     return v;
   }
   int count(std::string_view what, int lo, int hi) {
     const double v = number(what);
-    if (v != std::floor(v) || v < lo || v > hi)
+    if (v != std::floor(v) || v < lo || v > hi) {
+      std::ostringstream got;
+      got << v;
       fail("expected " + std::string(what) + " (an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) +
-           "]), got " + std::to_string(v));
+           "]), got " + got.str());
+    }
     return static_cast<int>(v);
   }
   // Tokens left on the current line (the motion section has one frame per line).
   bool lineHasMore() {
     skipSpace(false);
     return pos_ < text_.size() && text_[pos_] != '\n' && text_[pos_] != '\r';
+  }
+  // A token as an error message shows it: at most 40 characters, bytes outside printable ASCII as \xNN (a binary
+  // file is not echoed raw).
+  static std::string shown(std::string_view t) {
+    static const char* hex = "0123456789abcdef";
+    std::string out;
+    for (size_t i = 0; i < t.size() && i < 40; ++i) {
+      const auto c = static_cast<unsigned char>(t[i]);
+      if (c >= 0x20 && c < 0x7f) {
+        out.push_back(static_cast<char>(c));
+      } else {
+        out += "\\x";
+        out.push_back(hex[c >> 4]), out.push_back(hex[c & 15]);
+      }
+    }
+    if (t.size() > 40) out += "... (" + std::to_string(t.size()) + " bytes)";
+    return out;
   }
   [[noreturn]] void fail(const std::string& what) const {
     throw io::InputError(origin_ + ":" + std::to_string(line_) + ": " + what);
@@ -82,7 +102,7 @@ Channel parseChannel(Tokens& t) {
   const auto name = t.next("a channel name");
   for (const auto& [n, c] : kNames)
     if (n == name) return c;
-  t.fail("expected a channel name (Xposition .. Zrotation), got '" + std::string(name) + "'");
+  t.fail("expected a channel name (Xposition .. Zrotation), got '" + Tokens::shown(name) + "'");
 }
 
 Eigen::Vector3d parseOffset(Tokens& t) {
@@ -121,7 +141,7 @@ void parseJoint(Tokens& t, BvhSkeleton& s, std::string name, int parent) {
       s.joints[id].has_end_site = true;
       t.expect("}");
     } else {
-      t.fail("expected JOINT, End or '}', got '" + std::string(w) + "'");
+      t.fail("expected JOINT, End or '}', got '" + Tokens::shown(w) + "'");
     }
   }
 }
@@ -129,7 +149,7 @@ void parseJoint(Tokens& t, BvhSkeleton& s, std::string name, int parent) {
 void parseMotion(Tokens& t, Bvh& b) {
   t.expect("MOTION");
   t.expect("Frames:");
-  const int n = t.count("the frame count", 0, 10'000'000);
+  const int n = t.count("the frame count", 1, 10'000'000);  // a clip without frames is no clip
   t.expect("Frame");
   t.expect("Time:");
   b.frame_time = t.number("the frame time, s");
@@ -149,7 +169,7 @@ void parseMotion(Tokens& t, Bvh& b) {
       t.fail("expected " + std::to_string(nc) + " channel values in frame " + std::to_string(k + 1) + ", got more");
   }
   if (!t.atEnd()) t.fail("expected end of file after " + std::to_string(n) + " frames, got '" +
-                         std::string(t.next("")) + "'");
+                         Tokens::shown(t.next("")) + "'");
 }
 
 Eigen::Matrix3d axisRotation(Channel c, double deg) {
