@@ -13,6 +13,7 @@
 #include "estimation_commands.hpp"
 #include "learn_commands.hpp"
 #include "mocap_commands.hpp"
+#include "sweep_commands.hpp"
 #include "stylewalk/generation/MannGenerator.hpp"
 #include "stylewalk/io/Config.hpp"
 #include "stylewalk/io/Files.hpp"
@@ -131,6 +132,7 @@ struct WalkArgs {
   std::string joystick;  // empty: planner.mann.joystick of the config
   std::string model;     // empty: planner.mann.model of the config
   bool realtime = false; // pace to the wall clock, the NMPC in its own thread
+  bool no_report = false; // log and summary only (the sweep's cases)
 };
 
 // `walk` and `demo`: the run, its summary (command, extra keys merged in) and its report.
@@ -154,7 +156,7 @@ nlohmann::json walkAndReport(const WalkArgs& a, const std::string& command, cons
   o.extra["config"] = a.run.config.empty() ? nlohmann::json(nullptr)
                                            : nlohmann::json(std::filesystem::absolute(a.run.config).string());
   const auto summary = sw::walking::run(plant, controller, o);
-  sw::walking::writeWalkReport(a.run.out);
+  if (!a.no_report) sw::walking::writeWalkReport(a.run.out);
   return summary;
 }
 
@@ -163,7 +165,7 @@ int walk(const WalkArgs& a) {
   std::cout << "walk: " << (summary["fell"].get<bool>() ? "FELL" : "no fall") << ", " << summary["steps"]
             << " steps, " << summary["distance_m"].get<double>() << " m from the start, final base "
             << summary["final_base_error_m"].get<double>() << " m from the plan; summary in " << a.run.out
-            << "/summary.json, report in " << a.run.out << "/report.md\n";
+            << "/summary.json" << (a.no_report ? "" : ", report in " + a.run.out + "/report.md") << "\n";
   return runExitCode(summary, a.run.out);
 }
 
@@ -255,6 +257,7 @@ int main(int argc, char** argv) {
 
   walk_cmd->add_flag("--realtime", walk_args.realtime,
                      "pace the simulation to the wall clock (real-time factor 1), the NMPC in its own thread");
+  walk_cmd->add_flag("--no-report", walk_args.no_report, "write log.csv and summary.json only (`report` writes it later)");
 
   DemoArgs demo_args;
   auto* demo_cmd = app.add_subcommand(
@@ -288,6 +291,7 @@ int main(int argc, char** argv) {
 
   MocapCommands mocap(app, argc, argv);
   EstimationCommands estimation(app);
+  const sw::apps::SweepCommand sweep(app);
 
   std::signal(SIGINT, onTerminate);
   std::signal(SIGTERM, onTerminate);
@@ -308,6 +312,7 @@ int main(int argc, char** argv) {
     if (mocap.parsed()) return mocap.run();
     if (estimation.parsed()) return estimation.run();
     if (const auto rc = learn_commands.run()) return *rc;
+    if (const auto rc = sweep.run()) return *rc;
     if (stand_cmd->parsed()) return stand(stand_args);
     if (walk_cmd->parsed()) return walk(walk_args);
     if (demo_cmd->parsed()) return demo(demo_args);

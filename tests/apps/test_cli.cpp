@@ -406,3 +406,60 @@ TEST(Cli, InterruptedRunsLeaveAValidRunOrNothing) {
   EXPECT_FALSE(fs::exists(d / "gen" / "log.csv"));
   EXPECT_FALSE(fs::exists(d / "gen" / "summary.json"));
 }
+
+// The push map on a small grid: each cell's figure is the largest force below which every tested force was
+// survived, a rerun after losing cases runs only those and writes the same sweep.csv, and bad grids are bad input.
+TEST(Cli, SweepFindsTheLargestSurvivedPushPerCellAndARerunResumes) {
+  const auto d = fresh("stylewalk_cli_sweep");
+  const fs::path out = d / "map";
+  const std::string grid =
+      " --adjust none --directions 0,90 --phases 2 --max-force 60 --force-step 30 --steady 4 --jobs 2";
+  const Result first = runCli("sweep --out " + out.string() + grid);
+  ASSERT_EQ(first.status, 0) << first.output;
+  std::ifstream in(out / "sweep.csv");
+  std::string line, csv;
+  std::getline(in, line);
+  EXPECT_EQ(line, "mode,direction_deg,phase,t_s,max_force_n,impulse_ns");
+  int cells = 0;
+  while (std::getline(in, line)) {
+    ++cells;
+    std::stringstream s(line);
+    std::vector<std::string> f;
+    for (std::string x; std::getline(s, x, ',');) f.push_back(x);
+    ASSERT_EQ(f.size(), 6u) << line;
+    const double force = std::stod(f[4]);
+    EXPECT_NEAR(std::stod(f[5]), 0.2 * force, 1e-9);
+    // every force up to the cell's figure was survived, the next one on the grid was not
+    for (int tested = 30; tested <= 60; tested += 30) {
+      const fs::path c = out / "cases" /
+                         ("none_d" + f[1] + "_p" + f[2] + "_f" + std::to_string(tested) + ".json");
+      if (tested <= force) {
+        ASSERT_TRUE(fs::exists(c)) << c;
+        EXPECT_TRUE(nlohmann::json::parse(std::ifstream(c))["survived"].get<bool>()) << c;
+      } else if (tested == force + 30) {
+        ASSERT_TRUE(fs::exists(c)) << c;
+        EXPECT_FALSE(nlohmann::json::parse(std::ifstream(c))["survived"].get<bool>()) << c;
+      } else {
+        EXPECT_FALSE(fs::exists(c)) << c;  // not tested: a smaller force already fell
+      }
+    }
+  }
+  EXPECT_EQ(cells, 4);
+  EXPECT_TRUE(fs::exists(out / "map.png"));
+  EXPECT_TRUE(fs::exists(out / "report.md"));
+  // a sweep that lost two finished cases (killed before writing them) reruns those two only, with the same map
+  const std::string before = [&] { std::stringstream s; s << std::ifstream(out / "sweep.csv").rdbuf(); return s.str(); }();
+  int removed = 0;
+  for (const auto& e : fs::directory_iterator(out / "cases"))
+    if (removed < 2 && e.path().extension() == ".json") fs::remove(e.path()), ++removed;
+  fs::remove(out / "sweep.csv");
+  const Result rerun = runCli("sweep --out " + out.string() + grid);
+  ASSERT_EQ(rerun.status, 0) << rerun.output;
+  EXPECT_NE(rerun.output.find(" 2 walks run"), std::string::npos) << rerun.output;
+  std::stringstream after;
+  after << std::ifstream(out / "sweep.csv").rdbuf();
+  EXPECT_EQ(after.str(), before);
+  expectRejected("sweep --out " + (d / "bad").string() + " --max-force 20 --force-step 50", "--force-step", d / "bad");
+  expectRejected("sweep --out " + (d / "bad").string() + " --adjust fast", "--adjust", d / "bad");
+  EXPECT_FALSE(fs::exists(d / "bad" / "sweep.csv"));
+}

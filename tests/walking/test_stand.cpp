@@ -42,7 +42,8 @@ TEST(Stand, SurvivesA30NLateralPushOnTheChest) {
   EXPECT_FALSE(s["fell"].get<bool>());
   ASSERT_EQ(s["pushes"].size(), 1u);
   EXPECT_TRUE(s["pushes"][0]["survived"].get<bool>());
-  EXPECT_DOUBLE_EQ(s["pushes"][0]["observed_after_s"].get<double>(), 3.0);
+  // judged at the run's end (6 s), which comes before 10 s after the push
+  EXPECT_NEAR(s["pushes"][0]["observed_after_s"].get<double>(), 3.9, 1e-9);
 }
 
 TEST(Stand, AFallIsAResultNotAnError) {

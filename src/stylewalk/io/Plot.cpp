@@ -146,7 +146,7 @@ Image plotLines(const std::vector<PlotSeries>& series, const PlotOptions& o) {
         continue;
       }
       const int X = px(s.x[i]), Y = py(o.log_y ? std::log10(s.y[i]) : s.y[i]);
-      if (pen_down) c.line(last_x, last_y, X, Y, color, 2);
+      if (pen_down) c.line(last_x, last_y, X, Y, color, s.thickness);
       else c.rect(X - 1, Y - 1, X + 1, Y + 1, color);
       pen_down = true, last_x = X, last_y = Y;
     }

@@ -19,6 +19,7 @@ struct PlotSeries {
   std::vector<double> x, y;   // same size; a non-finite point (or y <= 0 on a log axis) breaks the line
   Rgb color = {0, 0, 0};
   bool auto_color = true;     // true: the palette colour of the series' index, `color` ignored
+  int thickness = 2;          // px of the line
 };
 
 struct PlotOptions {

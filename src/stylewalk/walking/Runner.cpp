@@ -211,20 +211,25 @@ class Pacer {
   long late_ticks_ = 0;
 };
 
-// The pushes of a run as summary.json lists them: survived = no fall within 3 s of the push's end.
-nlohmann::json pushSummary(const sim::Plant& plant, const RunOptions& o, double t_end_of_run) {
+// The pushes of a run as summary.json lists them. A push is survived when the robot has not fallen
+// kSurvivalWindow after it ended, or by the run's planned end if that comes first, and the run got that far (an
+// interrupted run judges no push it did not see through).
+constexpr double kSurvivalWindow = 10.0;  // s
+nlohmann::json pushSummary(const sim::Plant& plant, const RunOptions& o, double t_planned_end, double t_end_of_run) {
   nlohmann::json pushes = nlohmann::json::array();
   for (const auto& p : o.pushes) {
     const double t_end = p.t_s + p.duration_s;
+    const double t_judge = std::max(std::min(t_end + kSurvivalWindow, t_planned_end), t_end);
+    const bool applied = t_end_of_run > p.t_s, seen = plant.fallen() || t_end_of_run >= t_judge - 0.5 * plant.params().control_dt;
     pushes.push_back({{"t_s", p.t_s},
                       {"force_n", p.force_n},
                       {"duration_s", p.duration_s},
                       {"dir_deg", p.dir_deg},
                       {"body", p.body},
                       {"label", p.label},
-                      {"applied", t_end_of_run > p.t_s},
-                      {"survived", !(plant.fallen() && plant.fallTime() <= t_end + 3.0) && t_end_of_run > p.t_s},
-                      {"observed_after_s", std::clamp(t_end_of_run - t_end, 0.0, 3.0)}});
+                      {"applied", applied},
+                      {"survived", applied && seen && !(plant.fallen() && plant.fallTime() <= t_judge)},
+                      {"observed_after_s", std::clamp(t_end_of_run - t_end, 0.0, t_judge - t_end)}});
   }
   return pushes;
 }
@@ -310,7 +315,7 @@ nlohmann::json run(sim::Plant& plant, Controller& controller, const RunOptions& 
       {"sim_time_s", sim_time},
       {"wall_time_s", wall},
       {"realtime_factor", wall > 0 ? sim_time / wall : 0.0},
-      {"pushes", pushSummary(plant, o, t0 + sim_time)},
+      {"pushes", pushSummary(plant, o, t0 + o.duration_s, t0 + sim_time)},
       {"realtime", o.realtime},
       {"log", "log.csv"},
       {"log_rate_hz", 1.0 / (static_cast<double>(log_every) * dt)},

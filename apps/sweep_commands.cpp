@@ -1,0 +1,323 @@
+#include "sweep_commands.hpp"
+
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <mutex>
+#include <sstream>
+#include <thread>
+
+#include <nlohmann/json.hpp>
+
+#include "cli_checks.hpp"
+#include "stylewalk/io/Config.hpp"
+#include "stylewalk/io/Files.hpp"
+#include "stylewalk/io/Plot.hpp"
+
+extern char** environ;
+
+namespace stylewalk::apps {
+
+namespace {
+
+namespace fs = std::filesystem;
+using Json = nlohmann::json;
+
+// One walk with one push: a force on the grid, in one mode, direction and phase.
+struct Case {
+  std::string mode;
+  double direction = 0, t = 0, force = 0;
+  int phase = 0;
+  std::string id() const {
+    std::ostringstream s;
+    s << mode << "_d" << std::lround(direction) << "_p" << phase << "_f" << std::lround(force);
+    return s.str();
+  }
+};
+
+// The largest force of a cell below which every tested force was survived (outcomes are not monotone in the
+// force: a single bisection answer would be fragile).
+struct Cell {
+  std::string mode;
+  double direction = 0, t = 0;
+  int phase = 0;
+  double max_force = 0;
+};
+
+std::string self() {
+  std::vector<char> buf(4096);
+  const ssize_t n = readlink("/proc/self/exe", buf.data(), buf.size() - 1);
+  if (n <= 0) throw std::runtime_error("sweep: cannot find its own executable");
+  return std::string(buf.data(), static_cast<size_t>(n));
+}
+
+std::string number(double v) {
+  std::ostringstream s;
+  s << std::setprecision(10) << v;
+  return s.str();
+}
+
+// Runs `stylewalk walk ARGS` as a child process (its output to DIR/walk.txt) and returns its exit status.
+int runWalk(const std::vector<std::string>& args, const fs::path& dir) {
+  fs::create_directories(dir);
+  std::vector<std::string> argv = {self(), "walk"};
+  argv.insert(argv.end(), args.begin(), args.end());
+  std::vector<char*> c;
+  for (auto& s : argv) c.push_back(s.data());
+  c.push_back(nullptr);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  const std::string log = (dir / "walk.txt").string();
+  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
+  pid_t pid = 0;
+  const int rc = posix_spawn(&pid, c[0], &actions, nullptr, c.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  if (rc != 0) throw std::runtime_error("sweep: cannot start " + argv[0]);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+}
+
+std::string readAll(const fs::path& f) {
+  std::ifstream in(f);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+class Sweep {
+ public:
+  explicit Sweep(const SweepCommand::Args& a) : a_(a), out_(a.out), cases_(out_ / "cases") {}
+
+  int run() {
+    fs::create_directories(cases_);
+    const auto wall0 = std::chrono::steady_clock::now();
+    const std::vector<double> times = phaseTimes();
+    std::vector<Cell> cells;
+    for (const auto& mode : a_.modes)
+      for (double d : a_.directions)
+        for (int p = 0; p < a_.phases; ++p) cells.push_back({mode, d, times[p], p, 0.0});
+    std::atomic<size_t> next{0};
+    std::exception_ptr error;
+    std::mutex m;
+    auto work = [&] {
+      for (size_t i; (i = next++) < cells.size();) {
+        try {
+          solveCell(cells[i]);
+        } catch (...) {
+          std::lock_guard lock(m);
+          if (!error) error = std::current_exception();
+          next = cells.size();
+        }
+        std::lock_guard lock(m);
+        std::cerr << "sweep: " << ++done_ << "/" << cells.size() << " cells\r" << std::flush;
+      }
+    };
+    const int jobs = a_.jobs > 0 ? a_.jobs : std::max(1u, std::thread::hardware_concurrency());
+    std::vector<std::thread> pool;
+    for (int j = 0; j < jobs; ++j) pool.emplace_back(work);
+    for (auto& t : pool) t.join();
+    std::cerr << "\n";
+    if (error) std::rethrow_exception(error);
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+    writeOutputs(cells, wall);
+    std::cout << "sweep: " << cells.size() << " cells, " << ran_ << " walks run, " << reused_
+              << " reused from an earlier run, " << std::fixed << std::setprecision(0) << wall << " s; "
+              << (out_ / "sweep.csv").string() << ", map.png, report.md\n";
+    return 0;
+  }
+
+ private:
+  std::vector<std::string> walkArgs(const std::string& mode, double duration, const fs::path& dir) const {
+    std::vector<std::string> args = {"--adjust", mode, "--duration", number(duration), "--out", dir.string(),
+                                     "--log-rate", "1", "--quiet", "--no-report"};
+    if (!a_.scenario.empty()) args.insert(args.begin(), {"--config", a_.scenario});
+    return args;
+  }
+
+  // N equally spaced moments of the first whole gait cycle (left touchdown to left touchdown) after the walk is
+  // steady, read from a walk without push (in the first mode that adjusts, which keeps walking).
+  std::vector<double> phaseTimes() {
+    const fs::path ref = out_ / "reference";
+    const auto adjusting = std::find_if(a_.modes.begin(), a_.modes.end(), [](const auto& m) { return m != "none"; });
+    const std::string mode = adjusting != a_.modes.end() ? *adjusting : a_.modes.front();
+    if (!fs::exists(ref / "summary.json")) {
+      const double duration = a_.steady + 6;
+      if (runWalk(walkArgs(mode, duration, ref), ref) != 0) {
+        throw io::InputError("sweep: the reference walk failed; see " + (ref / "walk.txt").string());
+      }
+    }
+    const Json s = Json::parse(readAll(ref / "summary.json"));
+    std::vector<double> left;
+    for (const auto& f : s.at("footsteps"))
+      if (f.at("foot") == "left" && !f.at("t_on").is_null() && f.at("t_on").get<double>() >= a_.steady)
+        left.push_back(f.at("t_on").get<double>());
+    std::sort(left.begin(), left.end());
+    if (left.size() < 2 || s.at("fell").get<bool>()) {
+      throw io::InputError("sweep: the reference walk (" + mode + ", " + ref.string() +
+                           ") has no whole gait cycle after --steady " + number(a_.steady) + " s");
+    }
+    cycle_ = {left[0], left[1]};
+    std::vector<double> t;
+    for (int p = 0; p < a_.phases; ++p) t.push_back(left[0] + (left[1] - left[0]) * p / a_.phases);
+    return t;
+  }
+
+  bool survived(const Case& c) {
+    const fs::path result = cases_ / (c.id() + ".json");
+    if (fs::exists(result)) {
+      ++reused_;
+      return Json::parse(readAll(result)).at("survived").get<bool>();
+    }
+    const fs::path dir = cases_ / c.id();
+    std::vector<std::string> args = walkArgs(c.mode, c.t + a_.push_duration + 10.0, dir);
+    args.push_back("--push");
+    args.push_back("t=" + number(c.t) + ",f=" + number(c.force) + ",dur=" + number(a_.push_duration) +
+                   ",dir=" + number(c.direction) + ",body=" + a_.body);
+    const int rc = runWalk(args, dir);
+    if (rc != 0) throw std::runtime_error("sweep: case " + c.id() + " exited " + std::to_string(rc) +
+                                          "; see " + (dir / "walk.txt").string());
+    const Json s = Json::parse(readAll(dir / "summary.json"));
+    const Json& push = s.at("pushes").back();  // ours comes after the scenario's own
+    const Json r = {{"mode", c.mode}, {"direction_deg", c.direction}, {"phase", c.phase}, {"t_s", c.t},
+                    {"force_n", c.force}, {"survived", push.at("survived")}, {"fell", s.at("fell")},
+                    {"fall_time_s", s.at("fall_time_s")}};
+    io::writeFileAtomically(result, r.dump(2) + "\n");
+    fs::remove_all(dir);
+    ++ran_;
+    return r.at("survived").get<bool>();
+  }
+
+  void solveCell(Cell& cell) {
+    for (double f = a_.force_step; f <= a_.max_force + 1e-9; f += a_.force_step) {
+      if (!survived({cell.mode, cell.direction, cell.t, f, cell.phase})) return;
+      cell.max_force = f;
+    }
+  }
+
+  void writeOutputs(const std::vector<Cell>& cells, double wall) const {
+    std::ostringstream csv;
+    csv << "mode,direction_deg,phase,t_s,max_force_n,impulse_ns\n";
+    for (const auto& c : cells)
+      csv << c.mode << "," << number(c.direction) << "," << c.phase << "," << number(c.t) << ","
+          << number(c.max_force) << "," << number(c.max_force * a_.push_duration) << "\n";
+    io::writeFileAtomically(out_ / "sweep.csv", csv.str());
+    writeMap(cells);
+    writeReport(cells, wall);
+  }
+
+  // Per mode and direction: the smallest and the largest impulse over the phases.
+  std::pair<double, double> range(const std::vector<Cell>& cells, const std::string& mode, double d) const {
+    double lo = 1e300, hi = 0;
+    for (const auto& c : cells)
+      if (c.mode == mode && c.direction == d) lo = std::min(lo, c.max_force), hi = std::max(hi, c.max_force);
+    return {lo * a_.push_duration, hi * a_.push_duration};
+  }
+
+  void writeMap(const std::vector<Cell>& cells) const {
+    std::vector<io::PlotSeries> series;
+    const double r_max = a_.max_force * a_.push_duration;
+    for (double ring : {0.5 * r_max, r_max}) {  // the polar grid; also makes both axes span +-r_max
+      io::PlotSeries g;
+      g.auto_color = false, g.color = {200, 200, 200}, g.thickness = 1;
+      for (int k = 0; k <= 72; ++k) g.x.push_back(ring * std::cos(k * M_PI / 36)), g.y.push_back(ring * std::sin(k * M_PI / 36));
+      series.push_back(g);
+    }
+    for (size_t m = 0; m < a_.modes.size(); ++m) {
+      io::PlotSeries lo, hi;
+      lo.label = a_.modes[m] + ": min over phases", hi.label = a_.modes[m] + ": max";
+      lo.auto_color = hi.auto_color = false;
+      lo.color = hi.color = io::plotColor(static_cast<int>(m));
+      lo.thickness = 4, hi.thickness = 1;
+      for (size_t k = 0; k <= a_.directions.size(); ++k) {
+        const double d = a_.directions[k % a_.directions.size()], th = d * M_PI / 180;
+        const auto [l, h] = range(cells, a_.modes[m], d);
+        lo.x.push_back(l * std::cos(th)), lo.y.push_back(l * std::sin(th));
+        hi.x.push_back(h * std::cos(th)), hi.y.push_back(h * std::sin(th));
+      }
+      series.push_back(lo), series.push_back(hi);
+    }
+    io::PlotOptions o;
+    o.title = "largest impulse survived, N s (" + number(a_.push_duration) + " s on " + a_.body + ")";
+    o.x_label = "forward, N s", o.y_label = "left, N s";
+    o.width = 800, o.height = 800;
+    io::writeLinePlot(out_ / "map.png", series, o);
+  }
+
+  void writeReport(const std::vector<Cell>& cells, double wall) const {
+    std::ostringstream r;
+    r << "# Push-recovery map\n\n";
+    r << "Scenario `" << (a_.scenario.empty() ? "walk defaults" : a_.scenario) << "`; pushes of " << number(a_.push_duration)
+      << " s on `" << a_.body << "`; forces " << number(a_.force_step) << " to " << number(a_.max_force) << " N in steps of "
+      << number(a_.force_step) << " N; " << a_.phases << " phases of the gait cycle " << number(cycle_.first) << "–"
+      << number(cycle_.second) << " s. A cell's figure is the largest force below which every tested force was "
+      << "survived (no fall within 10 s of the push's end). " << cells.size() << " cells, " << std::fixed
+      << std::setprecision(0) << wall << " s wall.\n\n![map](map.png)\n\n";
+    r << "Smallest / largest impulse over the phases, N s:\n\n| mode |";
+    for (double d : a_.directions) r << " " << number(d) << "° |";
+    r << " cells ≥ 68 N |\n|---|";
+    for (size_t i = 0; i <= a_.directions.size(); ++i) r << "---|";
+    r << "\n";
+    for (const auto& mode : a_.modes) {
+      r << "| " << mode << " |";
+      for (double d : a_.directions) {
+        const auto [lo, hi] = range(cells, mode, d);
+        r << " " << std::setprecision(1) << lo << " / " << hi << " |";
+      }
+      int n = 0, strong = 0;
+      for (const auto& c : cells)
+        if (c.mode == mode) ++n, strong += c.max_force >= 68;
+      r << " " << strong << " of " << n << " |\n";
+    }
+    r << "\nPer cell: `sweep.csv`; per walk: `cases/*.json`.\n";
+    io::writeFileAtomically(out_ / "report.md", r.str());
+  }
+
+  SweepCommand::Args a_;
+  fs::path out_, cases_;
+  std::pair<double, double> cycle_{0, 0};
+  std::atomic<long> ran_{0}, reused_{0};
+  long done_ = 0;
+};
+
+}  // namespace
+
+SweepCommand::SweepCommand(CLI::App& app) {
+  cmd_ = app.add_subcommand("sweep", "the push-recovery map: the largest push survived per mode, direction and gait phase");
+  auto* c = cmd_;
+  c->add_option("--out", a_.out, "output folder: sweep.csv, map.png, report.md, cases/ (reused by a rerun)")->required();
+  c->add_option("--scenario", a_.scenario, "walk configuration (default: walk's defaults, the scripted plan)")
+      ->check(CLI::ExistingFile);
+  c->add_option("--adjust", a_.modes, "modes, comma-separated: none, rhp, mpc")
+      ->delimiter(',')
+      ->check(CLI::IsMember({"none", "mpc", "rhp"}));
+  c->add_option("--directions", a_.directions, "push directions, deg, comma-separated (0 = forward, 90 = left)")
+      ->delimiter(',')
+      ->check(kFinite & CLI::Range(-360.0, 360.0));
+  c->add_option("--phases", a_.phases, "moments of one gait cycle, equally spaced")->check(CLI::Range(1, 100));
+  c->add_option("--push-duration", a_.push_duration, "s")->check(kFinite & CLI::Range(0.01, 2.0));
+  c->add_option("--max-force", a_.max_force, "N, the grid's top")->check(kFinite & CLI::Range(1.0, 2000.0));
+  c->add_option("--force-step", a_.force_step, "N, the grid's step")->check(kFinite & CLI::Range(1.0, 1000.0));
+  c->add_option("--steady", a_.steady, "s: the gait cycle starts at the first left touchdown after this")
+      ->check(kFinite & CLI::Range(0.0, 3600.0));
+  c->add_option("--body", a_.body, "pushed body");
+  c->add_option("--jobs", a_.jobs, "walks run at once (0: the core count)")->check(CLI::Range(0, 1024));
+}
+
+std::optional<int> SweepCommand::run() const {
+  if (!cmd_->parsed()) return std::nullopt;
+  if (a_.force_step > a_.max_force) throw io::InputError("sweep: --force-step is larger than --max-force");
+  return Sweep(a_).run();
+}
+
+}  // namespace stylewalk::apps
