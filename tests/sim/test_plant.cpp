@@ -135,3 +135,26 @@ TEST(PlantParams, ControlPeriodMustBeAMultipleOfThePhysicsStep) {
   auto c = stylewalk::io::Config::fromString("[plant]\ncontrol_dt = 0.0025\n");
   EXPECT_THROW(sim::PlantParams::fromConfig(c), stylewalk::io::InputError);
 }
+
+// The true CoM velocity is the derivative of the true CoM (each body's velocity taken at its own CoM), also while
+// the robot swings its arms and is pushed.
+TEST(Plant, TrueComVelocityIsTheDerivativeOfTheTrueCom) {
+  auto plant = makePlant();
+  plant.addPush({0.1, 150, 0.2, 30, "chest"});
+  robot::JointVector s = robot::initialPosture();
+  const int shoulder = 0;  // any joint: a moving limb is what separates a body's origin from its CoM
+  double err_sq = 0, vel_sq = 0;
+  int n = 0;
+  Eigen::Vector3d com_prev = plant.truth().com, vel_prev = plant.truth().com_vel;
+  const double dt = plant.params().control_dt;
+  for (int k = 0; k < 400 && !plant.fallen(); ++k) {
+    s[shoulder] = robot::initialPosture()[shoulder] + 0.3 * std::sin(8.0 * k * dt);
+    plant.step(s);
+    const auto& t = plant.truth();
+    const Eigen::Vector3d fd = (t.com - com_prev) / dt, mid = 0.5 * (t.com_vel + vel_prev);
+    err_sq += (fd - mid).squaredNorm(), vel_sq += mid.squaredNorm(), ++n;
+    com_prev = t.com, vel_prev = t.com_vel;
+  }
+  ASSERT_GT(n, 300);
+  EXPECT_LT(std::sqrt(err_sq / n), 0.02 * std::sqrt(vel_sq / n));  // within 2 % of the motion's RMS
+}

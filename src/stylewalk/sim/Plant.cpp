@@ -254,7 +254,7 @@ void Plant::readTruth() {
   double mass = 0;
   for (int b = 1; b < m->nbody; ++b) {
     double vel[6];
-    mj_objectVelocity(m, d, mjOBJ_XBODY, b, vel, 0);  // at the body CoM frame, world axes
+    mj_objectVelocity(m, d, mjOBJ_BODY, b, vel, 0);  // at the body's CoM (its inertial frame), world axes
     p += m->body_mass[b] * Eigen::Map<const Eigen::Vector3d>(vel + 3);
     mass += m->body_mass[b];
   }
