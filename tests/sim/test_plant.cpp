@@ -158,3 +158,40 @@ TEST(Plant, TrueComVelocityIsTheDerivativeOfTheTrueCom) {
   ASSERT_GT(n, 300);
   EXPECT_LT(std::sqrt(err_sq / n), 0.02 * std::sqrt(vel_sq / n));  // within 2 % of the motion's RMS
 }
+
+// A plant that differs from the controller's model: heavier torso, other friction, shorter feet; the nominal
+// model given to it is not touched.
+TEST(Plant, MismatchChangesThePlantsModelOnly) {
+  const robot::MjModelPtr nominal = robot::loadModel(robot::defaultModelPath());
+  sim::PlantParams p;
+  p.noise = sim::NoiseParams::none();
+  EXPECT_EQ(sim::plantModel(nominal, p).get(), nominal.get());  // no mismatch: the same model
+  p.mismatch.torso_mass_scale = 1.1;
+  p.mismatch.friction = 0.5;
+  p.mismatch.foot_length_scale = 0.9;
+  const sim::Plant plant(nominal, p);
+  const mjModel& m = *plant.model();
+  ASSERT_NE(&m, nominal.get());
+  const int chest = mj_name2id(&m, mjOBJ_BODY, "chest"), foot = mj_name2id(&m, mjOBJ_GEOM, "l_foot");
+  const int ground = mj_name2id(&m, mjOBJ_GEOM, "ground");
+  EXPECT_NEAR(m.body_mass[chest], 1.1 * nominal->body_mass[chest], 1e-12);
+  EXPECT_NEAR(m.body_subtreemass[0], nominal->body_subtreemass[0] + 0.1 * (nominal->body_subtreemass[0] - [&] {
+    double rest = 0;  // every body but the three scaled
+    for (int b = 1; b < m.nbody; ++b) {
+      const std::string name = mj_id2name(&m, mjOBJ_BODY, b);
+      if (name != "torso_1" && name != "torso_2" && name != "chest") rest += nominal->body_mass[b];
+    }
+    return rest;
+  }()), 1e-9);
+  EXPECT_NEAR(m.geom_size[3 * foot], 0.9 * nominal->geom_size[3 * foot], 1e-12);
+  EXPECT_DOUBLE_EQ(m.geom_friction[3 * foot], 0.5);
+  EXPECT_DOUBLE_EQ(m.geom_friction[3 * ground], 0.5);
+  EXPECT_DOUBLE_EQ(nominal->geom_friction[3 * foot], 1.0);  // the controller's model is unchanged
+  EXPECT_NEAR(robot::RobotModel(plant.model()).soleHalfSize().x(), 0.9 * 0.118125, 1e-12);
+  // it stands on the shorter feet: the weight on the soles is the heavier robot's
+  sim::Plant standing(nominal, p);
+  for (int k = 0; k < 500; ++k) standing.step(robot::initialPosture());
+  EXPECT_FALSE(standing.fallen());
+  const double fz = standing.truth().l_contact_force.z() + standing.truth().r_contact_force.z();
+  EXPECT_NEAR(fz, m.body_subtreemass[0] * 9.81, 0.05 * fz);
+}

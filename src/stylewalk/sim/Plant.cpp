@@ -29,8 +29,44 @@ PlantParams PlantParams::fromConfig(io::Config& c) {
   n.gyro_std_rads = g.number("noise.gyro_std_rads", n.gyro_std_rads, 0, 1);
   n.acc_std_ms2 = g.number("noise.acc_std_ms2", n.acc_std_ms2, 0, 10);
   n.orientation_std_rad = g.number("noise.orientation_std_rad", n.orientation_std_rad, 0, 0.5);
+  ModelMismatch& mm = p.mismatch;
+  mm.model = g.path("mismatch.model", {});
+  mm.torso_mass_scale = g.number("mismatch.torso_mass_scale", mm.torso_mass_scale, 0.2, 5);
+  mm.friction = g.number("mismatch.friction", mm.friction, 0, 5);
+  mm.foot_length_scale = g.number("mismatch.foot_length_scale", mm.foot_length_scale, 0.5, 1.5);
   p.substeps();  // validates the ratio
   return p;
+}
+
+robot::MjModelPtr plantModel(const robot::MjModelPtr& nominal, const PlantParams& p) {
+  const ModelMismatch& mm = p.mismatch;
+  if (!mm.any()) return nominal;
+  const robot::MjModelPtr base = mm.model.empty() ? nominal : robot::loadModel(mm.model);
+  mjModel* m = mj_copyModel(nullptr, base.get());
+  robot::MjModelPtr out(m, [](const mjModel* x) { mj_deleteModel(const_cast<mjModel*>(x)); });
+  auto id = [&](mjtObj type, const char* name) {
+    const int i = mj_name2id(m, type, name);
+    if (i < 0) throw io::InputError(std::string("plant.mismatch: the plant's model has no '") + name + "'");
+    return i;
+  };
+  for (const char* body : {"torso_1", "torso_2", "chest"}) {
+    const int b = id(mjOBJ_BODY, body);
+    m->body_mass[b] *= mm.torso_mass_scale;
+    for (int k = 0; k < 3; ++k) m->body_inertia[3 * b + k] *= mm.torso_mass_scale;
+  }
+  for (int b = 0; b < m->nbody; ++b) m->body_subtreemass[b] = m->body_mass[b];
+  for (int b = m->nbody - 1; b > 0; --b) m->body_subtreemass[m->body_parentid[b]] += m->body_subtreemass[b];
+  for (const char* foot : {"l_foot", "r_foot"}) {
+    const int g = id(mjOBJ_GEOM, foot);
+    m->geom_size[3 * g] *= mm.foot_length_scale;
+    const Eigen::Map<const Eigen::Vector3d> half(m->geom_size + 3 * g);
+    m->geom_rbound[g] = half.norm();  // the box's bounding sphere, used by the collision broad phase
+    if (mm.friction > 0) m->geom_friction[3 * g] = mm.friction;
+  }
+  if (mm.friction > 0) m->geom_friction[3 * id(mjOBJ_GEOM, "ground")] = mm.friction;  // MuJoCo takes the larger
+  robot::MjDataPtr d(mj_makeData(m));
+  mj_setConst(m, d.get());  // the constants that depend on the masses (e.g. the constraint solver's weights)
+  return out;
 }
 
 int PlantParams::substeps() const {
@@ -57,7 +93,7 @@ int bodyId(const mjModel* m, const std::string& name) {
 }  // namespace
 
 Plant::Plant(robot::MjModelPtr model, PlantParams params)
-    : model_(std::move(model)),
+    : model_(plantModel(model, params)),
       params_(params),
       data_(mj_makeData(model_.get())),
       kin_(model_),

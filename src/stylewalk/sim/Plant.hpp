@@ -26,6 +26,16 @@ struct NoiseParams {
   static NoiseParams none() { return {0, 0, 0, 0, 0, 0, 0, 0, 0}; }
 };
 
+// The plant's robot where it differs from the controller's model (robustness under model mismatch): the
+// controller keeps the nominal model, the physics runs this one.
+struct ModelMismatch {
+  std::filesystem::path model;     // another MJCF for the plant ("": the controller's)
+  double torso_mass_scale = 1.0;   // mass and inertia of torso_1, torso_2 and chest
+  double friction = 0.0;           // sliding friction of the feet and the ground (0: the model's)
+  double foot_length_scale = 1.0;  // the feet's box geoms along x (the sole's length)
+  bool any() const { return !model.empty() || torso_mass_scale != 1.0 || friction != 0.0 || foot_length_scale != 1.0; }
+};
+
 struct PlantParams {
   double physics_dt = 0.001;   // s
   double servo_integral_time = 0.2;  // s, T_i of the joint servos' integral action (kp / T_i); 0 = none
@@ -33,8 +43,9 @@ struct PlantParams {
   double fall_height = 0.45;   // m: base below this height counts as a fall
   unsigned seed = 1;           // sensor noise
   NoiseParams noise;
+  ModelMismatch mismatch;
 
-  // Reads the [plant] and [plant.noise] keys; throws io::InputError for a bad value.
+  // Reads the [plant], [plant.noise] and [plant.mismatch] keys; throws io::InputError for a bad value.
   static PlantParams fromConfig(io::Config& c);
   int substeps() const;
 };
@@ -46,8 +57,13 @@ struct JointSample {
   robot::JointVector encoder = robot::JointVector::Zero(), s = robot::JointVector::Zero(), ds = robot::JointVector::Zero();
 };
 
+// The plant's model: `nominal` (the controller's), or a copy changed by p.mismatch (throws io::InputError for a
+// model without the bodies or geoms it scales).
+robot::MjModelPtr plantModel(const robot::MjModelPtr& nominal, const PlantParams& p);
+
 class Plant {
  public:
+  // `model`: the controller's; the physics runs plantModel(model, params) (the same unless params.mismatch).
   Plant(robot::MjModelPtr model, PlantParams params);
 
   // Joint positions s0, both soles flat on the ground at z = 0, zero velocity; clears pushes and falls.
