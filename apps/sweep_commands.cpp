@@ -6,7 +6,9 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
 #include <atomic>
+#include <csignal>
 #include <chrono>
 #include <cmath>
 #include <fstream>
@@ -53,6 +55,19 @@ struct Cell {
   double max_force = 0;
 };
 
+// The walk each job runs now (0: none), so that a signal that ends the sweep ends them too: an orphaned walk would
+// go on writing into a case folder that the rerun uses.
+constexpr int kMaxJobs = 1024;
+std::array<std::atomic<pid_t>, kMaxJobs> g_children{};
+
+extern "C" void onSweepSignal(int signal) {
+  for (auto& pid : g_children)
+    if (const pid_t p = pid.load(); p > 0) kill(p, signal);
+  io::removeTemporaryFiles();
+  std::signal(signal, SIG_DFL);
+  std::raise(signal);
+}
+
 std::string self() {
   std::vector<char> buf(4096);
   const ssize_t n = readlink("/proc/self/exe", buf.data(), buf.size() - 1);
@@ -66,8 +81,9 @@ std::string number(double v) {
   return s.str();
 }
 
-// Runs `stylewalk walk ARGS` as a child process (its output to DIR/walk.txt) and returns its exit status.
-int runWalk(const std::vector<std::string>& args, const fs::path& dir) {
+// Runs `stylewalk walk ARGS` as a child process of job `slot` (its output to DIR/walk.txt) and returns its exit
+// status.
+int runWalk(const std::vector<std::string>& args, const fs::path& dir, int slot) {
   fs::create_directories(dir);
   std::vector<std::string> argv = {self(), "walk"};
   argv.insert(argv.end(), args.begin(), args.end());
@@ -83,8 +99,10 @@ int runWalk(const std::vector<std::string>& args, const fs::path& dir) {
   const int rc = posix_spawn(&pid, c[0], &actions, nullptr, c.data(), environ);
   posix_spawn_file_actions_destroy(&actions);
   if (rc != 0) throw std::runtime_error("sweep: cannot start " + argv[0]);
+  g_children[slot] = pid;
   int status = 0;
   waitpid(pid, &status, 0);
+  g_children[slot] = 0;
   return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
 }
 
@@ -100,6 +118,8 @@ class Sweep {
   explicit Sweep(const SweepCommand::Args& a) : a_(a), out_(a.out), cases_(out_ / "cases") {}
 
   int run() {
+    std::signal(SIGINT, onSweepSignal);
+    std::signal(SIGTERM, onSweepSignal);
     fs::create_directories(cases_);
     const auto wall0 = std::chrono::steady_clock::now();
     const std::vector<double> times = phaseTimes();
@@ -110,10 +130,10 @@ class Sweep {
     std::atomic<size_t> next{0};
     std::exception_ptr error;
     std::mutex m;
-    auto work = [&] {
+    auto work = [&](int slot) {
       for (size_t i; (i = next++) < cells.size();) {
         try {
-          solveCell(cells[i]);
+          solveCell(cells[i], slot);
         } catch (...) {
           std::lock_guard lock(m);
           if (!error) error = std::current_exception();
@@ -125,7 +145,7 @@ class Sweep {
     };
     const int jobs = a_.jobs > 0 ? a_.jobs : std::max(1u, std::thread::hardware_concurrency());
     std::vector<std::thread> pool;
-    for (int j = 0; j < jobs; ++j) pool.emplace_back(work);
+    for (int j = 0; j < jobs; ++j) pool.emplace_back(work, j);
     for (auto& t : pool) t.join();
     std::cerr << "\n";
     if (error) std::rethrow_exception(error);
@@ -153,7 +173,7 @@ class Sweep {
     const std::string mode = adjusting != a_.modes.end() ? *adjusting : a_.modes.front();
     if (!fs::exists(ref / "summary.json")) {
       const double duration = a_.steady + 6;
-      if (runWalk(walkArgs(mode, duration, ref), ref) != 0) {
+      if (runWalk(walkArgs(mode, duration, ref), ref, 0) != 0) {
         throw io::InputError("sweep: the reference walk failed; see " + (ref / "walk.txt").string());
       }
     }
@@ -173,7 +193,7 @@ class Sweep {
     return t;
   }
 
-  bool survived(const Case& c) {
+  bool survived(const Case& c, int slot) {
     const fs::path result = cases_ / (c.id() + ".json");
     if (fs::exists(result)) {
       ++reused_;
@@ -184,7 +204,7 @@ class Sweep {
     args.push_back("--push");
     args.push_back("t=" + number(c.t) + ",f=" + number(c.force) + ",dur=" + number(a_.push_duration) +
                    ",dir=" + number(c.direction) + ",body=" + a_.body);
-    const int rc = runWalk(args, dir);
+    const int rc = runWalk(args, dir, slot);
     if (rc != 0) throw std::runtime_error("sweep: case " + c.id() + " exited " + std::to_string(rc) +
                                           "; see " + (dir / "walk.txt").string());
     const Json s = Json::parse(readAll(dir / "summary.json"));
@@ -198,9 +218,9 @@ class Sweep {
     return r.at("survived").get<bool>();
   }
 
-  void solveCell(Cell& cell) {
+  void solveCell(Cell& cell, int slot) {
     for (double f = a_.force_step; f <= a_.max_force + 1e-9; f += a_.force_step) {
-      if (!survived({cell.mode, cell.direction, cell.t, f, cell.phase})) return;
+      if (!survived({cell.mode, cell.direction, cell.t, f, cell.phase}, slot)) return;
       cell.max_force = f;
     }
   }
@@ -311,7 +331,7 @@ SweepCommand::SweepCommand(CLI::App& app) {
   c->add_option("--steady", a_.steady, "s: the gait cycle starts at the first left touchdown after this")
       ->check(kFinite & CLI::Range(0.0, 3600.0));
   c->add_option("--body", a_.body, "pushed body");
-  c->add_option("--jobs", a_.jobs, "walks run at once (0: the core count)")->check(CLI::Range(0, 1024));
+  c->add_option("--jobs", a_.jobs, "walks run at once (0: the core count)")->check(CLI::Range(0, kMaxJobs));
 }
 
 std::optional<int> SweepCommand::run() const {

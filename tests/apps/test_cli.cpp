@@ -459,6 +459,19 @@ TEST(Cli, SweepFindsTheLargestSurvivedPushPerCellAndARerunResumes) {
   std::stringstream after;
   after << std::ifstream(out / "sweep.csv").rdbuf();
   EXPECT_EQ(after.str(), before);
+  // killed halfway (SIGTERM while its walks run, which end with it) and rerun: the same map, from what was kept
+  const fs::path killed = d / "killed";
+  const std::string start = std::string(STYLEWALK_BINARY) + " sweep --out " + killed.string() + grid;
+  std::system(("bash -c '" + start + " > /dev/null 2>&1 & pid=$!; for i in $(seq 300); do "
+               "[ $(ls " + (killed / "cases").string() + "/*.json 2>/dev/null | wc -l) -ge 3 ] && break; sleep 0.1; done; "
+               "kill -TERM $pid; wait $pid'").c_str());
+  EXPECT_FALSE(fs::exists(killed / "sweep.csv"));
+  const Result resumed = runCli("sweep --out " + killed.string() + grid);
+  ASSERT_EQ(resumed.status, 0) << resumed.output;
+  EXPECT_EQ(resumed.output.find(" 0 reused"), std::string::npos) << resumed.output;  // it kept what had finished
+  std::stringstream resumed_csv;
+  resumed_csv << std::ifstream(killed / "sweep.csv").rdbuf();
+  EXPECT_EQ(resumed_csv.str(), before);
   expectRejected("sweep --out " + (d / "bad").string() + " --max-force 20 --force-step 50", "--force-step", d / "bad");
   expectRejected("sweep --out " + (d / "bad").string() + " --adjust fast", "--adjust", d / "bad");
   EXPECT_FALSE(fs::exists(d / "bad" / "sweep.csv"));
