@@ -1,3 +1,10 @@
 add_executable(stylewalk stylewalk.cpp config_keys.cpp learn_commands.cpp generate_commands.cpp mocap_commands.cpp estimation_commands.cpp sweep_commands.cpp)
 target_compile_definitions(stylewalk PRIVATE STYLEWALK_VERSION="${PROJECT_VERSION}")
 target_link_libraries(stylewalk PRIVATE stylewalk_walking stylewalk_learn stylewalk_mocap stylewalk_tuning CLI11::CLI11)
+# `mpirun -np N stylewalk sweep`: OpenMPI (deps/debian-packages.txt); without it the sweep runs as one process
+find_package(MPI COMPONENTS C)
+if(MPI_C_FOUND)
+  target_link_libraries(stylewalk PRIVATE MPI::MPI_C)
+  list(GET MPI_C_LIBRARIES 0 mpi_library)
+  target_compile_definitions(stylewalk PRIVATE STYLEWALK_MPI STYLEWALK_MPI_LIBRARY="${mpi_library}")
+endif()

@@ -1,5 +1,6 @@
 #include "sweep_commands.hpp"
 
+#include <dlfcn.h>
 #include <fcntl.h>
 #include <spawn.h>
 #include <sys/wait.h>
@@ -10,6 +11,7 @@
 #include <atomic>
 #include <csignal>
 #include <chrono>
+#include <cstdlib>
 #include <cmath>
 #include <fstream>
 #include <iomanip>
@@ -19,6 +21,11 @@
 #include <thread>
 
 #include <nlohmann/json.hpp>
+#ifdef STYLEWALK_MPI
+#define OMPI_SKIP_MPICXX 1  // the C API only (the C++ bindings need their own library)
+#define MPICH_SKIP_MPICXX 1
+#include <mpi.h>
+#endif
 
 #include "cli_checks.hpp"
 #include "stylewalk/io/Config.hpp"
@@ -113,34 +120,113 @@ std::string readAll(const fs::path& f) {
   return s.str();
 }
 
+// MPI when the process is one rank of several (mpirun, srun), else one process alone. Only the main thread calls
+// MPI. Its functions are taken from libmpi itself (dlsym on the library found at build time): the sequential
+// MUMPS that Ipopt links defines dummy MPI_Init and MPI_Comm_rank, which would otherwise win.
+class Mpi {
+ public:
+  Mpi() {
+#ifdef STYLEWALK_MPI
+    if (!std::getenv("OMPI_COMM_WORLD_SIZE") && !std::getenv("PMIX_RANK") && !std::getenv("PMI_RANK")) return;
+    if (!(lib_ = dlopen(STYLEWALK_MPI_LIBRARY, RTLD_NOW))) {
+      throw std::runtime_error(std::string("sweep: cannot open the MPI library ") + STYLEWALK_MPI_LIBRARY);
+    }
+    int provided = 0;
+    fn<decltype(&MPI_Init_thread)>("MPI_Init_thread")(nullptr, nullptr, MPI_THREAD_FUNNELED, &provided);
+    fn<decltype(&MPI_Comm_rank)>("MPI_Comm_rank")(MPI_COMM_WORLD, &rank_);
+    fn<decltype(&MPI_Comm_size)>("MPI_Comm_size")(MPI_COMM_WORLD, &size_);
+#endif
+  }
+  ~Mpi() {
+#ifdef STYLEWALK_MPI
+    if (lib_) fn<decltype(&MPI_Finalize)>("MPI_Finalize")();
+#endif
+  }
+  Mpi(const Mpi&) = delete;
+  Mpi& operator=(const Mpi&) = delete;
+  int rank() const { return rank_; }
+  int size() const { return size_; }
+  std::string of() const { return size_ > 1 ? " (rank " + std::to_string(rank_) + " of " + std::to_string(size_) + ")" : ""; }
+  // rank 0's phase times and gait cycle to every rank (empty: rank 0 failed)
+  void broadcast([[maybe_unused]] std::vector<double>& times, [[maybe_unused]] std::pair<double, double>& cycle) {
+#ifdef STYLEWALK_MPI
+    if (!lib_) return;
+    const auto bcast = fn<decltype(&MPI_Bcast)>("MPI_Bcast");
+    int n = static_cast<int>(times.size());
+    bcast(&n, 1, MPI_INT, 0, MPI_COMM_WORLD);
+    times.resize(static_cast<size_t>(n));
+    double c[2] = {cycle.first, cycle.second};
+    if (n > 0) bcast(times.data(), n, MPI_DOUBLE, 0, MPI_COMM_WORLD);
+    bcast(c, 2, MPI_DOUBLE, 0, MPI_COMM_WORLD);
+    cycle = {c[0], c[1]};
+#endif
+  }
+  void sumToRoot(std::vector<double>& v) { sumToRoot(v.data(), static_cast<int>(v.size())); }
+  void sumToRoot([[maybe_unused]] double* v, [[maybe_unused]] int n) {
+#ifdef STYLEWALK_MPI
+    if (!lib_) return;
+    std::vector<double> sum(static_cast<size_t>(n));
+    fn<decltype(&MPI_Reduce)>("MPI_Reduce")(v, sum.data(), n, MPI_DOUBLE, MPI_SUM, 0, MPI_COMM_WORLD);
+    if (rank_ == 0) std::copy(sum.begin(), sum.end(), v);
+#endif
+  }
+
+ private:
+  template <class F>
+  F fn(const char* name) const {
+    const auto f = reinterpret_cast<F>(dlsym(lib_, name));
+    if (!f) throw std::runtime_error(std::string("sweep: the MPI library has no ") + name);
+    return f;
+  }
+  void* lib_ = nullptr;
+  int rank_ = 0, size_ = 1;
+};
+
 class Sweep {
  public:
   explicit Sweep(const SweepCommand::Args& a) : a_(a), out_(a.out), cases_(out_ / "cases") {}
 
+  // One process, or one MPI rank of several (`mpirun -np N stylewalk sweep ...`): rank 0 runs the reference walk
+  // and writes the outputs; every rank solves the cells i with i % ranks == rank, each with --jobs walks at once.
   int run() {
     std::signal(SIGINT, onSweepSignal);
     std::signal(SIGTERM, onSweepSignal);
     fs::create_directories(cases_);
     const auto wall0 = std::chrono::steady_clock::now();
-    const std::vector<double> times = phaseTimes();
+    std::vector<double> times;
+    std::string error;
+    if (mpi_.rank() == 0) {
+      try {
+        times = phaseTimes();
+      } catch (const std::exception& e) {
+        error = e.what();
+      }
+    }
+    mpi_.broadcast(times, cycle_);
+    if (times.empty()) {
+      if (mpi_.rank() == 0) throw io::InputError(error);
+      return 2;
+    }
     std::vector<Cell> cells;
     for (const auto& mode : a_.modes)
       for (double d : a_.directions)
         for (int p = 0; p < a_.phases; ++p) cells.push_back({mode, d, times[p], p, 0.0});
+    std::vector<size_t> mine;
+    for (size_t i = 0; i < cells.size(); ++i)
+      if (static_cast<int>(i % static_cast<size_t>(mpi_.size())) == mpi_.rank()) mine.push_back(i);
     std::atomic<size_t> next{0};
-    std::exception_ptr error;
     std::mutex m;
     auto work = [&](int slot) {
-      for (size_t i; (i = next++) < cells.size();) {
+      for (size_t k; (k = next++) < mine.size();) {
         try {
-          solveCell(cells[i], slot);
-        } catch (...) {
+          solveCell(cells[mine[k]], slot);
+        } catch (const std::exception& e) {
           std::lock_guard lock(m);
-          if (!error) error = std::current_exception();
-          next = cells.size();
+          if (error.empty()) error = e.what();
+          next = mine.size();
         }
         std::lock_guard lock(m);
-        std::cerr << "sweep: " << ++done_ << "/" << cells.size() << " cells\r" << std::flush;
+        std::cerr << "sweep: " << ++done_ << "/" << mine.size() << " cells" << mpi_.of() << "\r" << std::flush;
       }
     };
     const int jobs = a_.jobs > 0 ? a_.jobs : std::max(1u, std::thread::hardware_concurrency());
@@ -148,12 +234,20 @@ class Sweep {
     for (int j = 0; j < jobs; ++j) pool.emplace_back(work, j);
     for (auto& t : pool) t.join();
     std::cerr << "\n";
-    if (error) std::rethrow_exception(error);
+    // every rank's cells (and its counts, and whether it failed) to rank 0
+    std::vector<double> forces(cells.size(), 0.0);
+    for (size_t i : mine) forces[i] = cells[i].max_force;
+    double counts[3] = {static_cast<double>(ran_), static_cast<double>(reused_), error.empty() ? 0.0 : 1.0};
+    mpi_.sumToRoot(forces), mpi_.sumToRoot(counts, 3);
+    if (!error.empty()) throw std::runtime_error(error);
+    if (counts[2] > 0) throw std::runtime_error("sweep: another rank failed (see its output)");
+    if (mpi_.rank() != 0) return 0;
+    for (size_t i = 0; i < cells.size(); ++i) cells[i].max_force = forces[i];
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
     writeOutputs(cells, wall);
-    std::cout << "sweep: " << cells.size() << " cells, " << ran_ << " walks run, " << reused_
-              << " reused from an earlier run, " << std::fixed << std::setprecision(0) << wall << " s; "
-              << (out_ / "sweep.csv").string() << ", map.png, report.md\n";
+    std::cout << "sweep: " << cells.size() << " cells, " << counts[0] << " walks run, " << counts[1]
+              << " reused from an earlier run" << mpi_.of() << ", " << std::fixed << std::setprecision(0) << wall
+              << " s; " << (out_ / "sweep.csv").string() << ", map.png, report.md\n";
     return 0;
   }
 
@@ -304,6 +398,7 @@ class Sweep {
   }
 
   SweepCommand::Args a_;
+  Mpi mpi_;
   fs::path out_, cases_;
   std::pair<double, double> cycle_{0, 0};
   std::atomic<long> ran_{0}, reused_{0};

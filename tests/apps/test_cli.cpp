@@ -472,6 +472,15 @@ TEST(Cli, SweepFindsTheLargestSurvivedPushPerCellAndARerunResumes) {
   std::stringstream resumed_csv;
   resumed_csv << std::ifstream(killed / "sweep.csv").rdbuf();
   EXPECT_EQ(resumed_csv.str(), before);
+  // two MPI ranks share the cells; rank 0 writes the same map (CI runs as root: OpenMPI must be told it may)
+  const std::string mpirun = "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 mpirun -np 2 --oversubscribe ";
+  const fs::path ranks = d / "ranks";
+  const std::string cmd = mpirun + STYLEWALK_BINARY + " sweep --out " + ranks.string() + grid + " > " +
+                          (d / "mpi.txt").string() + " 2>&1";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << [&] { std::stringstream s; s << std::ifstream(d / "mpi.txt").rdbuf(); return s.str(); }();
+  std::stringstream ranks_csv;
+  ranks_csv << std::ifstream(ranks / "sweep.csv").rdbuf();
+  EXPECT_EQ(ranks_csv.str(), before);
   expectRejected("sweep --out " + (d / "bad").string() + " --max-force 20 --force-step 50", "--force-step", d / "bad");
   expectRejected("sweep --out " + (d / "bad").string() + " --adjust fast", "--adjust", d / "bad");
   EXPECT_FALSE(fs::exists(d / "bad" / "sweep.csv"));
