@@ -88,11 +88,11 @@ std::string number(double v) {
   return s.str();
 }
 
-// Runs `stylewalk walk ARGS` as a child process of job `slot` (its output to DIR/walk.txt) and returns its exit
-// status.
-int runWalk(const std::vector<std::string>& args, const fs::path& dir, int slot) {
+// Runs `EXE walk ARGS` (EXE: this program, self()) as a child process of job `slot` (its output to DIR/walk.txt)
+// and returns its exit status.
+int runWalk(const std::string& exe, const std::vector<std::string>& args, const fs::path& dir, int slot) {
   fs::create_directories(dir);
-  std::vector<std::string> argv = {self(), "walk"};
+  std::vector<std::string> argv = {exe, "walk"};
   argv.insert(argv.end(), args.begin(), args.end());
   std::vector<char*> c;
   for (auto& s : argv) c.push_back(s.data());
@@ -111,13 +111,6 @@ int runWalk(const std::vector<std::string>& args, const fs::path& dir, int slot)
   waitpid(pid, &status, 0);
   g_children[slot] = 0;
   return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-}
-
-std::string readAll(const fs::path& f) {
-  std::ifstream in(f);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
 }
 
 // MPI when the process is one rank of several (mpirun, srun), else one process alone. Only the main thread calls
@@ -191,7 +184,7 @@ class Sweep {
   int run() {
     std::signal(SIGINT, onSweepSignal);
     std::signal(SIGTERM, onSweepSignal);
-    fs::create_directories(cases_);
+    io::ensureDirectory(cases_);
     const auto wall0 = std::chrono::steady_clock::now();
     std::vector<double> times;
     std::string error;
@@ -267,11 +260,11 @@ class Sweep {
     const std::string mode = adjusting != a_.modes.end() ? *adjusting : a_.modes.front();
     if (!fs::exists(ref / "summary.json")) {
       const double duration = a_.steady + 6;
-      if (runWalk(walkArgs(mode, duration, ref), ref, 0) != 0) {
+      if (runWalk(exe_, walkArgs(mode, duration, ref), ref, 0) != 0) {
         throw io::InputError("sweep: the reference walk failed; see " + (ref / "walk.txt").string());
       }
     }
-    const Json s = Json::parse(readAll(ref / "summary.json"));
+    const Json s = Json::parse(std::ifstream(ref / "summary.json"));
     std::vector<double> left;
     for (const auto& f : s.at("footsteps"))
       if (f.at("foot") == "left" && !f.at("t_on").is_null() && f.at("t_on").get<double>() >= a_.steady)
@@ -291,17 +284,17 @@ class Sweep {
     const fs::path result = cases_ / (c.id() + ".json");
     if (fs::exists(result)) {
       ++reused_;
-      return Json::parse(readAll(result)).at("survived").get<bool>();
+      return Json::parse(std::ifstream(result)).at("survived").get<bool>();
     }
     const fs::path dir = cases_ / c.id();
     std::vector<std::string> args = walkArgs(c.mode, c.t + a_.push_duration + 10.0, dir);
     args.push_back("--push");
     args.push_back("t=" + number(c.t) + ",f=" + number(c.force) + ",dur=" + number(a_.push_duration) +
                    ",dir=" + number(c.direction) + ",body=" + a_.body);
-    const int rc = runWalk(args, dir, slot);
+    const int rc = runWalk(exe_, args, dir, slot);
     if (rc != 0) throw std::runtime_error("sweep: case " + c.id() + " exited " + std::to_string(rc) +
                                           "; see " + (dir / "walk.txt").string());
-    const Json s = Json::parse(readAll(dir / "summary.json"));
+    const Json s = Json::parse(std::ifstream(dir / "summary.json"));
     const Json& push = s.at("pushes").back();  // ours comes after the scenario's own
     const Json r = {{"mode", c.mode}, {"direction_deg", c.direction}, {"phase", c.phase}, {"t_s", c.t},
                     {"force_n", c.force}, {"survived", push.at("survived")}, {"fell", s.at("fell")},
@@ -399,6 +392,7 @@ class Sweep {
 
   SweepCommand::Args a_;
   Mpi mpi_;
+  std::string exe_ = self();  // the walks' executable
   fs::path out_, cases_;
   std::pair<double, double> cycle_{0, 0};
   std::atomic<long> ran_{0}, reused_{0};
