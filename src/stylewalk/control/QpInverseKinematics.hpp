@@ -60,6 +60,7 @@ class QpInverseKinematics {
   const Eigen::Isometry3d& base() const { return base_; }
   const robot::DofVector& velocity() const { return nu_; }
   robot::RobotModel& model() { return model_; }  // kinematics at the integrated state
+  const robot::RobotModel& model() const { return model_; }
   double totalMass() const { return model_.totalMass(); }
   long failures() const { return failures_; }
   const math::QpProblem& lastProblem() const { return qp_; }  // the QP of the last tick (benchmarks)

@@ -108,7 +108,7 @@ Walking::Walking(robot::MjModelPtr model, const WalkingParams& p, double control
     adjustment_offsets_[f].reserve(nominal_.feet[f].steps.capacity());
   }
   control_.reset(standing.start_base, nominal_.posture);
-  const Eigen::Vector2d sole = robot::RobotModel(model).soleHalfSize();
+  const Eigen::Vector2d sole = control_.ik().model().soleHalfSize();  // the controller's model
   sole_ = {sole.x(), sole.y()};
   const Eigen::Vector2d& corner = p.mpc.corner_half;
   if (p.adjust != AdjustMode::None && (corner.x() > sole.x() + 1e-9 || corner.y() > sole.y() + 1e-9)) {
