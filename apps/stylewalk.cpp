@@ -248,12 +248,11 @@ int main(int argc, char** argv) {
                        "segments) or a schedule SCHEDULE.toml (times from the start)");
   walk_cmd->add_option("--model", walk_args.model, "mann: MANN model file (default models/mann/default.mann)")
       ->check(CLI::ExistingFile);
-  walk_cmd->add_option("--adjust", walk_args.adjust,
-                       "trajectory adjustment: none, mpc (measured feedback) or rhp (receding-horizon planner)")
-      ->check(CLI::IsMember({"none", "mpc", "rhp"}));
+  walk_cmd->add_option("--adjust", walk_args.adjust)->check(CLI::IsMember({"none", "mpc", "rhp", "timing"}));
   walk_cmd->get_option("--adjust")->description(
-      "trajectory adjustment: none, mpc (measured feedback) or rhp (receding-horizon planner); default: "
-      "adjustment.mode of the config, else mpc with --planner mann and none with simple");
+      "trajectory adjustment: none, mpc (measured feedback), rhp (receding-horizon planner) or timing (mpc with "
+      "step timing adaptation); default: adjustment.mode of the config, else mpc with --planner mann and none "
+      "with simple");
 
   walk_cmd->add_flag("--realtime", walk_args.realtime,
                      "pace the simulation to the wall clock (real-time factor 1), the NMPC in its own thread");

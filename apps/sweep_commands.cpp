@@ -407,9 +407,9 @@ SweepCommand::SweepCommand(CLI::App& app) {
   c->add_option("--out", a_.out, "output folder: sweep.csv, map.png, report.md, cases/ (reused by a rerun)")->required();
   c->add_option("--scenario", a_.scenario, "walk configuration (default: walk's defaults, the scripted plan)")
       ->check(CLI::ExistingFile);
-  c->add_option("--adjust", a_.modes, "modes, comma-separated: none, rhp, mpc")
+  c->add_option("--adjust", a_.modes, "modes, comma-separated: none, rhp, mpc, timing")
       ->delimiter(',')
-      ->check(CLI::IsMember({"none", "mpc", "rhp"}));
+      ->check(CLI::IsMember({"none", "mpc", "rhp", "timing"}));
   c->add_option("--directions", a_.directions, "push directions, deg, comma-separated (0 = forward, 90 = left)")
       ->delimiter(',')
       ->check(kFinite & CLI::Range(-360.0, 360.0));

@@ -16,7 +16,7 @@ stylewalk_test(test_math SOURCES math/test_qp.cpp math/test_spline.cpp math/test
   LIBS stylewalk_math stylewalk_kkt PkgConfig::IPOPT LABEL unit)
 stylewalk_test(test_control SOURCES control/test_plan.cpp control/test_swing_foot.cpp control/test_com_zmp.cpp control/test_ik.cpp
   LIBS stylewalk_control LABEL unit)
-stylewalk_test(test_adjustment SOURCES adjustment/test_centroidal_mpc.cpp LIBS stylewalk_adjustment stylewalk_generation
+stylewalk_test(test_adjustment SOURCES adjustment/test_centroidal_mpc.cpp adjustment/test_step_timing.cpp LIBS stylewalk_adjustment stylewalk_generation
   LABEL unit)
 stylewalk_test(test_generation SOURCES generation/test_simple_planner.cpp LIBS stylewalk_generation LABEL unit)
 # MANN: the Eigen inference checked against libtorch, and training (links stylewalk_learn, i.e. libtorch)

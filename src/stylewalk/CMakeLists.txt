@@ -31,7 +31,7 @@ pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
 add_library(stylewalk_kkt SHARED adjustment/KktLinearSolver.cpp math/SparseLdlt.cpp)
 target_include_directories(stylewalk_kkt PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(stylewalk_kkt PUBLIC Eigen3::Eigen PRIVATE PkgConfig::IPOPT ${CMAKE_DL_LIBS})
-add_library(stylewalk_adjustment adjustment/CentroidalMpc.cpp)
+add_library(stylewalk_adjustment adjustment/CentroidalMpc.cpp adjustment/StepTiming.cpp)
 target_link_libraries(stylewalk_adjustment PUBLIC stylewalk_control
   PRIVATE stylewalk_kkt PkgConfig::IPOPT ${CMAKE_DL_LIBS})
 

@@ -14,11 +14,12 @@
 
 namespace stylewalk::walking {
 
-enum class AdjustMode { None, Mpc, Rhp };
+// Timing: Mpc with step timing adaptation (adjustment::StepTiming) on the control tick
+enum class AdjustMode { None, Mpc, Rhp, Timing };
 
 struct AdjustmentParams {
   adjustment::CentroidalMpcParams mpc;
-  AdjustMode mode = AdjustMode::Mpc;  // Mpc or Rhp (None has no Adjustment)
+  AdjustMode mode = AdjustMode::Mpc;  // Mpc, Timing (as Mpc here) or Rhp (None has no Adjustment)
   // mpc: initial state = predicted + gain (measured - predicted) for CoM position, CoM velocity and angular momentum
   Eigen::Vector3d feedback_gain = {1.0, 0.0, 0.0};
   adjustment::DisturbanceParams disturbance;

@@ -38,7 +38,7 @@ JointVelocitySource parseJointVelocitySource(const std::string& s) {
 }
 
 const std::initializer_list<std::pair<std::string_view, AdjustMode>> kAdjustModes = {
-    {"none", AdjustMode::None}, {"mpc", AdjustMode::Mpc}, {"rhp", AdjustMode::Rhp}};
+    {"none", AdjustMode::None}, {"mpc", AdjustMode::Mpc}, {"rhp", AdjustMode::Rhp}, {"timing", AdjustMode::Timing}};
 }  // namespace
 
 AdjustMode parseAdjustMode(const std::string& s) { return choose<AdjustMode>(s, kAdjustModes); }
@@ -63,6 +63,7 @@ WalkingParams WalkingParams::fromConfig(io::Config& c) {
   p.control = control::TrajectoryControlParams::fromConfig(c);
   p.mpc = adjustment::CentroidalMpcParams::fromConfig(c);
   p.adjust = parseKey(adjustment, "mode", "none", parseAdjustMode);
+  p.step_timing = adjustment::StepTimingParams::fromConfig(c);
   p.min_foot_force = control.number("min_foot_force", p.min_foot_force, 0, 500);
   p.velocity_window = estimation.number("velocity_window", p.velocity_window, 0.002, 0.12);
   p.velocity_filter_time = estimation.number("velocity_filter_time", p.velocity_filter_time, 0, 1);
@@ -84,7 +85,9 @@ Walking::Walking(robot::MjModelPtr model, const WalkingParams& p, double control
       control_(model, p.control),
       wrench_(p.external_wrench, static_cast<int>(std::lround(p.velocity_window / control_dt)), p.velocity_filter_time,
               control_.ik().totalMass(), control_dt),
+      step_timing_(p.step_timing),
       control_timing_(control_dt * 1e3) {
+  if (p.adjust == AdjustMode::Timing) p_.step_timing.enabled = true;
   generation::SimplePlan standing = generation::planFromStandingPosture(p.planner, model);
   nominal_ = standing.plan;
   if (p.planner_kind == PlannerKind::Mann) {
@@ -161,6 +164,15 @@ void Walking::regenerate(double t) {
       }
       C[i] = s;
     }
+    // a touchdown the step timing brought forward stays where and when it came until the nominal's passes; the
+    // NMPC reads the contact from then on
+    AdaptedLanding& early = early_[f];
+    if (early.step >= 0 && early.step < static_cast<int>(N.size()) && N[early.step].t_on > t) {
+      C[early.step] = early.adapted;
+      nominal_.feet[f].steps[early.step].t_on = early.adapted.t_on;
+    } else {
+      early.step = -1;
+    }
   }
   if (!adjustment_) control_plan_.centroidal = nominal_.centroidal;
   control_plan_.posture = nominal_.posture;
@@ -180,9 +192,79 @@ void Walking::estimateExternalWrench(const robot::Sensors& s) {
   external_torque_ = wrench_.force().norm() >= p_.disturbance.threshold ? wrench_.torque(r) : Eigen::Vector3d::Zero();
 }
 
+void Walking::shiftLaterSteps(double after, double earlier, const Eigen::Vector2d& moved) {
+  for (control::Plan* plan : {&nominal_, &control_plan_}) {
+    for (auto& seq : plan->feet) {
+      for (control::Footstep& s : seq.steps) {
+        if (s.t_on > after) s.t_on -= earlier, s.position.head<2>() += moved;
+        if (s.t_off > after && std::isfinite(s.t_off)) s.t_off -= earlier;
+      }
+    }
+  }
+}
+
+void Walking::restoreLanding(double t) {
+  if (adapted_.foot < 0) return;
+  control::Footstep& s = control_plan_.feet[adapted_.foot].steps[adapted_.step];
+  if (adapted_.adapted.t_on <= t) {  // it has landed: it stays, and the NMPC reads the contact from now on
+    early_[adapted_.foot] = adapted_;
+    nominal_.feet[adapted_.foot].steps[adapted_.step].t_on = adapted_.adapted.t_on;
+    shiftLaterSteps(adapted_.planned.t_on, adapted_.planned.t_on - adapted_.adapted.t_on,
+                    (adapted_.adapted.position - adapted_.planned.position).head<2>());
+    auto& summary = step_timing_summary_;
+    summary["touchdowns_adapted"] = summary["touchdowns_adapted"].get<int>() + 1;
+    summary["max_earlier_s"] = std::max(summary["max_earlier_s"].get<double>(), adapted_.planned.t_on - adapted_.adapted.t_on);
+    summary["max_moved_m"] = std::max(summary["max_moved_m"].get<double>(),
+                                      (adapted_.adapted.position - adapted_.planned.position).head<2>().norm());
+    last_adapted_.foot = -1;
+  } else {
+    s = adapted_.planned;
+  }
+  adapted_.foot = -1;
+}
+
+void Walking::adaptLanding(double t) {
+  if (!p_.step_timing.enabled || t < source_->walkStart()) return;
+  auto& feet = control_plan_.feet;
+  const int on[2] = {feet[0].activeAt(t), feet[1].activeAt(t)};
+  const int f = on[0] < 0 ? 0 : 1, next = feet[f].nextAfter(t);
+  const bool single = (on[0] >= 0) != (on[1] >= 0) && next > 0;  // not in double support (or a plan's flight)
+  const control::CentroidalSample ref = control_plan_.centroidal.at(t);
+  adjustment::StepTimingInput in;
+  in.t = t, in.dt = dt_;
+  in.omega = std::sqrt(math::kGravity / std::max(ref.com.z() - feet[1 - f].steps[std::max(on[1 - f], 0)].position.z(), 0.3));
+  in.com = odometry_.com().head<2>(), in.com_vel = odometry_.comVelocity().head<2>();
+  in.dcm_ref = ref.com.head<2>() + ref.com_vel.head<2>() / in.omega;
+  in.left_swings = f == 0;
+  AdaptedLanding& last = last_adapted_;
+  const bool same = single && last.foot == f && last.step == next;
+  if (!single || !same || last.adapted.t_on - t > p_.step_timing.freeze_time) {  // frozen shortly before touchdown
+    control::Footstep* land = single ? &feet[f].steps[next] : nullptr;
+    if (single) {
+      in.swing_foot = (out_ ? out_->feet[f].pose.translation() : land->position).head<2>();
+      in.lift_off = feet[f].steps[next - 1].t_off;
+      if (same) in.latest = last.adapted.t_on;
+    }
+    const adjustment::StepTimingResult r = step_timing_.step(in, single ? &feet[1 - f].steps[on[1 - f]] : nullptr, land);
+    if (!r.adapted) {
+      last.foot = -1;
+      return;
+    }
+    control::Footstep adapted = *land;
+    adapted.position.head<2>() = r.landing, adapted.t_on = r.t_on;
+    const bool small = same && (r.landing - last.adapted.position.head<2>()).norm() < p_.step_timing.hysteresis_position &&
+                       std::abs(r.t_on - last.adapted.t_on) < p_.step_timing.hysteresis_time;
+    if (!small) last = {f, next, *land, adapted};
+  }
+  control::Footstep& land = feet[f].steps[next];
+  adapted_ = {f, next, land, last.adapted};
+  land = last.adapted;
+}
+
 void Walking::step(const robot::Sensors& sensors, robot::JointVector& s_ref, robot::JointVector& ds_ref) {
   const auto t_start = std::chrono::steady_clock::now();
   const double t = sensors.t;
+  restoreLanding(t);
   regenerate(t);
   posture_ = control_plan_.postureAt(t);
   if (t >= source_->walkStart()) {
@@ -207,6 +289,7 @@ void Walking::step(const robot::Sensors& sensors, robot::JointVector& s_ref, rob
                                 wrench_.force(), external_torque_};
     adjustment_ms = adjustment_->step(t, fb, nominal_, control_plan_);
   }
+  adaptLanding(t);
   ++tick_;
   const Eigen::Vector3d force[2] = {sensors.l_foot.force, sensors.r_foot.force};
   const Eigen::Vector3d torque[2] = {sensors.l_foot.torque, sensors.r_foot.torque};
@@ -317,6 +400,10 @@ void Walking::addSummary(nlohmann::json& s, const robot::TrueState& end) const {
   s["swing_replans"] = control_.swingReplans();
   s["solver_failures"] = 0, s["max_step_adjustment_m"] = 0.0, s["max_step_adjustment_at"] = nullptr;
   if (adjustment_) adjustment_->addSummary(s);
+  if (p_.step_timing.enabled) {
+    s["step_timing"] = step_timing_summary_;
+    s["step_timing"]["qp_failures"] = step_timing_.failures();
+  }
   nlohmann::json rmse = nlohmann::json::object();
   for (int i = 0; i < robot::kJoints && postural_samples_ > 0; ++i)
     rmse[std::string(robot::kJointNames[i])] = std::sqrt(postural_sq_[i] / static_cast<double>(postural_samples_));

@@ -4,6 +4,7 @@
 // (Adjustment; `mpc`: fed back the measured centroidal state; `rhp`: fed back its own integrated state, with the
 // measured external wrench), tracked by the trajectory control layer, with legged odometry and the foot F/T ZMP
 // as feedback.
+#include "stylewalk/adjustment/StepTiming.hpp"
 #include "stylewalk/control/TrajectoryController.hpp"
 #include "stylewalk/estimation/JointKalmanFilter.hpp"
 #include "stylewalk/estimation/LeggedOdometry.hpp"
@@ -25,6 +26,7 @@ struct WalkingParams {
   control::TrajectoryControlParams control;
   adjustment::CentroidalMpcParams mpc;
   AdjustMode adjust = AdjustMode::None;
+  adjustment::StepTimingParams step_timing;  // on with adjust "timing" or adjustment.step_timing.enabled
   // mpc: initial state = predicted + gain (measured - predicted), for CoM position, CoM velocity and angular
   // momentum. The paper feeds back all three (1, 1, 1); here that falls within 6 s even with exact velocities
   // (the position-controlled robot follows each replanned trajectory, and its measured velocity oscillates
@@ -46,7 +48,7 @@ struct WalkingParams {
   bool threaded = false;
   static WalkingParams fromConfig(io::Config& c);
 };
-AdjustMode parseAdjustMode(const std::string& s);    // "none" | "mpc" | "rhp"; throws io::InputError
+AdjustMode parseAdjustMode(const std::string& s);    // "none" | "mpc" | "rhp" | "timing"; throws io::InputError
 const char* adjustModeName(AdjustMode m);           // its inverse
 PlannerKind parsePlannerKind(const std::string& s);  // "simple" | "mann"; throws io::InputError
 
@@ -74,6 +76,13 @@ class Walking : public Controller {
   int anchorFoot(double t, const robot::Sensors& sensors);
   void regenerate(double t);  // a changed nominal into the control plan, keeping the NMPC's adjustments
   void estimateExternalWrench(const robot::Sensors& sensors);
+  // step timing: the plan's landing back before the tick's regeneration and NMPC (a touchdown that came keeps)
+  void restoreLanding(double t);
+  void adaptLanding(double t);  // the swinging foot's landing and time from the measured DCM, into control_plan_
+  // every contact event after `after` comes `earlier` s earlier and every later step moves by `moved`, in the
+  // nominal and the control plan (a touchdown that came early or moved; the network's next regeneration brings
+  // its own plan back)
+  void shiftLaterSteps(double after, double earlier, const Eigen::Vector2d& moved);
   template <class Sink>
   void logFields(Sink&& sink) const;  // every log column, into ColumnNames or ColumnValues
 
@@ -91,6 +100,15 @@ class Walking : public Controller {
   control::TrajectoryController control_;
   estimation::ExternalWrenchEstimator wrench_;  // after control_: it takes the model's mass from it
   std::unique_ptr<Adjustment> adjustment_;  // none without adjustment (the nominal is followed as it is)
+  adjustment::StepTiming step_timing_;
+  // The step timing's landing in control_plan_ this tick: which foot and step, the plan's step, the adapted one.
+  struct AdaptedLanding {
+    int foot = -1, step = -1;
+    control::Footstep planned, adapted;
+  };
+  AdaptedLanding adapted_, last_adapted_;  // this tick's (foot -1: none), the last one written (hysteresis)
+  AdaptedLanding early_[2];  // per foot: a touchdown that came before the nominal's, kept across regenerations
+  nlohmann::json step_timing_summary_ = {{"touchdowns_adapted", 0}, {"max_earlier_s", 0.0}, {"max_moved_m", 0.0}};
   control::ControlFeedback feedback_;
   const control::ControlOutput* out_ = nullptr;
   robot::Frame arm_ft_[2];
