@@ -10,6 +10,7 @@ namespace stylewalk::walking {
 Adjustment::Adjustment(const AdjustmentParams& p, double control_dt, const control::Plan& nominal)
     : p_(p),
       ticks_per_solve_(static_cast<int>(std::lround(p.mpc.sampling_time / control_dt))),
+      dt_(control_dt),
       mpc_(p.mpc),
       disturbance_(p.disturbance),
       timing_(p.mpc.sampling_time * 1e3) {
@@ -19,17 +20,29 @@ Adjustment::Adjustment(const AdjustmentParams& p, double control_dt, const contr
   if (p.threaded) async_ = std::make_unique<AsyncAdjustment>(mpc_, nominal);
 }
 
+void Adjustment::filterInnovation(double t, const AdjustmentFeedback& fb, const control::Plan& control) {
+  const control::CentroidalSample s = control.centroidal.at(t);
+  const Eigen::Vector3d raw[3] = {fb.com - s.com, fb.com_vel - s.com_vel, fb.ang_mom - s.ang_mom};
+  for (int q = 0; q < 3; ++q) {
+    const double tau = p_.feedback_filter_time[q];
+    if (tick_ == 0 || tau <= 0)
+      innovation_[q] = raw[q];
+    else
+      innovation_[q] += dt_ / (dt_ + tau) * (raw[q] - innovation_[q]);
+  }
+}
+
 adjustment::MpcState Adjustment::initialState(double t, const AdjustmentFeedback& fb, const control::Plan& control) {
   // rhp: the state the previous solution predicted for now (the nominal plan's before the first solve);
-  // mpc: the measured state, blended with that prediction per quantity (1 = measured alone, 0 = predicted)
+  // mpc: that prediction plus the filtered innovation per quantity (gain 1 = measured alone, 0 = predicted)
   const control::CentroidalSample s = control.centroidal.at(t);
   const Eigen::Vector3d k = p_.mode == AdjustMode::Rhp ? Eigen::Vector3d::Zero()
                             : tick_ == 0                ? Eigen::Vector3d::Ones()
                                                         : p_.feedback_gain;
   adjustment::MpcState state;
-  state.com = s.com + k[0] * (fb.com - s.com);
-  state.com_vel = s.com_vel + k[1] * (fb.com_vel - s.com_vel);
-  state.ang_mom = s.ang_mom + k[2] * (fb.ang_mom - s.ang_mom);
+  state.com = s.com + k[0] * innovation_[0];
+  state.com_vel = s.com_vel + k[1] * innovation_[1];
+  state.ang_mom = s.ang_mom + k[2] * innovation_[2];
   state.external_force = external_force_ = disturbance_.take();
   state.external_torque = fb.external_torque;
   return state;
@@ -42,6 +55,7 @@ int Adjustment::iterations(double t) const {
 
 double Adjustment::step(double t, const AdjustmentFeedback& fb, const control::Plan& nominal, control::Plan& control) {
   disturbance_.add(fb.external_force);
+  filterInnovation(t, fb, control);
   const bool period = tick_ % ticks_per_solve_ == 0;
   double ms = 0;
   if (async_) {

@@ -20,8 +20,10 @@ enum class AdjustMode { None, Mpc, Rhp, Timing };
 struct AdjustmentParams {
   adjustment::CentroidalMpcParams mpc;
   AdjustMode mode = AdjustMode::Mpc;  // Mpc, Timing (as Mpc here) or Rhp (None has no Adjustment)
-  // mpc: initial state = predicted + gain (measured - predicted) for CoM position, CoM velocity and angular momentum
+  // mpc: initial state = predicted + gain d for CoM position, CoM velocity and angular momentum, where d is the
+  // innovation (measured - predicted) through a first-order low-pass of these time constants (s; 0 = none)
   Eigen::Vector3d feedback_gain = {1.0, 0.0, 0.0};
+  Eigen::Vector3d feedback_filter_time = Eigen::Vector3d::Zero();
   adjustment::DisturbanceParams disturbance;
   bool threaded = false;  // the NMPC in its own thread (AsyncAdjustment); false: in the control tick
   double inject_failures_from = 0, inject_failures_for = 0;  // s, a test hook: those solves get 0 iterations
@@ -51,6 +53,8 @@ class Adjustment {
 
  private:
   adjustment::MpcState initialState(double t, const AdjustmentFeedback& fb, const control::Plan& control);
+  // the innovation of this tick (measured - predicted, per quantity) into its low-pass
+  void filterInnovation(double t, const AdjustmentFeedback& fb, const control::Plan& control);
   int iterations(double t) const;  // the iteration limit of the solve at t (fault injection)
   // the solution of the solve at t_solve, on `nominal`, into the control plan at t_now (>= t_solve)
   void apply(const adjustment::MpcSolution& sol, double t_solve, double t_now, const control::Plan& nominal,
@@ -58,6 +62,8 @@ class Adjustment {
 
   AdjustmentParams p_;
   int ticks_per_solve_;
+  double dt_;
+  Eigen::Vector3d innovation_[3];  // filtered measured - predicted: CoM, CoM velocity, angular momentum
   long tick_ = 0;
   adjustment::CentroidalMpc mpc_;
   std::unique_ptr<AsyncAdjustment> async_;  // threaded: the NMPC's thread (declared after mpc_: stops first)

@@ -70,6 +70,10 @@ WalkingParams WalkingParams::fromConfig(io::Config& c) {
   p.feedback_gain[0] = adjustment.number("feedback_gain_position", p.feedback_gain[0], 0, 1);
   p.feedback_gain[1] = adjustment.number("feedback_gain_velocity", p.feedback_gain[1], 0, 1);
   p.feedback_gain[2] = adjustment.number("feedback_gain_angular_momentum", p.feedback_gain[2], 0, 1);
+  p.feedback_filter_time[0] = adjustment.number("feedback_filter_time_position", p.feedback_filter_time[0], 0, 10);
+  p.feedback_filter_time[1] = adjustment.number("feedback_filter_time_velocity", p.feedback_filter_time[1], 0, 10);
+  p.feedback_filter_time[2] =
+      adjustment.number("feedback_filter_time_angular_momentum", p.feedback_filter_time[2], 0, 10);
   p.external_wrench = estimation::ExternalWrenchParams::fromConfig(c);
   p.disturbance = adjustment::DisturbanceParams::fromConfig(estimation);
   p.joint_velocity = parseKey(estimation, "joint_velocity", "finite_differences", parseJointVelocitySource);
@@ -122,8 +126,8 @@ Walking::Walking(robot::MjModelPtr model, const WalkingParams& p, double control
   arm_ft_[1] = odometry_.frameId("r_arm_ft");
   if (p.adjust != AdjustMode::None) {
     adjustment_ = std::make_unique<Adjustment>(
-        AdjustmentParams{p.mpc, p.adjust, p.feedback_gain, p.disturbance, p.threaded, p.inject_failures_from,
-                         p.inject_failures_for},
+        AdjustmentParams{p.mpc, p.adjust, p.feedback_gain, p.feedback_filter_time, p.disturbance, p.threaded,
+                         p.inject_failures_from, p.inject_failures_for},
         control_dt, nominal_);
   }
 }

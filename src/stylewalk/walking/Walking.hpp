@@ -32,6 +32,7 @@ struct WalkingParams {
   // (the position-controlled robot follows each replanned trajectory, and its measured velocity oscillates
   // within a step far more than the centroidal model's), so the default feeds back the CoM position only.
   Eigen::Vector3d feedback_gain = {1.0, 0.0, 0.0};
+  Eigen::Vector3d feedback_filter_time = Eigen::Vector3d::Zero();  // s, low-pass of each innovation (Adjustment)
   double min_foot_force = 20.0;          // N: a foot below this is not used for the ZMP
   double velocity_window = 0.02;         // s, span of the finite differences of the centroidal velocity (mpc mode)
   double velocity_filter_time = 0.02;    // s, low-pass after them
