@@ -3,11 +3,13 @@
 //  * BM_ControlTick: one whole tick of the walking controller (legged odometry, swing feet, CoM-ZMP,
 //    admittance, QP-IK, integration) while walking the scripted plan in MuJoCo (the plant step is not timed).
 //  * BM_IkQp_Ours / BM_IkQp_Ipopt: the same 200 IK QPs recorded while walking, solved by our solver / Ipopt.
+//  * BM_StepTiming: one tick of the step timing adaptation with a DCM error beyond its deadband (its QP solved).
 #include <benchmark/benchmark.h>
 
 #include <chrono>
 
 #include "../tests/math/IpoptQp.hpp"
+#include "stylewalk/adjustment/StepTiming.hpp"
 #include "stylewalk/walking/Runner.hpp"
 #include "stylewalk/walking/Walking.hpp"
 
@@ -71,6 +73,20 @@ void BM_IkQp_Ipopt(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_IkQp_Ipopt)->Unit(benchmark::kMicrosecond);
+
+void BM_StepTiming(benchmark::State& state) {
+  sw::control::Footstep stance, landing;
+  stance.t_on = -1, stance.t_off = 0.8;
+  landing.position << 0.14, 0.18, 0;
+  landing.t_on = 0.6, landing.t_off = 2.0;
+  sw::adjustment::StepTimingInput in;
+  in.t = 0.2, in.dcm_ref << 0.03, 0.03;
+  in.com << 0.09, 0.08;  // 8 cm of DCM error
+  in.swing_foot << 0.07, 0.18;
+  sw::adjustment::StepTiming st;
+  for (auto _ : state) benchmark::DoNotOptimize(st.step(in, &stance, &landing));
+}
+BENCHMARK(BM_StepTiming)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 

@@ -288,8 +288,9 @@ TEST(Cli, DemoWritesSummaryReportAndFigures) {
 }
 
 // The paper's two experiments, the whole 40 s of each (lockstep, about 10 s each): no fall, every push
-// survived, a step adjusted >= 2 cm towards a push (mpc: C, as in the paper, not B; rhp: push 2), and the
-// upper body following the network's posture
+// survived (mpc: with the measured CoM position, velocity and angular momentum fed back, as in the paper), a step
+// adjusted >= 2 cm towards a push (mpc: C, as in the paper, not B; rhp: push 2), and the upper body following the
+// network's posture
 TEST(Cli, BothExperimentsWalkSurviveTheirPushesAndStepTowardsThem) {
   const auto d = fresh("stylewalk_cli_experiment_runs");
   for (const char* e : {"mpc", "rhp"}) {
@@ -298,6 +299,10 @@ TEST(Cli, BothExperimentsWalkSurviveTheirPushesAndStepTowardsThem) {
     const auto s = summaryOf(d / e);
     EXPECT_FALSE(s["fell"].get<bool>()) << e;
     EXPECT_GE(s["sim_time_s"].get<double>(), 40.0 - 1e-6) << e;
+    if (std::string(e) == "mpc") {  // the paper's closed loop: position, velocity and angular momentum fed back
+      EXPECT_EQ(s["mpc_feedback"]["gains"], nlohmann::json({1.0, 1.0, 1.0}));
+      EXPECT_EQ(s["joint_velocity_source"], "kalman");
+    }
     double towards = -1;
     std::vector<std::string> labels;
     for (const auto& p : s["pushes"]) {

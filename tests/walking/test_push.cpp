@@ -104,3 +104,45 @@ TEST_P(WalkPush, WithoutStepAdjustmentTheLandingStaysAndTheLargestSurvivedPushIs
 INSTANTIATE_TEST_SUITE_P(Modes, WalkPush,
                          ::testing::Values(sw::walking::AdjustMode::Mpc, sw::walking::AdjustMode::Rhp),
                          [](const auto& info) { return std::string(sw::walking::adjustModeName(info.param)); });
+
+namespace {
+// The scripted walk pushed on the chest for 0.2 s at t, observed 10 s after; the summary.
+nlohmann::json pushedWalk(const sw::walking::WalkingParams& params, double t, double force, double dir_deg,
+                          const std::string& name) {
+  const auto model = sw::robot::loadModel(sw::robot::defaultModelPath());
+  sw::sim::Plant plant(model, sw::sim::PlantParams{});
+  sw::walking::Walking walker(model, params, plant.params().control_dt);
+  sw::walking::RunOptions o;
+  o.command = "walk";
+  o.duration_s = t + 10;
+  if (force > 0) o.pushes = {{t, force, kPushDuration, dir_deg, "chest"}};
+  o.out = std::filesystem::temp_directory_path() / name;
+  std::filesystem::remove_all(o.out);
+  return sw::walking::run(plant, walker, o);
+}
+
+sw::walking::WalkingParams fullFeedback(double filter_time) {
+  sw::walking::WalkingParams p;
+  p.adjust = sw::walking::AdjustMode::Mpc;
+  p.feedback_gain = Eigen::Vector3d::Ones();
+  p.feedback_filter_time = {0, filter_time, filter_time};
+  return p;
+}
+}  // namespace
+
+// The paper's closed loop: mpc fed back the measured CoM position, velocity and angular momentum (gains 1, 1, 1).
+// With the raw innovation the scripted walk falls undisturbed (the robot's within-step velocity and leg angular
+// momentum, which the centroidal model lacks); with it low-passed at 0.8 s it walks, and holds a 68 N lateral
+// chest push at 6 s that the CoM position feedback alone (the default) does not.
+TEST(WalkFeedback, FullStateFeedbackNeedsTheFilteredInnovationAndHoldsALateralPush) {
+  const auto raw = pushedWalk(fullFeedback(0), 6, 0, 0, "stylewalk_feedback_raw");
+  EXPECT_TRUE(raw["fell"].get<bool>());
+  const auto filtered = pushedWalk(fullFeedback(0.8), 6, 68, 90, "stylewalk_feedback_filtered_68N");
+  EXPECT_FALSE(filtered["fell"].get<bool>());
+  EXPECT_TRUE(filtered["pushes"][0]["survived"].get<bool>());
+  EXPECT_EQ(filtered["solver_failures"], 0);
+  sw::walking::WalkingParams position_only;
+  position_only.adjust = sw::walking::AdjustMode::Mpc;
+  const auto position = pushedWalk(position_only, 6, 68, 90, "stylewalk_feedback_position_68N");
+  EXPECT_TRUE(position["fell"].get<bool>());
+}

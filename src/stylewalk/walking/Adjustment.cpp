@@ -121,6 +121,9 @@ void Adjustment::addSummary(nlohmann::json& s) const {
   s["solver_failures"] = mpc_.failures();
   s["max_step_adjustment_m"] = max_adjustment_;
   s["max_step_adjustment_at"] = max_adjustment_at_;
+  const auto vec = [](const Eigen::Vector3d& v) { return nlohmann::json{v.x(), v.y(), v.z()}; };
+  s["mpc_feedback"] = {{"gains", vec(p_.mode == AdjustMode::Rhp ? Eigen::Vector3d::Zero() : p_.feedback_gain)},
+                       {"filter_time_s", vec(p_.feedback_filter_time)}};
   s["mpc_problem"] = {{"variables", mpc_.variables()}, {"constraints", mpc_.constraints()},
                       {"jacobian_nonzeros", mpc_.jacobianNonzeros()}, {"hessian_nonzeros", mpc_.hessianNonzeros()}};
 }
