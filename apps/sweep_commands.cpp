@@ -113,9 +113,14 @@ int runWalk(const std::string& exe, const std::vector<std::string>& args, const 
   return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
 }
 
-// MPI when the process is one rank of several (mpirun, srun), else one process alone. Only the main thread calls
-// MPI. Its functions are taken from libmpi itself (dlsym on the library found at build time): the sequential
-// MUMPS that Ipopt links defines dummy MPI_Init and MPI_Comm_rank, which would otherwise win.
+// MPI when the process is one rank of several (mpirun, srun), else one process alone. Its functions are taken
+// from libmpi itself (dlsym on the library found at build time): the sequential MUMPS that Ipopt links defines
+// dummy MPI_Init and MPI_Comm_rank, which would otherwise win.
+//
+// The cells are a shared queue: every walk slot of every rank takes the next cell when it is free. Rank 0 holds
+// the counter; its own slots take from it directly, and a dispatcher thread answers the other ranks' slots (one
+// request, one reply, under a lock per rank, so each reply reaches the slot that asked). That needs
+// MPI_THREAD_MULTIPLE; where the library does not give it, cell i goes to rank i % ranks instead.
 class Mpi {
  public:
   Mpi() {
@@ -125,13 +130,15 @@ class Mpi {
       throw std::runtime_error(std::string("sweep: cannot open the MPI library ") + STYLEWALK_MPI_LIBRARY);
     }
     int provided = 0;
-    fn<decltype(&MPI_Init_thread)>("MPI_Init_thread")(nullptr, nullptr, MPI_THREAD_FUNNELED, &provided);
+    fn<decltype(&MPI_Init_thread)>("MPI_Init_thread")(nullptr, nullptr, MPI_THREAD_MULTIPLE, &provided);
     fn<decltype(&MPI_Comm_rank)>("MPI_Comm_rank")(MPI_COMM_WORLD, &rank_);
     fn<decltype(&MPI_Comm_size)>("MPI_Comm_size")(MPI_COMM_WORLD, &size_);
+    shared_queue_ = provided >= MPI_THREAD_MULTIPLE;
 #endif
   }
   ~Mpi() {
 #ifdef STYLEWALK_MPI
+    if (dispatcher_.joinable()) dispatcher_.join();
     if (lib_) fn<decltype(&MPI_Finalize)>("MPI_Finalize")();
 #endif
   }
@@ -154,6 +161,36 @@ class Mpi {
     cycle = {c[0], c[1]};
 #endif
   }
+  // The queue of cells 0 .. n-1; `slots`: this rank's walk slots (each takes until it gets -1, then leaves()).
+  void startQueue(size_t n, int slots) {
+    cells_ = static_cast<long>(n);
+#ifdef STYLEWALK_MPI
+    if (!lib_ || !shared_queue_) return;
+    double remote[1] = {rank_ == 0 ? 0.0 : static_cast<double>(slots)};
+    sumToRoot(remote, 1);
+    if (rank_ == 0) dispatcher_ = std::thread([this, r = static_cast<int>(remote[0])] { dispatch(r); });
+#else
+    (void)slots;
+#endif
+  }
+  // The next cell for one slot, or -1 when none is left.
+  long take() {
+#ifdef STYLEWALK_MPI
+    if (lib_ && shared_queue_ && rank_ != 0) return request(1);
+    if (lib_ && !shared_queue_) {  // this rank's share: cells rank, rank + size, ...
+      const long i = rank_ + size_ * next_++;
+      return i < cells_ ? i : -1;
+    }
+#endif
+    const long i = next_++;
+    return i < cells_ ? i : -1;
+  }
+  // A slot that will take no more (the queue ran out, or it failed): the dispatcher stops after every slot left.
+  void leave() {
+#ifdef STYLEWALK_MPI
+    if (lib_ && shared_queue_ && rank_ != 0) request(0);
+#endif
+  }
   void sumToRoot(std::vector<double>& v) { sumToRoot(v.data(), static_cast<int>(v.size())); }
   void sumToRoot([[maybe_unused]] double* v, [[maybe_unused]] int n) {
 #ifdef STYLEWALK_MPI
@@ -171,8 +208,41 @@ class Mpi {
     if (!f) throw std::runtime_error(std::string("sweep: the MPI library has no ") + name);
     return f;
   }
+#ifdef STYLEWALK_MPI
+  static constexpr int kRequestTag = 1, kReplyTag = 2;
+  // rank 0: answers the other ranks' requests (1: a cell, 0: leaving) until all `remote_slots` have left
+  void dispatch(int remote_slots) {
+    const auto recv = fn<decltype(&MPI_Recv)>("MPI_Recv");
+    const auto send = fn<decltype(&MPI_Send)>("MPI_Send");
+    while (remote_slots > 0) {
+      int want = 0;
+      MPI_Status status;
+      recv(&want, 1, MPI_INT, MPI_ANY_SOURCE, kRequestTag, MPI_COMM_WORLD, &status);
+      if (want == 0) {
+        --remote_slots;
+        continue;
+      }
+      const long i = next_++;
+      int reply = i < cells_ ? static_cast<int>(i) : -1;
+      send(&reply, 1, MPI_INT, status.MPI_SOURCE, kReplyTag, MPI_COMM_WORLD);
+    }
+  }
+  long request(int want) {
+    std::lock_guard lock(request_mutex_);
+    fn<decltype(&MPI_Send)>("MPI_Send")(&want, 1, MPI_INT, 0, kRequestTag, MPI_COMM_WORLD);
+    if (want == 0) return -1;
+    int reply = -1;
+    fn<decltype(&MPI_Recv)>("MPI_Recv")(&reply, 1, MPI_INT, 0, kReplyTag, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+    return reply;
+  }
+  std::thread dispatcher_;
+  std::mutex request_mutex_;
+  bool shared_queue_ = false;
+#endif
   void* lib_ = nullptr;
   int rank_ = 0, size_ = 1;
+  long cells_ = 0;
+  std::atomic<long> next_{0};
 };
 
 class Sweep {
@@ -180,7 +250,7 @@ class Sweep {
   explicit Sweep(const SweepCommand::Args& a) : a_(a), out_(a.out), cases_(out_ / "cases") {}
 
   // One process, or one MPI rank of several (`mpirun -np N stylewalk sweep ...`): rank 0 runs the reference walk
-  // and writes the outputs; every rank solves the cells i with i % ranks == rank, each with --jobs walks at once.
+  // and writes the outputs; every rank's --jobs walk slots take cells from the shared queue (class Mpi).
   int run() {
     std::signal(SIGINT, onSweepSignal);
     std::signal(SIGTERM, onSweepSignal);
@@ -204,25 +274,26 @@ class Sweep {
     for (const auto& mode : a_.modes)
       for (double d : a_.directions)
         for (int p = 0; p < a_.phases; ++p) cells.push_back({mode, d, times[p], p, 0.0});
-    std::vector<size_t> mine;
-    for (size_t i = 0; i < cells.size(); ++i)
-      if (static_cast<int>(i % static_cast<size_t>(mpi_.size())) == mpi_.rank()) mine.push_back(i);
-    std::atomic<size_t> next{0};
+    const int jobs = a_.jobs > 0 ? a_.jobs : std::max(1u, std::thread::hardware_concurrency());
+    mpi_.startQueue(cells.size(), jobs);
+    std::vector<size_t> mine;  // the cells this rank solved
     std::mutex m;
+    std::atomic<bool> failed{false};
     auto work = [&](int slot) {
-      for (size_t k; (k = next++) < mine.size();) {
+      for (long i; !failed && (i = mpi_.take()) >= 0;) {
         try {
-          solveCell(cells[mine[k]], slot);
+          solveCell(cells[static_cast<size_t>(i)], slot);
         } catch (const std::exception& e) {
           std::lock_guard lock(m);
           if (error.empty()) error = e.what();
-          next = mine.size();
+          failed = true;
         }
         std::lock_guard lock(m);
-        std::cerr << "sweep: " << ++done_ << "/" << mine.size() << " cells" << mpi_.of() << "\r" << std::flush;
+        mine.push_back(static_cast<size_t>(i));
+        std::cerr << "sweep: " << ++done_ << " cells done here, of " << cells.size() << mpi_.of() << "\r" << std::flush;
       }
+      mpi_.leave();
     };
-    const int jobs = a_.jobs > 0 ? a_.jobs : std::max(1u, std::thread::hardware_concurrency());
     std::vector<std::thread> pool;
     for (int j = 0; j < jobs; ++j) pool.emplace_back(work, j);
     for (auto& t : pool) t.join();
