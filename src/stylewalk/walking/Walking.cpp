@@ -168,15 +168,12 @@ void Walking::regenerate(double t) {
       }
       C[i] = s;
     }
-    // a touchdown the step timing brought forward stays where and when it came until the nominal's passes; the
-    // NMPC reads the contact from then on
+    // a touchdown the step timing brought forward stays where and when it came until the nominal's passes
     AdaptedLanding& early = early_[f];
-    if (early.step >= 0 && early.step < static_cast<int>(N.size()) && N[early.step].t_on > t) {
+    if (early.step >= 0 && early.step < static_cast<int>(N.size()) && N[early.step].t_on > t)
       C[early.step] = early.adapted;
-      nominal_.feet[f].steps[early.step].t_on = early.adapted.t_on;
-    } else {
+    else
       early.step = -1;
-    }
   }
   if (!adjustment_) control_plan_.centroidal = nominal_.centroidal;
   control_plan_.posture = nominal_.posture;
@@ -196,8 +193,13 @@ void Walking::estimateExternalWrench(const robot::Sensors& s) {
   external_torque_ = wrench_.force().norm() >= p_.disturbance.threshold ? wrench_.torque(r) : Eigen::Vector3d::Zero();
 }
 
-void Walking::shiftLaterSteps(double after, double earlier, const Eigen::Vector2d& moved) {
+void Walking::shiftLaterSteps(double touchdown, double after, double earlier, const Eigen::Vector2d& moved) {
+  // the scripted nominal too, so the NMPC reads the contact from now on; the network's nominal keeps its own
+  // timeline (each generated trajectory continues it)
+  const bool scripted = p_.planner_kind == PlannerKind::Simple;
+  if (scripted) nominal_.feet[adapted_.foot].steps[adapted_.step].t_on = touchdown;
   for (control::Plan* plan : {&nominal_, &control_plan_}) {
+    if (plan == &nominal_ && !scripted) continue;
     for (auto& seq : plan->feet) {
       for (control::Footstep& s : seq.steps) {
         if (s.t_on > after) s.t_on -= earlier, s.position.head<2>() += moved;
@@ -210,10 +212,9 @@ void Walking::shiftLaterSteps(double after, double earlier, const Eigen::Vector2
 void Walking::restoreLanding(double t) {
   if (adapted_.foot < 0) return;
   control::Footstep& s = control_plan_.feet[adapted_.foot].steps[adapted_.step];
-  if (adapted_.adapted.t_on <= t) {  // it has landed: it stays, and the NMPC reads the contact from now on
+  if (adapted_.adapted.t_on <= t) {  // it has landed: it stays
     early_[adapted_.foot] = adapted_;
-    nominal_.feet[adapted_.foot].steps[adapted_.step].t_on = adapted_.adapted.t_on;
-    shiftLaterSteps(adapted_.planned.t_on, adapted_.planned.t_on - adapted_.adapted.t_on,
+    shiftLaterSteps(adapted_.adapted.t_on, adapted_.planned.t_on, adapted_.planned.t_on - adapted_.adapted.t_on,
                     (adapted_.adapted.position - adapted_.planned.position).head<2>());
     auto& summary = step_timing_summary_;
     summary["touchdowns_adapted"] = summary["touchdowns_adapted"].get<int>() + 1;

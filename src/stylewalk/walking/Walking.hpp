@@ -80,10 +80,10 @@ class Walking : public Controller {
   // step timing: the plan's landing back before the tick's regeneration and NMPC (a touchdown that came keeps)
   void restoreLanding(double t);
   void adaptLanding(double t);  // the swinging foot's landing and time from the measured DCM, into control_plan_
-  // every contact event after `after` comes `earlier` s earlier and every later step moves by `moved`, in the
-  // nominal and the control plan (a touchdown that came early or moved; the network's next regeneration brings
-  // its own plan back)
-  void shiftLaterSteps(double after, double earlier, const Eigen::Vector2d& moved);
+  // the adapted step (adapted_) landed at `touchdown`: every contact event after `after` (its planned touchdown)
+  // comes `earlier` s earlier and every later step moves by `moved`, in the control plan and (scripted) the
+  // nominal; the network's next regeneration brings its own plan back
+  void shiftLaterSteps(double touchdown, double after, double earlier, const Eigen::Vector2d& moved);
   template <class Sink>
   void logFields(Sink&& sink) const;  // every log column, into ColumnNames or ColumnValues
 
