@@ -61,3 +61,36 @@ TEST(FootAdmittance, TheOverloadedFootRisesInDoubleSupport) {
   adm.step(f, w, Eigen::Vector2d::Zero(), 550, 0.002);
   EXPECT_EQ(f[1].pose.translation().z(), 0.0);  // a swinging foot keeps its plan
 }
+
+// Foot damping: a stance sole pressed onto its outer (+y) edge while the desired ZMP is at its centre turns
+// about its x axis so that edge rises; with the torque matching the desired centre of pressure the tilt leaks back.
+TEST(FootAdmittance, FootDampingTurnsASolePressedOnItsEdgeBackFlat) {
+  control::FootAdmittanceParams p;
+  p.torque_gain = 0.003;
+  control::FootAdmittance adm(p);
+  control::FootState feet[2];
+  feet[0].pose.translation() = Eigen::Vector3d(0, 0.1, 0);
+  feet[1].in_contact = false;  // the right foot swings
+  control::FootWrench w[2];
+  w[0].force.z() = 550, w[0].torque.x() = 550 * 0.045;  // centre of pressure 4.5 cm out, near the edge
+  control::FootState f[2];
+  for (int k = 0; k < 100; ++k) {
+    f[0] = feet[0], f[1] = feet[1];
+    adm.step(f, w, Eigen::Vector2d(0, 0.1), 550, 0.002);  // desired: the foot's centre
+  }
+  const Eigen::Vector3d outer_edge = f[0].pose * Eigen::Vector3d(0, 0.05, 0);
+  EXPECT_GT(outer_edge.z(), 3e-4);  // the loaded edge is lifted (0.6 mm after 0.2 s)
+  EXPECT_NEAR(f[1].pose.translation().z(), 0.0, 1e-12);
+  w[0].torque.x() = 0;  // centre of pressure where desired: only the leak
+  for (int k = 0; k < 2000; ++k) {
+    f[0] = feet[0], f[1] = feet[1];
+    adm.step(f, w, Eigen::Vector2d(0, 0.1), 550, 0.002);
+  }
+  EXPECT_LT((f[0].pose * Eigen::Vector3d(0, 0.05, 0)).z(), 1e-4);
+  // off by default: the sole keeps its plan
+  control::FootAdmittance off;
+  f[0] = feet[0], f[1] = feet[1];
+  w[0].torque.x() = 550 * 0.045;
+  off.step(f, w, Eigen::Vector2d(0, 0.1), 550, 0.002);
+  EXPECT_TRUE(f[0].pose.linear().isIdentity(1e-12));
+}

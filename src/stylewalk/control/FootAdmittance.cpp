@@ -11,10 +11,35 @@ FootAdmittanceParams FootAdmittanceParams::fromConfig(io::Config& c) {
   p.force_gain = g.number("force_gain", p.force_gain, 0, 0.01);
   p.leak_time = g.number("leak_time", p.leak_time, 0.01, 100);
   p.max_height = g.number("max_height", p.max_height, 0, 0.1);
+  p.torque_gain = g.number("torque_gain", p.torque_gain, 0, 0.1);
+  p.tilt_leak_time = g.number("tilt_leak_time", p.tilt_leak_time, 0.01, 100);
+  p.max_tilt = g.number("max_tilt", p.max_tilt, 0, 0.5);
+  p.cop_half.x() = g.number("cop_half_length", p.cop_half.x(), 0, 0.2);
+  p.cop_half.y() = g.number("cop_half_width", p.cop_half.y(), 0, 0.1);
   return p;
 }
 
-void FootAdmittance::reset() { height_diff_ = 0; }
+void FootAdmittance::reset() {
+  height_diff_ = 0;
+  tilt_[0].setZero(), tilt_[1].setZero();
+}
+
+void FootAdmittance::damp(FootState& foot, const FootWrench& measured, const Eigen::Vector2d& cop_world, int k,
+                          double dt) {
+  Eigen::Vector2d rate = -tilt_[k] / p_.tilt_leak_time;
+  const double fz = measured.force.z();
+  if (foot.in_contact && fz > 20.0) {
+    const Eigen::Vector3d local = foot.pose.inverse() * Eigen::Vector3d(cop_world.x(), cop_world.y(), foot.pose.translation().z());
+    const Eigen::Vector2d cop(std::clamp(local.x(), -p_.cop_half.x(), p_.cop_half.x()),
+                              std::clamp(local.y(), -p_.cop_half.y(), p_.cop_half.y()));
+    const Eigen::Vector2d tau_des(fz * cop.y(), -fz * cop.x());  // about the sole's x and y
+    rate += p_.torque_gain * (measured.torque.head<2>() - tau_des);
+  }
+  tilt_[k] = (tilt_[k] + dt * rate).cwiseMax(-p_.max_tilt).cwiseMin(p_.max_tilt);
+  if (foot.in_contact)
+    foot.pose.linear() = foot.pose.linear() * (Eigen::AngleAxisd(tilt_[k].x(), Eigen::Vector3d::UnitX()) *
+                                               Eigen::AngleAxisd(tilt_[k].y(), Eigen::Vector3d::UnitY())).toRotationMatrix();
+}
 
 void FootAdmittance::step(FootState feet[2], const FootWrench measured[2], const Eigen::Vector2d& zmp_ref,
                           double weight, double dt) {
@@ -32,6 +57,9 @@ void FootAdmittance::step(FootState feet[2], const FootWrench measured[2], const
   height_diff_ = std::clamp(height_diff_ + dt * rate, -p_.max_height, p_.max_height);
   for (int k = 0; k < 2; ++k)
     if (feet[k].in_contact) feet[k].pose.translation().z() += (k == 0 ? 0.5 : -0.5) * height_diff_;
+  if (p_.torque_gain <= 0) return;
+  for (int k = 0; k < 2; ++k)  // single support: the desired ZMP in the stance foot; double: each foot's centre
+    damp(feet[k], measured[k], double_support ? Eigen::Vector2d(feet[k].pose.translation().head<2>()) : zmp_ref, k, dt);
 }
 
 }  // namespace stylewalk::control

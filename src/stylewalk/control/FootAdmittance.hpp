@@ -4,6 +4,11 @@
 // how the weight is shared in double support. The feet therefore move up/down against each other to bring the
 // difference of their normal forces to the one the desired ZMP implies. The offset leaks back to zero, so the
 // plan is followed on average.
+// Foot damping (the same stabiliser's ankle torque control), off by default: each foot in contact turns (roll,
+// pitch) with its ankle torque error, theta' = K (tau_measured - tau_desired) - theta / leak, so a sole pressed
+// onto its edge turns back flat instead of tipping the robot over that edge. The desired centre of pressure is
+// the desired ZMP in the stance foot (single support; the foot centre in double support), kept within a region
+// of the sole.
 #include <Eigen/Geometry>
 
 #include "stylewalk/control/SwingFootPlanner.hpp"
@@ -15,6 +20,10 @@ struct FootAdmittanceParams {
   double force_gain = 5e-4;     // m / (N s), on the normal-force difference in double support
   double leak_time = 0.5;       // s
   double max_height = 0.02;     // m
+  double torque_gain = 0;       // rad / (N m s), foot damping (0 = off)
+  double tilt_leak_time = 0.5;  // s
+  double max_tilt = 0.2;        // rad
+  Eigen::Vector2d cop_half = {0.08, 0.03};  // m, the desired centre of pressure stays within +-these in the sole
   static FootAdmittanceParams fromConfig(io::Config& c);
 };
 
@@ -32,8 +41,11 @@ class FootAdmittance {
   void reset();
 
  private:
+  void damp(FootState& foot, const FootWrench& measured, const Eigen::Vector2d& cop_world, int k, double dt);
+
   FootAdmittanceParams p_;
   double height_diff_ = 0;  // z_left - z_right
+  Eigen::Vector2d tilt_[2] = {Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero()};  // roll, pitch per foot
 };
 
 }  // namespace stylewalk::control
