@@ -126,8 +126,14 @@ Walking::Walking(robot::MjModelPtr model, const WalkingParams& p, double control
   arm_ft_[1] = odometry_.frameId("r_arm_ft");
   if (p.adjust != AdjustMode::None) {
     adjustment_ = std::make_unique<Adjustment>(
-        AdjustmentParams{p.mpc, p.adjust, p.feedback_gain, p.feedback_filter_time, p.disturbance, p.threaded,
-                         p.inject_failures_from, p.inject_failures_for},
+        AdjustmentParams{.mpc = p.mpc,
+                         .mode = p.adjust,
+                         .feedback_gain = p.feedback_gain,
+                         .feedback_filter_time = p.feedback_filter_time,
+                         .disturbance = p.disturbance,
+                         .threaded = p.threaded,
+                         .inject_failures_from = p.inject_failures_from,
+                         .inject_failures_for = p.inject_failures_for},
         control_dt, nominal_);
   }
 }
