@@ -222,11 +222,9 @@ void Walking::restoreLanding(double t) {
     early_[adapted_.foot] = adapted_;
     shiftLaterSteps(adapted_.adapted.t_on, adapted_.planned.t_on, adapted_.planned.t_on - adapted_.adapted.t_on,
                     (adapted_.adapted.position - adapted_.planned.position).head<2>());
-    auto& summary = step_timing_summary_;
-    summary["touchdowns_adapted"] = summary["touchdowns_adapted"].get<int>() + 1;
-    summary["max_earlier_s"] = std::max(summary["max_earlier_s"].get<double>(), adapted_.planned.t_on - adapted_.adapted.t_on);
-    summary["max_moved_m"] = std::max(summary["max_moved_m"].get<double>(),
-                                      (adapted_.adapted.position - adapted_.planned.position).head<2>().norm());
+    ++touchdowns_adapted_;
+    max_earlier_ = std::max(max_earlier_, adapted_.planned.t_on - adapted_.adapted.t_on);
+    max_moved_ = std::max(max_moved_, (adapted_.adapted.position - adapted_.planned.position).head<2>().norm());
     last_adapted_.foot = -1;
   } else {
     s = adapted_.planned;
@@ -412,8 +410,8 @@ void Walking::addSummary(nlohmann::json& s, const robot::TrueState& end) const {
   s["solver_failures"] = 0, s["max_step_adjustment_m"] = 0.0, s["max_step_adjustment_at"] = nullptr;
   if (adjustment_) adjustment_->addSummary(s);
   if (p_.step_timing.enabled) {
-    s["step_timing"] = step_timing_summary_;
-    s["step_timing"]["qp_failures"] = step_timing_.failures();
+    s["step_timing"] = {{"touchdowns_adapted", touchdowns_adapted_}, {"max_earlier_s", max_earlier_},
+                        {"max_moved_m", max_moved_}, {"qp_failures", step_timing_.failures()}};
   }
   nlohmann::json rmse = nlohmann::json::object();
   for (int i = 0; i < robot::kJoints && postural_samples_ > 0; ++i)

@@ -109,7 +109,8 @@ class Walking : public Controller {
   };
   AdaptedLanding adapted_, last_adapted_;  // this tick's (foot -1: none), the last one written (hysteresis)
   AdaptedLanding early_[2];  // per foot: a touchdown that came before the nominal's, kept across regenerations
-  nlohmann::json step_timing_summary_ = {{"touchdowns_adapted", 0}, {"max_earlier_s", 0.0}, {"max_moved_m", 0.0}};
+  int touchdowns_adapted_ = 0;
+  double max_earlier_ = 0, max_moved_ = 0;  // s, m: the adapted touchdowns' largest
   control::ControlFeedback feedback_;
   const control::ControlOutput* out_ = nullptr;
   robot::Frame arm_ft_[2];
