@@ -62,9 +62,9 @@ TEST(FootAdmittance, TheOverloadedFootRisesInDoubleSupport) {
   EXPECT_EQ(f[1].pose.translation().z(), 0.0);  // a swinging foot keeps its plan
 }
 
-// Foot damping: a stance sole pressed onto its outer (+y) edge while the desired ZMP is at its centre turns
+// Foot roll damping: a stance sole pressed onto its outer (+y) edge while the desired ZMP is at its centre turns
 // about its x axis so that edge rises; with the torque matching the desired centre of pressure the tilt leaks back.
-TEST(FootAdmittance, FootDampingTurnsASolePressedOnItsEdgeBackFlat) {
+TEST(FootAdmittance, FootRollDampingTurnsASolePressedOnItsEdgeBackFlat) {
   control::FootAdmittanceParams p;
   p.torque_gain = 0.003;
   control::FootAdmittance adm(p);

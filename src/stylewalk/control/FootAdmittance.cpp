@@ -14,31 +14,27 @@ FootAdmittanceParams FootAdmittanceParams::fromConfig(io::Config& c) {
   p.torque_gain = g.number("torque_gain", p.torque_gain, 0, 0.1);
   p.tilt_leak_time = g.number("tilt_leak_time", p.tilt_leak_time, 0.01, 100);
   p.max_tilt = g.number("max_tilt", p.max_tilt, 0, 0.5);
-  p.cop_half.x() = g.number("cop_half_length", p.cop_half.x(), 0, 0.2);
-  p.cop_half.y() = g.number("cop_half_width", p.cop_half.y(), 0, 0.1);
+  p.cop_half_width = g.number("cop_half_width", p.cop_half_width, 0, 0.1);
   return p;
 }
 
 void FootAdmittance::reset() {
   height_diff_ = 0;
-  tilt_[0].setZero(), tilt_[1].setZero();
+  roll_[0] = roll_[1] = 0;
 }
 
 void FootAdmittance::damp(FootState& foot, const FootWrench& measured, const Eigen::Vector2d& cop_world, int k,
                           double dt) {
-  Eigen::Vector2d rate = -tilt_[k] / p_.tilt_leak_time;
+  double rate = -roll_[k] / p_.tilt_leak_time;
   const double fz = measured.force.z();
   if (foot.in_contact && fz > 20.0) {
-    const Eigen::Vector3d local = foot.pose.inverse() * Eigen::Vector3d(cop_world.x(), cop_world.y(), foot.pose.translation().z());
-    const Eigen::Vector2d cop(std::clamp(local.x(), -p_.cop_half.x(), p_.cop_half.x()),
-                              std::clamp(local.y(), -p_.cop_half.y(), p_.cop_half.y()));
-    const Eigen::Vector2d tau_des(fz * cop.y(), -fz * cop.x());  // about the sole's x and y
-    rate += p_.torque_gain * (measured.torque.head<2>() - tau_des);
+    const Eigen::Vector3d local =
+        foot.pose.inverse() * Eigen::Vector3d(cop_world.x(), cop_world.y(), foot.pose.translation().z());
+    const double cop_y = std::clamp(local.y(), -p_.cop_half_width, p_.cop_half_width);
+    rate += p_.torque_gain * (measured.torque.x() - fz * cop_y);  // about the sole's x axis
   }
-  tilt_[k] = (tilt_[k] + dt * rate).cwiseMax(-p_.max_tilt).cwiseMin(p_.max_tilt);
-  if (foot.in_contact)
-    foot.pose.linear() = foot.pose.linear() * (Eigen::AngleAxisd(tilt_[k].x(), Eigen::Vector3d::UnitX()) *
-                                               Eigen::AngleAxisd(tilt_[k].y(), Eigen::Vector3d::UnitY())).toRotationMatrix();
+  roll_[k] = std::clamp(roll_[k] + dt * rate, -p_.max_tilt, p_.max_tilt);
+  if (foot.in_contact) foot.pose.linear() = foot.pose.linear() * Eigen::AngleAxisd(roll_[k], Eigen::Vector3d::UnitX());
 }
 
 void FootAdmittance::step(FootState feet[2], const FootWrench measured[2], const Eigen::Vector2d& zmp_ref,

@@ -4,11 +4,11 @@
 // how the weight is shared in double support. The feet therefore move up/down against each other to bring the
 // difference of their normal forces to the one the desired ZMP implies. The offset leaks back to zero, so the
 // plan is followed on average.
-// Foot damping (the same stabiliser's ankle torque control), off by default: each foot in contact turns (roll,
-// pitch) with its ankle torque error, theta' = K (tau_measured - tau_desired) - theta / leak, so a sole pressed
-// onto its edge turns back flat instead of tipping the robot over that edge. The desired centre of pressure is
-// the desired ZMP in the stance foot (single support; the foot centre in double support), kept within a region
-// of the sole.
+// Foot roll damping (the same stabiliser's ankle torque control, about the sole's x axis only), off by default:
+// each foot in contact rolls with its ankle torque error, theta' = K (tau_x measured - tau_x desired) - theta /
+// leak, so a sole pressed onto its outer or inner edge turns back flat instead of tipping the robot over that
+// edge. The desired centre of pressure is the desired ZMP in the stance foot (single support; the foot centre in
+// double support), kept within a band of the sole. Damping the pitch as well made the network's walks fall.
 #include <Eigen/Geometry>
 
 #include "stylewalk/control/SwingFootPlanner.hpp"
@@ -20,10 +20,10 @@ struct FootAdmittanceParams {
   double force_gain = 5e-4;     // m / (N s), on the normal-force difference in double support
   double leak_time = 0.5;       // s
   double max_height = 0.02;     // m
-  double torque_gain = 0;       // rad / (N m s), foot damping (0 = off)
+  double torque_gain = 0;       // rad / (N m s), foot roll damping (0 = off)
   double tilt_leak_time = 0.5;  // s
   double max_tilt = 0.2;        // rad
-  Eigen::Vector2d cop_half = {0.08, 0.03};  // m, the desired centre of pressure stays within +-these in the sole
+  double cop_half_width = 0.03;  // m, the desired centre of pressure stays within +-this of the sole's centre line
   static FootAdmittanceParams fromConfig(io::Config& c);
 };
 
@@ -45,7 +45,7 @@ class FootAdmittance {
 
   FootAdmittanceParams p_;
   double height_diff_ = 0;  // z_left - z_right
-  Eigen::Vector2d tilt_[2] = {Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero()};  // roll, pitch per foot
+  double roll_[2] = {0, 0};  // rad, per foot
 };
 
 }  // namespace stylewalk::control
