@@ -1,4 +1,4 @@
-// Closed loop in MuJoCo: the lateral chest push (68 N, 0.2 s) early in a left swing of the scripted walk,
+// Closed loop in MuJoCo: the paper's lateral chest push (68 N, 0.2 s) early in a left swing of the scripted walk,
 // towards the swing foot, in both NMPC modes. With the defaults the robot survives it and the next landing of the
 // pushed side moves outward. With the boxes shrunk to zero the landing cannot move, and the test records whether
 // the robot falls and the largest push of the ladder 68, 50, 30 N it survives (docs/design/trajectory-adjustment.md:
