@@ -248,7 +248,7 @@ int main(int argc, char** argv) {
                        "segments) or a schedule SCHEDULE.toml (times from the start)");
   walk_cmd->add_option("--model", walk_args.model, "mann: MANN model file (default models/mann/default.mann)")
       ->check(CLI::ExistingFile);
-  walk_cmd->add_option("--adjust", walk_args.adjust)->check(CLI::IsMember({"none", "mpc", "rhp", "timing"}));
+  walk_cmd->add_option("--adjust", walk_args.adjust)->check(CLI::IsMember(sw::walking::adjustModeNames()));
   walk_cmd->get_option("--adjust")->description(
       "trajectory adjustment: none, mpc (measured feedback), rhp (receding-horizon planner) or timing (mpc with "
       "step timing adaptation); default: adjustment.mode of the config, else mpc with --planner mann and none "

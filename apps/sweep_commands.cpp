@@ -31,6 +31,7 @@
 #include "stylewalk/io/Config.hpp"
 #include "stylewalk/io/Files.hpp"
 #include "stylewalk/io/Plot.hpp"
+#include "stylewalk/walking/Walking.hpp"
 
 extern char** environ;
 
@@ -480,7 +481,7 @@ SweepCommand::SweepCommand(CLI::App& app) {
       ->check(CLI::ExistingFile);
   c->add_option("--adjust", a_.modes, "modes, comma-separated: none, rhp, mpc, timing")
       ->delimiter(',')
-      ->check(CLI::IsMember({"none", "mpc", "rhp", "timing"}));
+      ->check(CLI::IsMember(walking::adjustModeNames()));
   c->add_option("--directions", a_.directions, "push directions, deg, comma-separated (0 = forward, 90 = left)")
       ->delimiter(',')
       ->check(kFinite & CLI::Range(-360.0, 360.0));

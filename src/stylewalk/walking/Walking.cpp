@@ -49,6 +49,12 @@ const char* adjustModeName(AdjustMode m) {
   return "?";
 }
 
+std::vector<std::string> adjustModeNames() {
+  std::vector<std::string> names;
+  for (const auto& choice : kAdjustModes) names.emplace_back(choice.first);
+  return names;
+}
+
 PlannerKind parsePlannerKind(const std::string& s) {
   return choose<PlannerKind>(s, {{"simple", PlannerKind::Simple}, {"mann", PlannerKind::Mann}});
 }
@@ -199,11 +205,18 @@ void Walking::estimateExternalWrench(const robot::Sensors& s) {
   external_torque_ = wrench_.force().norm() >= p_.disturbance.threshold ? wrench_.torque(r) : Eigen::Vector3d::Zero();
 }
 
-void Walking::shiftLaterSteps(double touchdown, double after, double earlier, const Eigen::Vector2d& moved) {
+void Walking::keepAdaptedTouchdown() {
+  const AdaptedLanding& a = adapted_;
+  const double after = a.planned.t_on, earlier = a.planned.t_on - a.adapted.t_on;
+  const Eigen::Vector2d moved = (a.adapted.position - a.planned.position).head<2>();
+  early_[a.foot] = a;
+  ++touchdowns_adapted_;
+  max_earlier_ = std::max(max_earlier_, earlier);
+  max_moved_ = std::max(max_moved_, moved.norm());
   // the scripted nominal too, so the NMPC reads the contact from now on; the network's nominal keeps its own
   // timeline (each generated trajectory continues it)
   const bool scripted = p_.planner_kind == PlannerKind::Simple;
-  if (scripted) nominal_.feet[adapted_.foot].steps[adapted_.step].t_on = touchdown;
+  if (scripted) nominal_.feet[a.foot].steps[a.step].t_on = a.adapted.t_on;
   for (control::Plan* plan : {&nominal_, &control_plan_}) {
     if (plan == &nominal_ && !scripted) continue;
     for (auto& seq : plan->feet) {
@@ -217,17 +230,11 @@ void Walking::shiftLaterSteps(double touchdown, double after, double earlier, co
 
 void Walking::restoreLanding(double t) {
   if (adapted_.foot < 0) return;
-  control::Footstep& s = control_plan_.feet[adapted_.foot].steps[adapted_.step];
   if (adapted_.adapted.t_on <= t) {  // it has landed: it stays
-    early_[adapted_.foot] = adapted_;
-    shiftLaterSteps(adapted_.adapted.t_on, adapted_.planned.t_on, adapted_.planned.t_on - adapted_.adapted.t_on,
-                    (adapted_.adapted.position - adapted_.planned.position).head<2>());
-    ++touchdowns_adapted_;
-    max_earlier_ = std::max(max_earlier_, adapted_.planned.t_on - adapted_.adapted.t_on);
-    max_moved_ = std::max(max_moved_, (adapted_.adapted.position - adapted_.planned.position).head<2>().norm());
+    keepAdaptedTouchdown();
     last_adapted_.foot = -1;
   } else {
-    s = adapted_.planned;
+    control_plan_.feet[adapted_.foot].steps[adapted_.step] = adapted_.planned;
   }
   adapted_.foot = -1;
 }

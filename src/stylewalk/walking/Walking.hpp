@@ -27,10 +27,11 @@ struct WalkingParams {
   adjustment::CentroidalMpcParams mpc;
   AdjustMode adjust = AdjustMode::None;
   adjustment::StepTimingParams step_timing;  // on with adjust "timing" or adjustment.step_timing.enabled
-  // mpc: initial state = predicted + gain (measured - predicted), for CoM position, CoM velocity and angular
-  // momentum. The paper feeds back all three (1, 1, 1); here that falls within 6 s even with exact velocities
-  // (the position-controlled robot follows each replanned trajectory, and its measured velocity oscillates
-  // within a step far more than the centroidal model's), so the default feeds back the CoM position only.
+  // mpc: initial state = predicted + gain (measured - predicted, low-passed with feedback_filter_time), for CoM
+  // position, CoM velocity and angular momentum. The paper feeds back all three (1, 1, 1); raw, that falls within
+  // 6 s even with exact velocities (the measured velocity and angular momentum swing within a step far more than
+  // the centroidal model's). The mpc experiment feeds back all three through a 0.8 s filter; the default feeds back
+  // the CoM position only, with which the network's long walks last longer.
   Eigen::Vector3d feedback_gain = {1.0, 0.0, 0.0};
   Eigen::Vector3d feedback_filter_time = Eigen::Vector3d::Zero();  // s, low-pass of each innovation (Adjustment)
   double min_foot_force = 20.0;          // N: a foot below this is not used for the ZMP
@@ -51,6 +52,7 @@ struct WalkingParams {
 };
 AdjustMode parseAdjustMode(const std::string& s);    // "none" | "mpc" | "rhp" | "timing"; throws io::InputError
 const char* adjustModeName(AdjustMode m);           // its inverse
+std::vector<std::string> adjustModeNames();         // every mode's name (the CLI's choices)
 PlannerKind parsePlannerKind(const std::string& s);  // "simple" | "mann"; throws io::InputError
 
 class Walking : public Controller {
@@ -80,10 +82,10 @@ class Walking : public Controller {
   // step timing: the plan's landing back before the tick's regeneration and NMPC (a touchdown that came keeps)
   void restoreLanding(double t);
   void adaptLanding(double t);  // the swinging foot's landing and time from the measured DCM, into control_plan_
-  // the adapted step (adapted_) landed at `touchdown`: every contact event after `after` (its planned touchdown)
-  // comes `earlier` s earlier and every later step moves by `moved`, in the control plan and (scripted) the
-  // nominal; the network's next regeneration brings its own plan back
-  void shiftLaterSteps(double touchdown, double after, double earlier, const Eigen::Vector2d& moved);
+  // the adapted step (adapted_) has landed: it is kept, and every contact event after its planned touchdown comes
+  // as much earlier and every later step moves as far as it did, in the control plan and (scripted) the nominal;
+  // the network's next regeneration brings its own plan back
+  void keepAdaptedTouchdown();
   template <class Sink>
   void logFields(Sink&& sink) const;  // every log column, into ColumnNames or ColumnValues
 
