@@ -3,7 +3,10 @@
 --duration 600` for each mode and seed, run under /usr/bin/time for the peak RSS; one markdown row per run.
 
   tools/endurance_table.py [--stylewalk build/apps/stylewalk] [--out /tmp/endurance] [--duration 600]
-                           [--modes mpc rhp] [--seeds 1 2 3] [--jobs 2] [--config FILE]
+                           [--modes mpc rhp] [--seeds 1 2 3] [--jobs 2] [--config FILE] [--brief]
+
+--brief prints, per mode, how many runs walked the whole duration and the mean time walked (a fall ends a run)
+instead of the table: a single run is chaotic, so compare configurations over many seeds.
 """
 import argparse
 import concurrent.futures
@@ -16,7 +19,8 @@ import sys
 def run(a, mode, seed):
     out = os.path.join(a.out, f"{mode}_{seed}")
     cmd = ["/usr/bin/time", "-f", "%M", a.stylewalk, "walk", "--planner", "mann", "--adjust", mode, "--joystick",
-           f"random:{seed}", "--duration", str(a.duration), "--out", out] + (["--config", a.config] if a.config else [])
+           f"random:{seed}", "--duration", str(a.duration), "--out", out] + (["--config", a.config] if a.config else []) \
+        + (["--log-rate", "50", "--quiet"] if a.brief else [])
     done = subprocess.run(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
     if done.returncode != 0:
         sys.exit(f"endurance_table: {' '.join(cmd)} failed:\n{done.stderr}")
@@ -54,8 +58,17 @@ def main():
     ap.add_argument("--seeds", nargs="+", type=int, default=[1, 2, 3])
     ap.add_argument("--jobs", type=int, default=2)
     ap.add_argument("--config", help="a config file for every run")
+    ap.add_argument("--brief", action="store_true", help="survived runs and mean time walked per mode")
     a = ap.parse_args()
     os.makedirs(a.out, exist_ok=True)
+    if a.brief:
+        with concurrent.futures.ThreadPoolExecutor(a.jobs) as pool:
+            done = [j.result() for j in [pool.submit(run, a, m, s) for m in a.modes for s in a.seeds]]
+        for mode in a.modes:
+            walked = [s["fall_time_s"] if s["fell"] else a.duration for m, _, s, _ in done if m == mode]
+            print(f"{mode}: {sum(w >= a.duration for w in walked)} of {len(walked)} walk {a.duration:.0f} s, mean "
+                  f"{sum(walked) / len(walked):.1f} s [{' '.join(f'{w:.0f}' for w in walked)}]")
+        return
     print("| mode | S | fell at (s) | command then (since s) | IK failures | failed NMPC solves | steps | wall (s) "
           "| real-time factor | odometry error at the end (m / deg) | drift per minute (m / deg) | slip (m / deg) "
           "| log MB per minute | peak RSS (MB) |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")

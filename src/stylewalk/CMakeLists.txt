@@ -17,7 +17,8 @@ add_library(stylewalk_sim sim/Plant.cpp sim/Push.cpp sim/Renderer.cpp)
 target_link_libraries(stylewalk_sim PUBLIC stylewalk_robot stylewalk_io PRIVATE PkgConfig::OSMESA)
 
 add_library(stylewalk_control control/Plan.cpp control/SwingFootPlanner.cpp control/ComZmpController.cpp
-  control/QpInverseKinematics.cpp control/TrajectoryController.cpp control/FootAdmittance.cpp)
+  control/QpInverseKinematics.cpp control/TrajectoryController.cpp control/FootAdmittance.cpp
+  control/ContactGate.cpp)
 target_link_libraries(stylewalk_control PUBLIC stylewalk_robot stylewalk_math stylewalk_io)
 
 add_library(stylewalk_estimation estimation/LeggedOdometry.cpp estimation/MomentumObserver.cpp estimation/ExternalWrench.cpp

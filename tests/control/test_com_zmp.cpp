@@ -87,8 +87,10 @@ TEST(FootAdmittance, FootRollDampingTurnsASolePressedOnItsEdgeBackFlat) {
     adm.step(f, w, Eigen::Vector2d(0, 0.1), 550, 0.002);
   }
   EXPECT_LT((f[0].pose * Eigen::Vector3d(0, 0.05, 0)).z(), 1e-4);
-  // off by default: the sole keeps its plan
-  control::FootAdmittance off;
+  // off (torque gain 0): the sole keeps its plan
+  control::FootAdmittanceParams off_params;
+  off_params.torque_gain = 0;
+  control::FootAdmittance off(off_params);
   f[0] = feet[0], f[1] = feet[1];
   w[0].torque.x() = 550 * 0.045;
   off.step(f, w, Eigen::Vector2d(0, 0.1), 550, 0.002);

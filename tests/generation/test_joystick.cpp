@@ -87,10 +87,16 @@ TEST(Joystick, TheDataBuilderWalksAnArcAtTheDataSpeedAndYawRate) {
   }
   const auto r = gen::desiredTrajectory(p, gen::joystickPreset("right"));
   EXPECT_NEAR(r.position.back().y(), -l.position.back().y(), 1e-12);
-  // on the spot: the facing turns, the base stays
+  // on the spot: the facing turns at the spot yaw rate, walking at spot_speed (a tight circle: the network has
+  // no clip that turns on the spot, and without the walk it turns its base but not its feet)
   const auto s = gen::desiredTrajectory(p, gen::joystickPreset("spot-left"));
-  EXPECT_EQ(s.position.back(), Eigen::Vector2d::Zero());
   EXPECT_NEAR(std::atan2(s.facing.back().y(), s.facing.back().x()), p.spot_yaw_rate * 1.2, 1e-12);
+  EXPECT_NEAR(s.velocity.front().norm(), p.spot_speed, 1e-12);
+  EXPECT_NEAR((s.position.back() - Eigen::Vector2d(0, p.spot_speed / p.spot_yaw_rate)).norm(),
+              p.spot_speed / p.spot_yaw_rate, 1e-9);
+  gen::JoystickParams still = p;
+  still.spot_speed = 0;  // the base stays
+  EXPECT_EQ(gen::desiredTrajectory(still, gen::joystickPreset("spot-left")).position.back(), Eigen::Vector2d::Zero());
   // half the deflection, half the speed; a facing 45 deg aside, half the yaw rate
   gen::JoystickInput half;
   half.motion = {0.5, 0};

@@ -131,12 +131,15 @@ sw::walking::WalkingParams fullFeedback(double filter_time) {
 }  // namespace
 
 // The paper's closed loop: mpc fed back the measured CoM position, velocity and angular momentum (gains 1, 1, 1).
-// With the raw innovation the scripted walk falls undisturbed (the robot's within-step velocity and leg angular
-// momentum, which the centroidal model lacks); with it low-passed at 0.8 s it walks, and holds a 68 N lateral
-// chest push at 6 s that the CoM position feedback alone (the default) does not.
+// With the raw innovation and without foot roll damping the scripted walk falls undisturbed (the robot's
+// within-step velocity and leg angular momentum, which the centroidal model lacks, roll the stance foot onto its
+// edge); the roll damping (default) keeps it walking. With the innovation low-passed at 0.8 s it walks, and holds a
+// 68 N lateral chest push at 6 s that the CoM position feedback alone (the default) does not.
 TEST(WalkFeedback, FullStateFeedbackNeedsTheFilteredInnovationAndHoldsALateralPush) {
-  const auto raw = pushedWalk(fullFeedback(0), 6, 0, 0, "stylewalk_feedback_raw");
-  EXPECT_TRUE(raw["fell"].get<bool>());
+  auto stiff = fullFeedback(0);
+  stiff.control.admittance.torque_gain = 0;
+  EXPECT_TRUE(pushedWalk(stiff, 6, 0, 0, "stylewalk_feedback_raw_stiff")["fell"].get<bool>());
+  EXPECT_FALSE(pushedWalk(fullFeedback(0), 6, 0, 0, "stylewalk_feedback_raw")["fell"].get<bool>());
   const auto filtered = pushedWalk(fullFeedback(0.8), 6, 68, 90, "stylewalk_feedback_filtered_68N");
   EXPECT_FALSE(filtered["fell"].get<bool>());
   EXPECT_TRUE(filtered["pushes"][0]["survived"].get<bool>());

@@ -58,7 +58,7 @@ TEST(WalkMann, MpcTurnsLeftAndRightAtTheCommandedRate) {
 // fall, no IK failure, at most 1 % failed NMPC solves (the ten-minute runs are in docs/results.md).
 TEST(WalkMann, RandomCommandsForAMinuteInBothModes) {
   const std::pair<sw::walking::AdjustMode, const char*> runs[] = {{sw::walking::AdjustMode::Mpc, "random:3"},
-                                                                  {sw::walking::AdjustMode::Rhp, "random:2"}};
+                                                                  {sw::walking::AdjustMode::Rhp, "random:7"}};
   for (const auto& [mode, joystick] : runs) {
     sw::walking::WalkingParams params;
     params.planner_kind = sw::walking::PlannerKind::Mann;

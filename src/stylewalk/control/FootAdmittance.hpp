@@ -4,7 +4,7 @@
 // how the weight is shared in double support. The feet therefore move up/down against each other to bring the
 // difference of their normal forces to the one the desired ZMP implies. The offset leaks back to zero, so the
 // plan is followed on average.
-// Foot roll damping (the same stabiliser's ankle torque control, about the sole's x axis only), off by default:
+// Foot roll damping (the same stabiliser's ankle torque control, about the sole's x axis only):
 // each foot in contact rolls with its ankle torque error, theta' = K (tau_x measured - tau_x desired) - theta /
 // leak, so a sole pressed onto its outer or inner edge turns back flat instead of tipping the robot over that
 // edge. The desired centre of pressure is the desired ZMP in the stance foot (single support; the foot centre in
@@ -20,7 +20,7 @@ struct FootAdmittanceParams {
   double force_gain = 5e-4;     // m / (N s), on the normal-force difference in double support
   double leak_time = 0.5;       // s
   double max_height = 0.02;     // m
-  double torque_gain = 0;       // rad / (N m s), foot roll damping (0 = off)
+  double torque_gain = 0.0015;  // rad / (N m s), foot roll damping (0 = off)
   double tilt_leak_time = 0.5;  // s
   double max_tilt = 0.2;        // rad
   double cop_half_width = 0.03;  // m, the desired centre of pressure stays within +-this of the sole's centre line

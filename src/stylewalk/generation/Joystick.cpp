@@ -17,6 +17,7 @@ JoystickParams JoystickParams::fromConfig(io::Config& c) {
   p.lateral_speed = g.number("lateral_speed", p.lateral_speed, 0, 3);
   p.turn_yaw_rate = g.number("turn_yaw_rate", p.turn_yaw_rate, 0, 3);
   p.spot_yaw_rate = g.number("spot_yaw_rate", p.spot_yaw_rate, 0, 3);
+  p.spot_speed = g.number("spot_speed", p.spot_speed, 0, 2);
   p.base_vel_norm = g.number("base_vel_norm", p.base_vel_norm, 0, 3);
   p.ellipsoid_forward_axis = g.number("ellipsoid_forward_axis", p.ellipsoid_forward_axis, 0, 10);
   p.ellipsoid_side_axis = g.number("ellipsoid_side_axis", p.ellipsoid_side_axis, 0, 10);
@@ -112,6 +113,7 @@ DesiredTrajectory dataTrajectory(const JoystickParams& p, const JoystickInput& i
     v = {u.x() * (u.x() >= 0 ? p.forward_speed : p.backward_speed), u.y() * p.lateral_speed};
   }
   const double share = std::clamp(facingAngle(in.facing) / (M_PI / 2), -1.0, 1.0);
+  if (none(in.motion)) v.x() = std::abs(share) * p.spot_speed;
   const double w = share * (none(in.motion) ? p.spot_yaw_rate : p.turn_yaw_rate);
   DesiredTrajectory d;
   for (int i = 0; i < kFuturePoints; ++i) {

@@ -35,6 +35,10 @@ struct JoystickParams {
   // reference speed and turns at 0.89-0.99 of the reference yaw rate
   double turn_yaw_rate = 0.36;
   double spot_yaw_rate = 0.55;   // rad/s, turning on the spot (no motion, facing aside; no such clip)
+  // m/s, forward while turning on the spot. The network has no clip that turns on the spot: asked for no motion
+  // it turns its base without stepping, and the feet then snap round at the next walk. With the forward speed it
+  // turns in a tight walking circle (0.3-0.4 m across in 20 s), stepping (0: none)
+  double spot_speed = 0.66;
   // authors
   double base_vel_norm = 0.4;                 // m/s, norm of the desired base velocities
   double ellipsoid_forward_axis = 3.0;        // end point of the Bezier: motion x * scaling * axis (x >= 0)

@@ -70,6 +70,7 @@ WalkingParams WalkingParams::fromConfig(io::Config& c) {
   p.mpc = adjustment::CentroidalMpcParams::fromConfig(c);
   p.adjust = parseKey(adjustment, "mode", "none", parseAdjustMode);
   p.step_timing = adjustment::StepTimingParams::fromConfig(c);
+  p.contact_gate = control::ContactGateParams::fromConfig(c);
   p.min_foot_force = control.number("min_foot_force", p.min_foot_force, 0, 500);
   p.velocity_window = estimation.number("velocity_window", p.velocity_window, 0.002, 0.12);
   p.velocity_filter_time = estimation.number("velocity_filter_time", p.velocity_filter_time, 0, 1);
@@ -96,6 +97,7 @@ Walking::Walking(robot::MjModelPtr model, const WalkingParams& p, double control
       wrench_(p.external_wrench, static_cast<int>(std::lround(p.velocity_window / control_dt)), p.velocity_filter_time,
               control_.ik().totalMass(), control_dt),
       step_timing_(p.step_timing),
+      contact_gate_(p.contact_gate),
       control_timing_(control_dt * 1e3) {
   if (p.adjust == AdjustMode::Timing) p_.step_timing.enabled = true;
   generation::SimplePlan standing = generation::planFromStandingPosture(p.planner, model);
@@ -228,6 +230,21 @@ void Walking::keepAdaptedTouchdown() {
   }
 }
 
+void Walking::detectTouchdowns(double t, const double fz[2]) {
+  if (!out_) return;
+  for (int f = 0; f < 2; ++f) {
+    auto& seq = control_plan_.feet[f];
+    const int next = seq.nextAfter(t);
+    if (seq.activeAt(t) >= 0 || next <= 0) continue;
+    const control::Footstep planned = seq.steps[next];
+    const auto& nominal = nominal_.feet[f].steps;
+    const double adjusted = static_cast<size_t>(next) < nominal.size()
+                                ? (planned.position - nominal[next].position).head<2>().norm() : 0.0;
+    if (contact_gate_.touchdown(out_->feet[f], fz[f], t, seq.steps[next - 1].t_off, adjusted, seq.steps[next]))
+      early_[f] = {f, next, planned, seq.steps[next]};
+  }
+}
+
 void Walking::restoreLanding(double t) {
   if (adapted_.foot < 0) return;
   if (adapted_.adapted.t_on <= t) {  // it has landed: it stays
@@ -282,6 +299,9 @@ void Walking::step(const robot::Sensors& sensors, robot::JointVector& s_ref, rob
   const double t = sensors.t;
   restoreLanding(t);
   regenerate(t);
+  const double fz[2] = {sensors.l_foot.force.z(), sensors.r_foot.force.z()};
+  detectTouchdowns(t, fz);
+  contact_gate_.holdLiftOffs(control_plan_.feet, t, dt_, fz);
   posture_ = control_plan_.postureAt(t);
   if (t >= source_->walkStart()) {
     postural_sq_ += (sensors.s - posture_).cwiseAbs2();
@@ -419,6 +439,10 @@ void Walking::addSummary(nlohmann::json& s, const robot::TrueState& end) const {
   if (p_.step_timing.enabled) {
     s["step_timing"] = {{"touchdowns_adapted", touchdowns_adapted_}, {"max_earlier_s", max_earlier_},
                         {"max_moved_m", max_moved_}, {"qp_failures", step_timing_.failures()}};
+  }
+  if (p_.contact_gate.touchdown_force > 0 || p_.contact_gate.min_support_force > 0) {
+    s["contact_gate"] = {{"early_touchdowns", contact_gate_.touchdowns()}, {"max_earlier_s", contact_gate_.maxEarlier()},
+                         {"held_lift_offs", contact_gate_.holds()}, {"max_delay_s", contact_gate_.maxDelay()}};
   }
   nlohmann::json rmse = nlohmann::json::object();
   for (int i = 0; i < robot::kJoints && postural_samples_ > 0; ++i)

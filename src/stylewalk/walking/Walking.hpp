@@ -5,6 +5,7 @@
 // measured external wrench), tracked by the trajectory control layer, with legged odometry and the foot F/T ZMP
 // as feedback.
 #include "stylewalk/adjustment/StepTiming.hpp"
+#include "stylewalk/control/ContactGate.hpp"
 #include "stylewalk/control/TrajectoryController.hpp"
 #include "stylewalk/estimation/JointKalmanFilter.hpp"
 #include "stylewalk/estimation/LeggedOdometry.hpp"
@@ -27,6 +28,7 @@ struct WalkingParams {
   adjustment::CentroidalMpcParams mpc;
   AdjustMode adjust = AdjustMode::None;
   adjustment::StepTimingParams step_timing;  // on with adjust "timing" or adjustment.step_timing.enabled
+  control::ContactGateParams contact_gate;   // touchdowns and lift-offs from the F/T sensors (off by default)
   // mpc: initial state = predicted + gain (measured - predicted, low-passed with feedback_filter_time), for CoM
   // position, CoM velocity and angular momentum. The paper feeds back all three (1, 1, 1); raw, that falls within
   // 6 s even with exact velocities (the measured velocity and angular momentum swing within a step far more than
@@ -86,6 +88,8 @@ class Walking : public Controller {
   // as much earlier and every later step moves as far as it did, in the control plan and (scripted) the nominal;
   // the network's next regeneration brings its own plan back
   void keepAdaptedTouchdown();
+  // a swinging foot that reads its landing force early has landed (kept across regenerations, as early_)
+  void detectTouchdowns(double t, const double fz[2]);
   template <class Sink>
   void logFields(Sink&& sink) const;  // every log column, into ColumnNames or ColumnValues
 
@@ -104,6 +108,7 @@ class Walking : public Controller {
   estimation::ExternalWrenchEstimator wrench_;  // after control_: it takes the model's mass from it
   std::unique_ptr<Adjustment> adjustment_;  // none without adjustment (the nominal is followed as it is)
   adjustment::StepTiming step_timing_;
+  control::ContactGate contact_gate_;  // early touchdowns and held lift-offs, into control_plan_
   // The step timing's landing in control_plan_ this tick: which foot and step, the plan's step, the adapted one.
   struct AdaptedLanding {
     int foot = -1, step = -1;
