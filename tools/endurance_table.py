@@ -61,19 +61,18 @@ def main():
     ap.add_argument("--brief", action="store_true", help="survived runs and mean time walked per mode")
     a = ap.parse_args()
     os.makedirs(a.out, exist_ok=True)
-    if a.brief:
-        with concurrent.futures.ThreadPoolExecutor(a.jobs) as pool:
-            done = [j.result() for j in [pool.submit(run, a, m, s) for m in a.modes for s in a.seeds]]
-        for mode in a.modes:
-            walked = [s["fall_time_s"] if s["fell"] else a.duration for m, _, s, _ in done if m == mode]
-            print(f"{mode}: {sum(w >= a.duration for w in walked)} of {len(walked)} walk {a.duration:.0f} s, mean "
-                  f"{sum(walked) / len(walked):.1f} s [{' '.join(f'{w:.0f}' for w in walked)}]")
-        return
-    print("| mode | S | fell at (s) | command then (since s) | IK failures | failed NMPC solves | steps | wall (s) "
-          "| real-time factor | odometry error at the end (m / deg) | drift per minute (m / deg) | slip (m / deg) "
-          "| log MB per minute | peak RSS (MB) |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     with concurrent.futures.ThreadPoolExecutor(a.jobs) as pool:
         jobs = [pool.submit(run, a, m, s) for m in a.modes for s in a.seeds]
+        if a.brief:
+            done = [j.result() for j in jobs]
+            for mode in a.modes:
+                walked = [s["fall_time_s"] if s["fell"] else a.duration for m, _, s, _ in done if m == mode]
+                print(f"{mode}: {sum(w >= a.duration for w in walked)} of {len(walked)} walk {a.duration:.0f} s, "
+                      f"mean {sum(walked) / len(walked):.1f} s [{' '.join(f'{w:.0f}' for w in walked)}]")
+            return
+        print("| mode | S | fell at (s) | command then (since s) | IK failures | failed NMPC solves | steps | wall (s) "
+              "| real-time factor | odometry error at the end (m / deg) | drift per minute (m / deg) | slip (m / deg) "
+              "| log MB per minute | peak RSS (MB) |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
         for j in jobs:
             print(row(*j.result()), flush=True)
 

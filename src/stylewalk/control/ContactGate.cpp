@@ -37,16 +37,12 @@ void ContactGate::holdLiftOffs(ContactSequence feet[2], double t, double dt, con
   for (int f = 0; f < 2; ++f) {
     Held& held = held_[f];
     const int i = feet[f].lastStartedBy(t);
-    const auto n = static_cast<int>(feet[f].steps.size());
-    if (i < 0 || i + 1 >= n || !std::isfinite(feet[f].steps[i].t_off)) {
+    // no lift-off ahead, or not due yet (or the plan moved it later)
+    if (i < 0 || i + 1 >= static_cast<int>(feet[f].steps.size()) || !(feet[f].steps[i].t_off <= t + dt)) {
       held.step = -1;
       continue;
     }
     Footstep& stance = feet[f].steps[i];
-    if (stance.t_off > t + dt) {  // not due yet (or the plan moved it later)
-      held.step = -1;
-      continue;
-    }
     const bool holding = held.step == i;
     if (!holding && stance.t_off <= t - 0.5 * dt) continue;  // already lifted: never undone
     if (!holding) held = {i, stance.t_off};

@@ -23,6 +23,7 @@ struct ContactGateParams {
   double min_support_force = 100;  // N, the other foot's normal force before a foot lifts (0 = off)
   double max_delay = 0.2;         // s, the longest a lift-off is held
   double min_swing = 0.3;         // s, the shortest swing a held lift-off leaves before the touchdown
+  bool enabled() const { return touchdown_force > 0 || min_support_force > 0; }  // either rule
   static ContactGateParams fromConfig(io::Config& c);  // keys control.contact_gate.*
 };
 

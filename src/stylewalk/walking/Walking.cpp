@@ -440,7 +440,7 @@ void Walking::addSummary(nlohmann::json& s, const robot::TrueState& end) const {
     s["step_timing"] = {{"touchdowns_adapted", touchdowns_adapted_}, {"max_earlier_s", max_earlier_},
                         {"max_moved_m", max_moved_}, {"qp_failures", step_timing_.failures()}};
   }
-  if (p_.contact_gate.touchdown_force > 0 || p_.contact_gate.min_support_force > 0) {
+  if (p_.contact_gate.enabled()) {
     s["contact_gate"] = {{"early_touchdowns", contact_gate_.touchdowns()}, {"max_earlier_s", contact_gate_.maxEarlier()},
                          {"held_lift_offs", contact_gate_.holds()}, {"max_delay_s", contact_gate_.maxDelay()}};
   }

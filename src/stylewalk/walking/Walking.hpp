@@ -28,7 +28,7 @@ struct WalkingParams {
   adjustment::CentroidalMpcParams mpc;
   AdjustMode adjust = AdjustMode::None;
   adjustment::StepTimingParams step_timing;  // on with adjust "timing" or adjustment.step_timing.enabled
-  control::ContactGateParams contact_gate;   // touchdowns and lift-offs from the F/T sensors (off by default)
+  control::ContactGateParams contact_gate;   // lift-offs (held by default) and early touchdowns from the F/T sensors
   // mpc: initial state = predicted + gain (measured - predicted, low-passed with feedback_filter_time), for CoM
   // position, CoM velocity and angular momentum. The paper feeds back all three (1, 1, 1); raw, that falls within
   // 6 s even with exact velocities (the measured velocity and angular momentum swing within a step far more than
