@@ -15,6 +15,7 @@
 #include "stylewalk/math/SO3.hpp"
 #include "stylewalk/robot/Posture.hpp"
 #include "stylewalk/sim/Renderer.hpp"
+#include "stylewalk/walking/MannNominal.hpp"
 
 namespace stylewalk::apps {
 
@@ -22,8 +23,6 @@ namespace {
 
 using Json = nlohmann::json;
 namespace gen = generation;
-
-std::filesystem::path defaultMannModel() { return std::filesystem::path(STYLEWALK_ROOT) / "models/mann/default.mann"; }
 
 std::vector<std::string> logColumns() {
   std::vector<std::string> c = {"t", "base_x", "base_y", "base_z", "base_qw", "base_qx", "base_qy", "base_qz"};
@@ -89,7 +88,7 @@ GenerateCommand::GenerateCommand(CLI::App& app) {
   c->add_option("--joystick", a_.joystick, "forward, backward, left, right, stop, spot-left, spot-right, random:SEED or a schedule SCHEDULE.toml");
   c->add_option("--duration", a_.duration, "robot time to generate, s")->check(kDuration & CLI::PositiveNumber);
   c->add_option("--out", a_.out, "output folder: log.csv, summary.json, render/")->required();
-  c->add_option("--model", a_.model, "MANN model file (default models/mann/default.mann)");
+  c->add_option("--model", a_.model, "MANN model file (default: the config's planner.mann.model, else models/mann/default.mann)");
   c->add_option("--config", a_.config, "TOML configuration (keys generation.*, documented in config/default.toml)");
   c->add_flag("--no-render", a_.no_render, "do not render the log");
 }
@@ -99,10 +98,11 @@ std::optional<int> GenerateCommand::run() const {
   // everything is read and checked before any output
   io::Config config = a_.config.empty() ? io::Config{} : io::Config::fromFile(a_.config);
   const auto p = gen::MannGeneratorParams::fromConfig(config);
+  const auto model_param = walking::MannPlannerParams::fromConfig(config).model;  // as `walk` reads it
   acceptEveryKey(config);  // one config file serves every subcommand
   config.rejectUnknown();
   const auto schedule = gen::JoystickSchedule::parse(a_.joystick);
-  const std::filesystem::path model_file = a_.model.empty() ? defaultMannModel() : std::filesystem::path(a_.model);
+  const std::filesystem::path model_file = a_.model.empty() ? model_param : std::filesystem::path(a_.model);
   auto weights = gen::readMann(model_file);
   const auto model = robot::loadModel(robot::defaultModelPath());
   gen::MannTrajectoryGenerator generator(std::move(weights), model, p, model_file.string());

@@ -172,3 +172,30 @@ TEST(MannDefaultTracking, RandomCommandsNeverLiftBothFeet) {
   }
   EXPECT_GE(lifts, 10);  // it walked
 }
+
+// Backward walking, which the default model never starts: the model trained with time-reversed forward clips
+// (config/scenarios/backward.toml) walks backward at 0.75-1.25 of the training set's backward speed, from
+// standing in `generate` and after 6 s forward in the closed loop (`walk --planner mann --adjust mpc`), without
+// falling. Measured: 1.05 and 1.04.
+TEST(MannReversedTracking, BackwardFollowsTheDataReference) {
+  const auto scenario = fs::path(STYLEWALK_ROOT) / "config" / "scenarios" / "backward.toml";
+  const auto out = kTmp / "backward";
+  fs::create_directories(out);
+  std::ofstream(out / "from_walk.toml") << "[[command]]\nt = 0\npreset = \"forward\"\n"
+                                        << "[[command]]\nt = 6\npreset = \"backward\"\nramp = 1.0\n";
+  const std::string generate = " generate --joystick backward --duration 20 --no-render";
+  const std::string walk = " walk --planner mann --adjust mpc --duration 26 --joystick " + (out / "from_walk.toml").string();
+  for (const auto& [name, args] : {std::pair{"generate", generate}, std::pair{"walk", walk}}) {
+    const auto dir = out / name;
+    const std::string cmd = std::string(STYLEWALK_BINARY) + args + " --config " + scenario.string() + " --out " +
+                            dir.string() + " > " + (out / (std::string(name) + ".txt")).string() + " 2>&1";
+    ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+    const Json s = Json::parse(std::ifstream(dir / "summary.json"));
+    const Json seg = s["tracking"]["segments"].back();
+    EXPECT_EQ(seg["type"], "backward");
+    EXPECT_GE(seg["velocity_ratio"].get<double>(), 0.75) << name << ": " << seg.dump();
+    EXPECT_LE(seg["velocity_ratio"].get<double>(), 1.25) << name << ": " << seg.dump();
+    EXPECT_GE(seg["steps"].get<int>(), 6) << name;
+    EXPECT_FALSE(s.value("fell", false)) << name;
+  }
+}

@@ -105,6 +105,25 @@ TEST(Motion, TargetsResampledTo50HzKeepDurationAndInterpolate) {
     EXPECT_NEAR(Eigen::AngleAxisd(r[k].R[3]).angle(), 0.01 * (k * 30.0 / 50.0), 1e-9);  // source frame k*30/50
 }
 
+// A straight walk played backwards walks backwards: the same facing, the base velocity and the future base
+// points negated, the poses in the opposite order.
+TEST(Motion, TimeReversedWalkWalksBackwards) {
+  robot::RobotModel rm(model());
+  const auto m = straight(0.3, 0.5, 200);
+  const auto r = mocap::timeReversed(m);
+  ASSERT_EQ(r.size(), m.size());
+  EXPECT_LT((r.base_position.front() - m.base_position.back()).norm(), 1e-12);
+  io::FeatureMatrix X(0, mocap::kInputSize), Y(0, mocap::kOutputSize), Xr = X, Yr = Y;
+  mocap::appendFeatures(rm, m, X, Y);
+  mocap::appendFeatures(rm, r, Xr, Yr);
+  ASSERT_EQ(X.rows(), Xr.rows());
+  const int ahead = 2 * (mocap::kPastPoints + 4);  // x of the point 1 s ahead
+  EXPECT_NEAR(X(0, ahead), 0.5, 1e-3);
+  EXPECT_NEAR(Xr(0, ahead), -0.5, 1e-3);
+  EXPECT_NEAR(Xr(0, 2 * mocap::kPoints), 1.0, 1e-6);  // facing x: unchanged
+  EXPECT_NEAR(Yr(0, 88), -0.5, 1e-3);                  // base_vx
+}
+
 // Mirroring is a reflection of the whole body through the world x-z plane: every link of the mirrored motion
 // is the reflection of its partner link (forward kinematics of the model).
 TEST(Motion, MirrorReflectsEveryLinkOntoItsPartner) {
@@ -213,6 +232,8 @@ TEST(CommandReference, MotionTypesFromClipNamesAndMirroring) {
   EXPECT_EQ(clipMotionType("bandai/dataset-1/dataset-1_walk-back_proud_001", true), "backward");
   EXPECT_EQ(clipMotionType("bandai/dataset-1/dataset-1_walk_normal_001", false), "forward");
   EXPECT_EQ(clipMotionType("100style/Neutral_FW", false), "forward");
+  EXPECT_EQ(clipMotionType("100style/Neutral_FW_reversed", true), "backward");
+  EXPECT_EQ(clipMotionType("100style/Neutral_ID_reversed", false), "");
   EXPECT_EQ(clipMotionType("100style/Neutral_TR1", false), "");
   EXPECT_EQ(clipMotionType("bandai/dataset-1/dataset-1_walk-left_normal_001", false), "");
 }

@@ -30,6 +30,7 @@ struct Samples {
 
 std::string clipMotionType(const std::string& name, bool mirrored) {
   const auto turn = [&](bool left) { return (left != mirrored) ? "turn_left" : "turn_right"; };
+  if (has(name, kReversedSuffix)) return has(name, "_walk_") || has(name, "_FW") ? "backward" : "";
   if (has(name, "walk-turn-left")) return turn(true);
   if (has(name, "walk-turn-right")) return turn(false);
   if (has(name, "walk-back") || has(name, "_BW")) return "backward";
@@ -42,7 +43,7 @@ nlohmann::json commandReference(const io::Dataset& d, double gamma, double eta) 
   std::map<std::string, Samples> by_type;
   for (const auto& c : d.clips) {
     const std::string type = clipMotionType(c.name, c.mirrored);
-    if (type.empty()) continue;
+    if (type.empty() || c.name.find(kReversedSuffix) != std::string::npos) continue;  // a human's walk, not a replay
     Samples& s = by_type[type];
     ++s.clips;
     for (int r = c.first; r < c.first + c.count; ++r) {

@@ -8,6 +8,7 @@
 #include <thread>
 
 #include "stylewalk/io/Progress.hpp"
+#include "stylewalk/mocap/CommandReference.hpp"
 #include "stylewalk/mocap/Features.hpp"
 
 namespace stylewalk::mocap {
@@ -20,6 +21,7 @@ DatasetParams DatasetParams::fromConfig(io::Config& c) {
   p.validation_fraction = g.number("validation_fraction", p.validation_fraction, 0.0, 0.9);
   p.contact_height = g.number("contact_height", p.contact_height, 0.0, 0.1);
   p.mirror = g.boolean("mirror", p.mirror);
+  p.reverse_forward = g.boolean("reverse_forward", p.reverse_forward);
   p.threads = g.integer("threads", p.threads, 1, 64);
   return p;
 }
@@ -105,24 +107,34 @@ MotionQuality assess(Retargeter& r, const RobotMotion& m, double contact_height)
 
 namespace {
 
-// One clip processed: the 50 Hz motion (and its mirror) with their quality.
+// One clip processed: the 50 Hz motion (and its mirror, and their time-reversed copies) with their quality.
 struct ClipResult {
-  RobotMotion motion, mirrored;
+  RobotMotion motion, mirrored, reversed, reversed_mirrored;
   MotionQuality quality;
   int source_frames = 0;
   double rate = 0;
 };
 
-ClipResult processClip(Retargeter& r, const Mirror& mirror, const ClipSource& c, bool with_mirror,
-                       double contact_height) {
+// Played backwards, a forward walk is a backward walk with the same gait, and a walk that ends standing gives a
+// start from standing: the transitions the backward clips lack (most start mid-walk).
+bool isReversible(const ClipSource& c) {
+  const std::string type = clipMotionType(c.name, false);
+  return type == "forward" || type == "idle";
+}
+
+ClipResult processClip(Retargeter& r, const Mirror& mirror, const ClipSource& c, const DatasetParams& dp) {
   const Bvh bvh = readBvh(c.file);
   const auto [first, count] = trimmedRange(bvh, c.map, c.file.stem().string());
   ClipResult res;
   res.source_frames = count;
   res.rate = bvh.rate();
   res.motion = retargetClip(r, bvh, c.map, first, count);
-  res.quality = assess(r, res.motion, contact_height);
-  if (with_mirror) res.mirrored = mirror(res.motion);
+  res.quality = assess(r, res.motion, dp.contact_height);
+  if (dp.mirror) res.mirrored = mirror(res.motion);
+  if (dp.reverse_forward && isReversible(c)) {
+    res.reversed = timeReversed(res.motion);
+    if (dp.mirror) res.reversed_mirrored = mirror(res.reversed);
+  }
   return res;
 }
 
@@ -130,9 +142,9 @@ ClipResult processClip(Retargeter& r, const Mirror& mirror, const ClipSource& c,
 bool isValidation(int i, double f) { return std::floor((i + 1) * f) > std::floor(i * f); }
 
 void addClip(io::Dataset& d, robot::RobotModel& model, const RobotMotion& m, const ClipSource& c, bool validation,
-             bool mirrored) {
+             bool mirrored, bool reversed = false) {
   io::DatasetClip clip;
-  clip.name = c.name + (mirrored ? "_mirrored" : "");
+  clip.name = c.name + (reversed ? kReversedSuffix : "") + (mirrored ? "_mirrored" : "");
   clip.style = c.style;
   clip.first = d.samples();
   clip.validation = validation;
@@ -162,6 +174,7 @@ nlohmann::json provenance(const std::vector<ClipSource>& clips, const DatasetPar
           {"rate_hz", kFeatureRate},
           {"window_offsets_s", {-1.0, -0.8, -0.6, -0.4, -0.2, 0.0, 0.2, 0.4, 0.6, 0.8, 1.0, 1.2}},
           {"mirrored", dp.mirror},
+          {"reverse_forward", dp.reverse_forward},
           {"validation_fraction", dp.validation_fraction},
           {"licences", licences},
           {"non_commercial", licences.count("CC BY-NC 4.0") > 0},
@@ -185,7 +198,7 @@ DatasetBuild buildDataset(const std::vector<ClipSource>& clips, const robot::MjM
     const Mirror mirror(r.model());
     for (int i; (i = next++) < static_cast<int>(clips.size());) {
       try {
-        results[i] = processClip(r, mirror, clips[i], dp.mirror, dp.contact_height);
+        results[i] = processClip(r, mirror, clips[i], dp);
       } catch (...) {
         std::lock_guard lock(error_mutex);
         if (!error) error = std::current_exception();
@@ -213,6 +226,8 @@ DatasetBuild buildDataset(const std::vector<ClipSource>& clips, const robot::MjM
     const bool val = isValidation(static_cast<int>(i), dp.validation_fraction);
     addClip(d, fk, results[i].motion, clips[i], val, false);
     if (dp.mirror) addClip(d, fk, results[i].mirrored, clips[i], val, true);
+    if (results[i].reversed.size() > 0) addClip(d, fk, results[i].reversed, clips[i], val, false, true);
+    if (results[i].reversed_mirrored.size() > 0) addClip(d, fk, results[i].reversed_mirrored, clips[i], val, true, true);
     worst.max_stance_slip_m = std::max(worst.max_stance_slip_m, results[i].quality.max_stance_slip_m);
     worst.max_penetration_m = std::max(worst.max_penetration_m, results[i].quality.max_penetration_m);
     worst.max_other_foot_slide_m =

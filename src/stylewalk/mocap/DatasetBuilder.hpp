@@ -16,6 +16,7 @@ struct DatasetParams {
   double validation_fraction = 0.1;  // share of the clips (with their mirrored copies) held out, by clip
   double contact_height = 0.005;     // m, a sole corner this close to the ground touches it (slip metric)
   bool mirror = true;                // add the mirrored copy of every clip
+  bool reverse_forward = false;      // add a time-reversed copy (and its mirror) of every forward and idle clip
   int threads = 2;                   // clips retargeted in parallel
   static DatasetParams fromConfig(io::Config& c);  // [mocap.dataset]
 };

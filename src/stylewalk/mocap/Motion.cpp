@@ -1,5 +1,6 @@
 #include "stylewalk/mocap/Motion.hpp"
 
+#include <algorithm>
 #include <string>
 
 #include "stylewalk/io/TickLog.hpp"
@@ -59,6 +60,15 @@ RobotMotion Mirror::operator()(const RobotMotion& m) const {
     r.joints[k] = joints(m.joints[k]);
     r.contact[k] = (m.contact[k] + 4) % 8 ^ 2;  // the partner foot's corner on the mirrored side
   }
+  return r;
+}
+
+RobotMotion timeReversed(const RobotMotion& m) {
+  RobotMotion r = m;
+  std::reverse(r.base_position.begin(), r.base_position.end());
+  std::reverse(r.base_orientation.begin(), r.base_orientation.end());
+  std::reverse(r.joints.begin(), r.joints.end());
+  std::reverse(r.contact.begin(), r.contact.end());
   return r;
 }
 

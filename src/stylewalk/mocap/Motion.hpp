@@ -37,6 +37,9 @@ class Mirror {
   robot::JointVector sign_;
 };
 
+// The motion played backwards: the same poses in the opposite order (velocities change sign).
+RobotMotion timeReversed(const RobotMotion& m);
+
 // The motion as the project's tick log (t, base_x .. base_qz, s_<joint>), readable by `stylewalk render`.
 void writeMotionLog(const std::filesystem::path& file, const RobotMotion& m);
 
