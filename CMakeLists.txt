@@ -22,6 +22,7 @@ find_package(tomlplusplus REQUIRED)
 find_package(Torch REQUIRED)  # libtorch: learn/ only
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+find_package(glfw3 REQUIRED)
 
 add_subdirectory(src/stylewalk)
 add_subdirectory(apps)

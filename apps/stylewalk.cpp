@@ -7,6 +7,7 @@
 #include <csignal>
 #include <iostream>
 #include <optional>
+#include <sstream>
 
 #include "cli_checks.hpp"
 #include "config_keys.hpp"
@@ -20,6 +21,7 @@
 #include "stylewalk/learn/Training.hpp"
 #include "stylewalk/robot/Posture.hpp"
 #include "stylewalk/sim/Renderer.hpp"
+#include "stylewalk/sim/Viewer.hpp"
 #include "stylewalk/walking/Report.hpp"
 #include "stylewalk/walking/Stand.hpp"
 #include "stylewalk/walking/Runner.hpp"
@@ -199,7 +201,46 @@ struct RenderArgs {
   std::string dir, model;
   sw::sim::RenderParams p;
   bool no_frames = false, no_video = false;
+  std::string overlays = "push";
 };
+
+struct ViewArgs {
+  std::string dir, model, screenshots, overlays = "all";
+  sw::sim::ViewParams p;
+  bool no_hud = false, no_effects = false;
+};
+
+sw::robot::MjModelPtr modelOrDefault(const std::string& file) {
+  return sw::robot::loadModel(file.empty() ? sw::robot::defaultModelPath() : std::filesystem::path(file));
+}
+
+int view(ViewArgs& a) {
+  const auto model = modelOrDefault(a.model);
+  a.p.hud = !a.no_hud;
+  a.p.effects = !a.no_effects;
+  a.p.overlays = sw::sim::parseOverlays(a.overlays);
+  std::stringstream list(a.screenshots);
+  for (std::string item; std::getline(list, item, ',');) {
+    try {
+      a.p.screenshots.push_back(std::stod(item));
+    } catch (const std::exception&) {
+      throw sw::io::InputError("--screenshots: '" + item + "' is not a time in seconds");
+    }
+  }
+  a.p.screenshot_dir = std::filesystem::path(a.dir) / "view";
+  sw::sim::ViewStats stats;
+  try {
+    stats = sw::sim::viewRun(model, a.dir, a.p);
+  } catch (const sw::sim::DisplayError& e) {
+    std::cerr << "stylewalk: view: " << e.what() << "\n";
+    return 2;
+  }
+  std::cout << "view: " << stats.frames << " frames, scene + overlays + render " << stats.median_ms << " ms median, "
+            << stats.p99_ms << " ms p99";
+  if (!a.p.screenshots.empty()) std::cout << "; " << a.p.screenshots.size() << " screenshots in " << a.p.screenshot_dir.string();
+  std::cout << "\n";
+  return 0;
+}
 
 int report(const std::string& dir) {
   sw::walking::writeWalkReport(dir);
@@ -210,7 +251,7 @@ int report(const std::string& dir) {
 
 int render(RenderArgs& a) {
   const std::filesystem::path dir = a.dir;
-  const auto model = sw::robot::loadModel(a.model.empty() ? sw::robot::defaultModelPath() : std::filesystem::path(a.model));
+  const auto model = modelOrDefault(a.model);
   if (a.p.width > model->vis.global.offwidth || a.p.height > model->vis.global.offheight) {
     throw sw::io::InputError("--width/--height exceed the model's offscreen buffer (" +
                              std::to_string(model->vis.global.offwidth) + "x" +
@@ -219,7 +260,8 @@ int render(RenderArgs& a) {
   const auto log = sw::io::readLog(dir / "log.csv");
   a.p.frames = !a.no_frames;
   a.p.video = !a.no_video;
-  const auto res = sw::sim::renderLog(model, log, dir / "render", a.p);
+  a.p.overlays = sw::sim::parseOverlays(a.overlays);
+  const auto res = sw::sim::renderLog(model, std::move(log), dir / "render", a.p, sw::sim::footstepsOf(dir / "summary.json"));
   std::cout << "render: " << res.frames << " frames, " << res.contact_sheet.string()
             << (res.video.empty() ? std::string(" (no ffmpeg: no video)") : ", " + res.video.string()) << "\n";
   return 0;
@@ -285,6 +327,25 @@ int main(int argc, char** argv) {
   render_cmd->add_option("--height", render_args.p.height, "image height, px (even)")->check(CLI::Range(64, 4096));
   render_cmd->add_flag("--no-frames", render_args.no_frames, "do not write the individual PNG frames");
   render_cmd->add_flag("--no-video", render_args.no_video, "do not write video.mp4");
+  render_cmd->add_option("--overlays", render_args.overlays,
+                         "what to draw on the robot: all, none, or a list of push, footsteps, com, zmp, forces, swing "
+                         "(default push)");
+
+  ViewArgs view_args;
+  auto* view_cmd = app.add_subcommand("view", std::string("replay a run folder in a window; keys: ") + sw::sim::kViewKeys);
+  view_cmd->add_option("DIR", view_args.dir, "run folder (log.csv; summary.json for the footsteps)")->required()->check(CLI::ExistingDirectory);
+  view_cmd->add_option("--model", view_args.model, "MJCF (default: the shipped ergoCub model)");
+  view_cmd->add_option("--speed", view_args.p.speed, "playback speed (0.1-4)")->check(kFinite & CLI::Range(0.1, 4.0));
+  view_cmd->add_option("--start", view_args.p.start, "s into the log to start at")->check(kFinite & CLI::Range(0.0, 1e6));
+  view_cmd->add_option("--width", view_args.p.width, "window width, px")->check(CLI::Range(64, 4096));
+  view_cmd->add_option("--height", view_args.p.height, "window height, px")->check(CLI::Range(64, 4096));
+  view_cmd->add_flag("--no-hud", view_args.no_hud, "no text in the window");
+  view_cmd->add_flag("--no-effects", view_args.no_effects, "no shadows or reflections (3x faster on a software renderer)");
+  view_cmd->add_option("--overlays", view_args.overlays,
+                       "the overlays shown at the start (keys toggle them): all (default), none, or a list of push, "
+                       "footsteps, com, zmp, forces, swing");
+  view_cmd->add_option("--screenshots", view_args.screenshots,
+                       "T1,T2,...: s into the log; render those frames to DIR/view/view_<ms>.png and exit");
 
   const sw::apps::LearnCommands learn_commands(app);
 
@@ -316,6 +377,7 @@ int main(int argc, char** argv) {
     if (walk_cmd->parsed()) return walk(walk_args);
     if (demo_cmd->parsed()) return demo(demo_args);
     if (render_cmd->parsed()) return render(render_args);
+    if (view_cmd->parsed()) return view(view_args);
     if (report_cmd->parsed()) return report(report_dir);
   } catch (const sw::io::InputError& e) {
     std::cerr << "stylewalk: error: " << e.what() << "\n";

@@ -36,6 +36,9 @@ stylewalk_test(test_walking_threads SOURCES walking/test_async_adjustment.cpp LI
 stylewalk_test(test_estimation SOURCES estimation/test_momentum_observer.cpp estimation/test_external_wrench.cpp estimation/test_kalman.cpp LIBS stylewalk_estimation LABEL unit)
 stylewalk_test(test_cli SOURCES apps/test_cli.cpp LIBS nlohmann_json::nlohmann_json LABEL cli)
 add_dependencies(test_cli stylewalk)
+# `stylewalk view` under Xvfb (xvfb-run, Mesa llvmpipe)
+stylewalk_test(test_view SOURCES sim/test_viewer.cpp LIBS stylewalk_io LABEL cli)
+add_dependencies(test_view stylewalk)
 # config/default.toml against the code's defaults, through the CLI's list of every block's keys
 stylewalk_test(test_config_keys SOURCES apps/test_config_keys.cpp ${PROJECT_SOURCE_DIR}/apps/config_keys.cpp
   LIBS stylewalk_walking stylewalk_learn stylewalk_mocap stylewalk_tuning LABEL unit)

@@ -13,8 +13,11 @@ target_include_directories(stylewalk_robot PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_compile_definitions(stylewalk_robot PUBLIC STYLEWALK_ROOT="${PROJECT_SOURCE_DIR}")
 target_link_libraries(stylewalk_robot PUBLIC Eigen3::Eigen mujoco::mujoco)
 
-add_library(stylewalk_sim sim/Plant.cpp sim/Push.cpp sim/Renderer.cpp)
+add_library(stylewalk_sim sim/Plant.cpp sim/Push.cpp sim/LogPlayback.cpp sim/Renderer.cpp)
 target_link_libraries(stylewalk_sim PUBLIC stylewalk_robot stylewalk_io PRIVATE PkgConfig::OSMESA)
+# the window of `stylewalk view` (GLFW: only the app links it)
+add_library(stylewalk_view sim/Viewer.cpp)
+target_link_libraries(stylewalk_view PUBLIC stylewalk_sim PRIVATE glfw)
 
 add_library(stylewalk_control control/Plan.cpp control/SwingFootPlanner.cpp control/ComZmpController.cpp
   control/QpInverseKinematics.cpp control/TrajectoryController.cpp control/FootAdmittance.cpp

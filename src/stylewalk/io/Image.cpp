@@ -5,8 +5,22 @@
 
 #define STB_IMAGE_WRITE_IMPLEMENTATION
 #include <stb/stb_image_write.h>
+#define STB_IMAGE_IMPLEMENTATION
+#define STBI_ONLY_PNG
+#include <stb/stb_image.h>
+
+#include "stylewalk/io/Config.hpp"
 
 namespace stylewalk::io {
+
+Image readPng(const std::filesystem::path& file) {
+  int w = 0, h = 0, channels = 0;
+  unsigned char* data = stbi_load(file.c_str(), &w, &h, &channels, 3);
+  if (!data) throw InputError(file.string() + ": not a readable PNG image");
+  Image img{w, h, std::vector<std::uint8_t>(data, data + 3 * w * h)};
+  stbi_image_free(data);
+  return img;
+}
 
 void writePng(const std::filesystem::path& file, const Image& img) {
   std::filesystem::path tmp = file;

@@ -1,5 +1,5 @@
 #pragma once
-// RGB images and PNG output (stb_image_write), written atomically.
+// RGB images, PNG output (stb_image_write, written atomically) and input (stb_image).
 #include <cstdint>
 #include <filesystem>
 #include <vector>
@@ -12,6 +12,7 @@ struct Image {
 };
 
 void writePng(const std::filesystem::path& file, const Image& img);
+Image readPng(const std::filesystem::path& file);  // RGB; throws InputError when unreadable
 // Downscales by an integer factor (box filter).
 Image downscale(const Image& img, int factor);
 // Tiles images of equal size in a grid with `cols` columns (white background).

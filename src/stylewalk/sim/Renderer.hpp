@@ -8,6 +8,7 @@
 
 #include "stylewalk/io/TickLog.hpp"
 #include "stylewalk/robot/MujocoModel.hpp"
+#include "stylewalk/sim/LogPlayback.hpp"
 
 namespace stylewalk::sim {
 
@@ -17,6 +18,7 @@ struct RenderParams {
   bool frames = true;      // write frames/frame_NNNNN.png
   bool video = true;       // write video.mp4 when ffmpeg is on PATH
   int sheet_tiles = 12;    // frames in contact_sheet.png
+  Overlays overlays = parseOverlays("push");  // `render --overlays`
   // Optional, per log row: end points of line segments (pairs, world) drawn as thin capsules, e.g. the human
   // skeleton next to the robot (stylewalk retarget).
   std::vector<std::vector<Eigen::Vector3d>> overlay;
@@ -27,9 +29,9 @@ struct RenderResult {
   std::filesystem::path contact_sheet, video;  // video empty when not written
 };
 
-// Renders the robot state of each sampled log row (columns base_*, s_<joint>, optional push_f*); throws
-// io::InputError when the log lacks a column.
-RenderResult renderLog(const robot::MjModelPtr& model, const io::LogTable& log, const std::filesystem::path& out,
-                       const RenderParams& p);
+// Renders the robot state of each sampled log row (LogPlayback: columns base_*, s_<joint>, the overlays'
+// optional ones; `footsteps` from the run's summary.json); throws io::InputError when the log lacks a column.
+RenderResult renderLog(const robot::MjModelPtr& model, io::LogTable log, const std::filesystem::path& out,
+                       const RenderParams& p, std::vector<Footstep> footsteps = {});
 
 }  // namespace stylewalk::sim

@@ -1,0 +1,44 @@
+#pragma once
+// `stylewalk view DIR`: a run folder replayed in a window (GLFW + MuJoCo's renderer; Mesa's software renderer
+// does, e.g. under Xvfb): play/pause, seek, speed 0.1x-4x, the overlays of LogPlayback toggled by keys, a camera
+// that follows the robot and orbits with the mouse. With `screenshots` it renders those times to PNG files and
+// returns without waiting for the wall clock (what the tests and scripts use).
+#include <filesystem>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "stylewalk/robot/MujocoModel.hpp"
+#include "stylewalk/sim/LogPlayback.hpp"
+
+namespace stylewalk::sim {
+
+// No display, no window or no GL context: the caller exits with 2 and this message.
+struct DisplayError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+struct ViewParams {
+  int width = 1280, height = 720;  // px, the window
+  double speed = 1.0;              // playback speed, 0.1-4
+  double start = 0;                // s into the log
+  bool hud = true;                 // the text in the corners (H)
+  bool effects = true;             // shadows and reflections, as `render` draws them (S)
+  Overlays overlays;
+  std::vector<double> screenshots;           // s into the log: render these, write them, return
+  std::filesystem::path screenshot_dir;      // where view_<ms>.png go
+};
+
+// The keys, for --help and the window's help text.
+extern const char* const kViewKeys;
+
+// Frames drawn and the time of their scene + overlay + render pass (what software rendering costs).
+struct ViewStats {
+  long frames = 0;
+  double median_ms = 0, p99_ms = 0;
+};
+
+// Throws DisplayError (see above) or io::InputError (a bad run folder).
+ViewStats viewRun(const robot::MjModelPtr& model, const std::filesystem::path& dir, const ViewParams& p);
+
+}  // namespace stylewalk::sim
