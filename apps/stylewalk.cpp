@@ -214,6 +214,14 @@ sw::robot::MjModelPtr modelOrDefault(const std::string& file) {
   return sw::robot::loadModel(file.empty() ? sw::robot::defaultModelPath() : std::filesystem::path(file));
 }
 
+// DIR, --model, --width, --height of `render` and `view`.
+void addPictureOptions(CLI::App* cmd, std::string& dir, std::string& model, int& width, int& height) {
+  cmd->add_option("DIR", dir, "run folder (log.csv; summary.json for the footsteps)")->required()->check(CLI::ExistingDirectory);
+  cmd->add_option("--model", model, "MJCF (default: the shipped ergoCub model)");
+  cmd->add_option("--width", width, "image width, px (even)")->check(CLI::Range(64, 4096));
+  cmd->add_option("--height", height, "image height, px (even)")->check(CLI::Range(64, 4096));
+}
+
 int view(ViewArgs& a) {
   const auto model = modelOrDefault(a.model);
   a.p.hud = !a.no_hud;
@@ -319,12 +327,9 @@ int main(int argc, char** argv) {
 
   RenderArgs render_args;
   auto* render_cmd = app.add_subcommand("render", "render a run's log into DIR/render: PNG frames, contact sheet, MP4");
-  render_cmd->add_option("DIR", render_args.dir, "run folder (holds log.csv)")->required()->check(CLI::ExistingDirectory);
-  render_cmd->add_option("--model", render_args.model, "MJCF (default: the shipped ergoCub model)");
+  addPictureOptions(render_cmd, render_args.dir, render_args.model, render_args.p.width, render_args.p.height);
   render_cmd->add_option("--fps", render_args.p.fps, "frames per second of simulated time")
       ->check(kFinite & CLI::Range(1.0, 500.0));
-  render_cmd->add_option("--width", render_args.p.width, "image width, px (even)")->check(CLI::Range(64, 4096));
-  render_cmd->add_option("--height", render_args.p.height, "image height, px (even)")->check(CLI::Range(64, 4096));
   render_cmd->add_flag("--no-frames", render_args.no_frames, "do not write the individual PNG frames");
   render_cmd->add_flag("--no-video", render_args.no_video, "do not write video.mp4");
   render_cmd->add_option("--overlays", render_args.overlays,
@@ -333,12 +338,9 @@ int main(int argc, char** argv) {
 
   ViewArgs view_args;
   auto* view_cmd = app.add_subcommand("view", std::string("replay a run folder in a window; keys: ") + sw::sim::kViewKeys);
-  view_cmd->add_option("DIR", view_args.dir, "run folder (log.csv; summary.json for the footsteps)")->required()->check(CLI::ExistingDirectory);
-  view_cmd->add_option("--model", view_args.model, "MJCF (default: the shipped ergoCub model)");
+  addPictureOptions(view_cmd, view_args.dir, view_args.model, view_args.p.width, view_args.p.height);
   view_cmd->add_option("--speed", view_args.p.speed, "playback speed (0.1-4)")->check(kFinite & CLI::Range(0.1, 4.0));
   view_cmd->add_option("--start", view_args.p.start, "s into the log to start at")->check(kFinite & CLI::Range(0.0, 1e6));
-  view_cmd->add_option("--width", view_args.p.width, "window width, px")->check(CLI::Range(64, 4096));
-  view_cmd->add_option("--height", view_args.p.height, "window height, px")->check(CLI::Range(64, 4096));
   view_cmd->add_flag("--no-hud", view_args.no_hud, "no text in the window");
   view_cmd->add_flag("--no-effects", view_args.no_effects, "no shadows or reflections (3x faster on a software renderer)");
   view_cmd->add_option("--overlays", view_args.overlays,
