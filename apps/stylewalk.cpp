@@ -11,6 +11,8 @@
 
 #include "cli_checks.hpp"
 #include "config_keys.hpp"
+#include "play_commands.hpp"
+#include "run_setup.hpp"
 #include "estimation_commands.hpp"
 #include "learn_commands.hpp"
 #include "mocap_commands.hpp"
@@ -90,30 +92,8 @@ int runExitCode(const nlohmann::json& summary, const std::string& out) {
   return 128 + summary["interrupted"]["signal"].get<int>();
 }
 
-// Everything a closed-loop run needs, read and validated before any output is written.
-struct Setup {
-  sw::io::Config config;
-  sw::robot::MjModelPtr model;
-  sw::sim::PlantParams plant;
-  sw::walking::WalkingParams walking;
-  std::vector<sw::sim::Push> pushes;
-};
-
-Setup loadSetup(const RunArgs& a) {
-  Setup s;
-  if (!a.config.empty()) s.config = sw::io::Config::fromFile(a.config);
-  s.pushes = sw::sim::pushesFromConfig(s.config);  // the scenario's [[pushes]], then --push adds to them
-  for (const auto& r : a.retimed) sw::sim::retimePush(s.pushes, r);
-  for (const auto& p : a.pushes) s.pushes.push_back(sw::sim::parsePush(p));
-  const auto model_path = s.config.path("model.path", sw::robot::defaultModelPath());
-  s.plant = sw::sim::PlantParams::fromConfig(s.config);
-  s.walking = sw::walking::WalkingParams::fromConfig(s.config);
-  acceptEveryKey(s.config);  // one config file serves every subcommand
-  s.config.rejectUnknown();
-  s.model = sw::robot::loadModel(model_path);
-  sw::sim::checkPushBodies(s.pushes, s.model.get());
-  return s;
-}
+using sw::apps::Setup;
+Setup loadSetup(const RunArgs& a) { return sw::apps::loadSetup(a.config, a.pushes, a.retimed); }
 
 int stand(const RunArgs& a) {
   Setup s = loadSetup(a);
@@ -354,6 +334,7 @@ int main(int argc, char** argv) {
   MocapCommands mocap(app, argc, argv);
   EstimationCommands estimation(app);
   const sw::apps::SweepCommand sweep(app);
+  const sw::apps::PlayCommand play(app);
 
   std::signal(SIGINT, onTerminate);
   std::signal(SIGTERM, onTerminate);
@@ -375,6 +356,7 @@ int main(int argc, char** argv) {
     if (estimation.parsed()) return estimation.run();
     if (const auto rc = learn_commands.run()) return *rc;
     if (const auto rc = sweep.run()) return *rc;
+    if (const auto rc = play.run()) return *rc;
     if (stand_cmd->parsed()) return stand(stand_args);
     if (walk_cmd->parsed()) return walk(walk_args);
     if (demo_cmd->parsed()) return demo(demo_args);
@@ -383,6 +365,9 @@ int main(int argc, char** argv) {
     if (report_cmd->parsed()) return report(report_dir);
   } catch (const sw::io::InputError& e) {
     std::cerr << "stylewalk: error: " << e.what() << "\n";
+    return 2;
+  } catch (const sw::sim::DisplayError& e) {
+    std::cerr << "stylewalk: " << e.what() << "\n";
     return 2;
   } catch (const std::exception& e) {
     std::cerr << "stylewalk: internal error: " << e.what() << "\n";

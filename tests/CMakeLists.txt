@@ -29,7 +29,7 @@ stylewalk_test(test_robot SOURCES robot/test_model.cpp robot/test_robot_model.cp
 stylewalk_test(test_sim SOURCES sim/test_push.cpp sim/test_plant.cpp sim/test_renderer.cpp LIBS stylewalk_sim LABEL unit)
 stylewalk_test(test_walking SOURCES walking/test_stand.cpp walking/test_walk.cpp walking/test_walk_mann.cpp
   walking/test_push.cpp LIBS stylewalk_walking LABEL closed_loop)
-stylewalk_test(test_walking_parts SOURCES walking/test_mann_nominal.cpp LIBS stylewalk_walking LABEL unit)
+stylewalk_test(test_walking_parts SOURCES walking/test_mann_nominal.cpp walking/test_play_input.cpp LIBS stylewalk_walking LABEL unit)
 # the NMPC's thread and a paced run (--realtime), which asserts the threads' bookkeeping, not the walk (it depends
 # on the machine's speed); docs/design/experiments.md: run once under ThreadSanitizer
 stylewalk_test(test_walking_threads SOURCES walking/test_async_adjustment.cpp LIBS stylewalk_walking LABEL threads)
@@ -39,6 +39,9 @@ add_dependencies(test_cli stylewalk)
 # `stylewalk view` under Xvfb (xvfb-run, Mesa llvmpipe)
 stylewalk_test(test_view SOURCES sim/test_viewer.cpp LIBS stylewalk_io LABEL cli)
 add_dependencies(test_view stylewalk)
+# `stylewalk play` under Xvfb, scripted input in lockstep
+stylewalk_test(test_play SOURCES apps/test_play.cpp LIBS stylewalk_io nlohmann_json::nlohmann_json LABEL cli)
+add_dependencies(test_play stylewalk)
 # config/default.toml against the code's defaults, through the CLI's list of every block's keys
 stylewalk_test(test_config_keys SOURCES apps/test_config_keys.cpp ${PROJECT_SOURCE_DIR}/apps/config_keys.cpp
   LIBS stylewalk_walking stylewalk_learn stylewalk_mocap stylewalk_tuning LABEL unit)

@@ -49,7 +49,7 @@ add_library(stylewalk_learn learn/Training.cpp)
 target_link_libraries(stylewalk_learn PUBLIC stylewalk_generation stylewalk_io PRIVATE ${TORCH_LIBRARIES})
 
 add_library(stylewalk_walking walking/Runner.cpp walking/Walking.cpp walking/MannNominal.cpp walking/AsyncAdjustment.cpp walking/Adjustment.cpp
-  walking/Report.cpp)
+  walking/Report.cpp walking/PlayInput.cpp)
 target_link_libraries(stylewalk_walking PUBLIC stylewalk_sim stylewalk_io stylewalk_control stylewalk_estimation
   stylewalk_generation stylewalk_adjustment)
 

@@ -256,6 +256,14 @@ JoystickSchedule JoystickSchedule::parse(const std::string& spec) {
   return fromFile(spec);
 }
 
+void JoystickSchedule::set(double t, const JoystickInput& in, double ramp) {
+  while (commands_.size() > 1 && commands_.back().t > t) commands_.pop_back();
+  t = std::max(t, commands_.back().t);
+  if (commands_.back().input == in) return;
+  if (commands_.back().t == t && commands_.size() > 1) commands_.pop_back();  // replaced within the same tick
+  commands_.push_back({t, ramp, in});
+}
+
 JoystickInput JoystickSchedule::at(double t) const {
   size_t i = 0;
   while (i + 1 < commands_.size() && commands_[i + 1].t <= t) ++i;

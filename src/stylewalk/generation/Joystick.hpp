@@ -97,6 +97,9 @@ class JoystickSchedule {
   static JoystickSchedule parse(const std::string& spec);
   static bool isSpec(const std::string& spec);  // a preset or random:SEED (not a file)
   JoystickInput at(double t) const;
+  // A live command (`stylewalk play`): from t on (no earlier than the last command), reached over `ramp` s from
+  // the previous command; the commands after t are dropped.
+  void set(double t, const JoystickInput& in, double ramp);
   const std::vector<JoystickCommand>& commands() const { return commands_; }
   // The commands that start before `until` (t, ramp, type, motion, facing), for summary.json.
   nlohmann::json toJson(double until) const;

@@ -10,8 +10,10 @@ void TimingStats::add(double ms) {
   if (deadline_ms_ > 0 && ms > deadline_ms_) ++misses_;
 }
 
-nlohmann::json TimingStats::summary() const {
-  std::vector<double> s = samples_;
+nlohmann::json TimingStats::summary() const { return recent(samples_.size()); }
+
+nlohmann::json TimingStats::recent(size_t n) const {
+  std::vector<double> s(samples_.end() - static_cast<long>(std::min(n, samples_.size())), samples_.end());
   std::sort(s.begin(), s.end());
   auto quantile = [&](double q) {
     if (s.empty()) return 0.0;

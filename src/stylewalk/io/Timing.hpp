@@ -15,6 +15,8 @@ class TimingStats {
   void add(double ms);
   // {calls, total_ms, median_ms, p99_ms, max_ms, deadline_misses}
   nlohmann::json summary() const;
+  // The same over the last `n` samples only (deadline misses: all of them).
+  nlohmann::json recent(size_t n) const;
 
  private:
   double deadline_ms_;

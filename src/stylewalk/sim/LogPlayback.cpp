@@ -157,6 +157,13 @@ Eigen::Vector3d LogPlayback::vec(size_t row, int col, int n) const {
   return v;
 }
 
+void LogPlayback::setLive(std::vector<double> row, PlanPreview preview) {
+  if (row.size() != log_.columns.size()) throw std::logic_error("LogPlayback::setLive: a row of another log");
+  log_.rows.assign(1, std::move(row));
+  footsteps_ = std::move(preview.steps);
+  com_path_ = std::move(preview.com);
+}
+
 size_t LogPlayback::rowAt(double t) const {
   const auto it = std::upper_bound(log_.rows.begin(), log_.rows.end(), t + 1e-9,
                                    [&](double v, const std::vector<double>& r) { return v < r[t_]; });
@@ -203,7 +210,8 @@ void LogPlayback::addOverlays(size_t row, const mjModel* m, const mjData* d, mjv
       box(f.nominal, kGrey, 0.004);
       box(f.adjusted, kGreen, 0.008);
     }
-  if (o.com && com_ref_ >= 0) trail(com_ref_, 3, 0, kBlue, 0.008);
+  for (size_t k = 0; o.com && k + 1 < com_path_.size(); ++k) addCapsule(scn, com_path_[k], com_path_[k + 1], kBlue, 0.008);
+  if (o.com && com_ref_ >= 0 && com_path_.empty()) trail(com_ref_, 3, 0, kBlue, 0.008);
   if (o.com && com_ >= 0) addSphere(scn, vec(row, com_), kWhite, 0.03);
   if (o.zmp && zmp_ref_ >= 0) addSphere(scn, vec(row, zmp_ref_, 2), kOrange, 0.02);
   if (o.zmp && zmp_meas_ >= 0) addSphere(scn, vec(row, zmp_meas_, 2), kRed, 0.02);

@@ -33,6 +33,13 @@ struct Footstep {
   Eigen::Vector2d nominal, adjusted;
 };
 
+// What a live run shows beyond its log row (`stylewalk play`): the plan's landings of the next seconds and the
+// CoM it will follow over the next second (in mpc: the NMPC's).
+struct PlanPreview {
+  std::vector<Footstep> steps;
+  std::vector<Eigen::Vector3d> com;
+};
+
 class LogPlayback {
  public:
   // The columns the playback reads, for io::readLog's thinned reader (absent optional ones are left out).
@@ -52,6 +59,8 @@ class LogPlayback {
   Eigen::Vector3d push(size_t row) const;      // world N (zero without push columns)
   // Appends the row's overlays to the scene (as many as it has room for).
   void addOverlays(size_t row, const mjModel* m, const mjData* d, mjvScene* scn, const Overlays& o) const;
+  // Live: the log becomes this one row, the footsteps and the CoM path the preview's.
+  void setLive(std::vector<double> row, PlanPreview preview);
 
  private:
   int optional(const char* name) const;  // column index or -1
@@ -60,6 +69,7 @@ class LogPlayback {
   const mjModel* m_;
   io::LogTable log_;
   std::vector<Footstep> footsteps_;
+  std::vector<Eigen::Vector3d> com_path_;  // live: drawn instead of the log's CoM reference
   int t_, base_;
   std::vector<int> joint_cols_, joint_adr_;
   int push_, com_ref_, com_, zmp_ref_, zmp_meas_, l_force_, r_force_, l_sole_, r_sole_, l_des_, r_des_;

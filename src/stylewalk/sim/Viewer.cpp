@@ -7,6 +7,8 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <thread>
 
 #include "stylewalk/io/Files.hpp"
 #include "stylewalk/io/Image.hpp"
@@ -18,6 +20,12 @@ const char* const kViewKeys =
     "F footsteps, C CoM, Z ZMP, G contact forces, W swing feet, P push, H text, "
     "S shadows and reflections (costly on a software renderer), Q/esc quit; "
     "mouse: left drag orbits, right drag or wheel zooms";
+
+const char* const kPlayKeys =
+    "W/S or up/down forward/backward, A/D or left/right sideways, Q/E facing left/right, space stop, 1-7 style, "
+    "Ctrl+1..8 push 68 N x 0.2 s (every 45 deg from forward), Ctrl+drag on a body push along the drag, R reset; "
+    "F footsteps, C CoM, Z ZMP, G contact forces, X swing feet, P push, H text, V shadows and reflections, "
+    "esc quit; mouse: left drag orbits, right drag or wheel zooms";
 
 namespace {
 
@@ -141,6 +149,89 @@ std::string hudText(const ViewState& s, const LogPlayback& log) {
   return buf;
 }
 
+// The play window's state: the view's, the run's callbacks and a Ctrl+drag in progress.
+struct PlayState : ViewState {
+  const LiveCallbacks* cb = nullptr;
+  const mjModel* m = nullptr;
+  mjData* d = nullptr;
+  mjvScene* scn = nullptr;
+  mjvOption* opt = nullptr;
+  bool ctrl_drag = false;
+  double drag_x0 = 0, drag_y0 = 0;
+  std::chrono::steady_clock::time_point drag_t0;
+  std::string drag_body = "chest";
+};
+
+PlayState& playOf(GLFWwindow* w) { return static_cast<PlayState&>(stateOf(w)); }
+
+std::string keyName(int key) {
+  if (key >= GLFW_KEY_1 && key <= GLFW_KEY_8) return std::string(1, char('1' + key - GLFW_KEY_1));
+  switch (key) {
+    case GLFW_KEY_W: return "w";
+    case GLFW_KEY_A: return "a";
+    case GLFW_KEY_S: return "s";
+    case GLFW_KEY_D: return "d";
+    case GLFW_KEY_Q: return "q";
+    case GLFW_KEY_E: return "e";
+    case GLFW_KEY_R: return "r";
+    case GLFW_KEY_UP: return "up";
+    case GLFW_KEY_DOWN: return "down";
+    case GLFW_KEY_LEFT: return "left";
+    case GLFW_KEY_RIGHT: return "right";
+    case GLFW_KEY_SPACE: return "space";
+    default: return "";
+  }
+}
+
+void onPlayKey(GLFWwindow* w, int key, int, int action, int mods) {
+  PlayState& s = playOf(w);
+  if (action == GLFW_REPEAT) return;
+  const bool press = action == GLFW_PRESS;
+  if (press) switch (key) {
+      case GLFW_KEY_F: s.overlays.footsteps = !s.overlays.footsteps; return;
+      case GLFW_KEY_C: s.overlays.com = !s.overlays.com; return;
+      case GLFW_KEY_Z: s.overlays.zmp = !s.overlays.zmp; return;
+      case GLFW_KEY_G: s.overlays.forces = !s.overlays.forces; return;
+      case GLFW_KEY_X: s.overlays.swing = !s.overlays.swing; return;
+      case GLFW_KEY_P: s.overlays.push = !s.overlays.push; return;
+      case GLFW_KEY_H: s.hud = !s.hud; return;
+      case GLFW_KEY_V: s.effects = !s.effects; return;
+      case GLFW_KEY_ESCAPE: s.quit = true; return;
+      default: break;
+    }
+  if (const std::string name = keyName(key); !name.empty()) s.cb->key(name, press, (mods & GLFW_MOD_CONTROL) != 0);
+}
+
+// The body under the cursor (MuJoCo's selection), or the chest.
+std::string bodyAt(GLFWwindow* w, PlayState& s, double x, double y) {
+  int width = 1, height = 1;
+  glfwGetWindowSize(w, &width, &height);
+  mjtNum point[3];
+  int geom = -1, skin = -1;
+  const int body = mjv_select(s.m, s.d, s.opt, double(width) / height, x / width, (height - y) / height, s.scn, point,
+                              &geom, &skin);
+  const char* name = body > 0 ? mj_id2name(s.m, mjOBJ_BODY, body) : nullptr;
+  return name ? name : "chest";
+}
+
+void onPlayButton(GLFWwindow* w, int button, int action, int mods) {
+  PlayState& s = playOf(w);
+  double x = 0, y = 0;
+  glfwGetCursorPos(w, &x, &y);
+  if (button == GLFW_MOUSE_BUTTON_LEFT && action == GLFW_PRESS && (mods & GLFW_MOD_CONTROL)) {
+    s.ctrl_drag = true, s.drag_x0 = x, s.drag_y0 = y, s.drag_t0 = std::chrono::steady_clock::now();
+    s.drag_body = bodyAt(w, s, x, y);
+    return;
+  }
+  if (button == GLFW_MOUSE_BUTTON_LEFT && action == GLFW_RELEASE && s.ctrl_drag) {
+    s.ctrl_drag = false;
+    const double held = std::chrono::duration<double>(std::chrono::steady_clock::now() - s.drag_t0).count();
+    s.cb->drag({x - s.drag_x0, s.drag_y0 - y}, s.cam.azimuth, held, s.drag_body);
+    return;
+  }
+  onButton(w, button, action, mods);
+}
+
 double percentile(std::vector<double> v, double q) {
   if (v.empty()) return 0;
   const auto k = v.begin() + static_cast<long>(q * (v.size() - 1));
@@ -206,6 +297,81 @@ ViewStats viewRun(const robot::MjModelPtr& model, const std::filesystem::path& d
     if (!s.paused) s.t += kSpeeds[s.speed] * std::chrono::duration<double>(now - wall).count();
     if (s.t >= log.endTime()) s.paused = true;  // stays on the last frame
     wall = now;
+  }
+  return {static_cast<long>(pass_ms.size()), percentile(pass_ms, 0.5), percentile(pass_ms, 0.99)};
+}
+
+
+struct PlayWindow::Impl {
+  Impl(const robot::MjModelPtr& model, const std::vector<std::string>& columns, const ViewParams& p)
+      : model(model), p(p), window(model.get(), p.width, p.height), d(mj_makeData(model.get())),
+        log(model.get(), io::LogTable{columns, {std::vector<double>(columns.size(), 0.0)}}) {}
+  robot::MjModelPtr model;
+  ViewParams p;
+  Window window;
+  robot::MjDataPtr d;
+  LogPlayback log;
+};
+
+// Mesa's software renderer draws with one thread per core by default: one is left to the walking stack.
+bool oneRenderThread() { return setenv("LP_NUM_THREADS", "1", 0) == 0; }
+
+PlayWindow::PlayWindow(const robot::MjModelPtr& model, const std::vector<std::string>& columns, const ViewParams& p)
+    : impl_((oneRenderThread(), std::make_unique<Impl>(model, columns, p))) {
+  if (!p.screenshots.empty() || !p.screenshot_dir.empty()) io::ensureDirectory(p.screenshot_dir);
+}
+
+PlayWindow::~PlayWindow() = default;
+
+ViewStats PlayWindow::run(const LiveCallbacks& cb, double fps) {
+  Impl& w = *impl_;
+  const mjModel* m = w.model.get();
+  PlayState s;
+  s.cb = &cb, s.m = m, s.d = w.d.get(), s.scn = &w.window.scn, s.opt = &w.window.opt;
+  s.hud = w.p.hud, s.effects = w.p.effects, s.overlays = w.p.overlays;
+  s.cam = followCamera();
+  GLFWwindow* win = w.window.get();
+  glfwSetWindowUserPointer(win, static_cast<ViewState*>(&s));
+  glfwSetKeyCallback(win, onPlayKey);
+  glfwSetMouseButtonCallback(win, onPlayButton);
+  glfwSetCursorPosCallback(win, onMove);
+  glfwSetScrollCallback(win, onScroll);
+  glfwSwapInterval(0);  // paced below, not by the display
+  LiveFrame frame;
+  std::vector<double> pass_ms;
+  const auto period = std::chrono::duration<double>(1.0 / fps);
+  auto next = std::chrono::steady_clock::now();
+  while (!glfwWindowShouldClose(win) && !s.quit) {
+    if (cb.frame(frame)) w.log.setLive(frame.row, frame.preview);
+    const auto pass0 = std::chrono::steady_clock::now();
+    w.log.setState(0, w.d.get());
+    follow(s.cam, w.d.get());
+    mjv_updateScene(m, w.d.get(), &w.window.opt, nullptr, &s.cam, mjCAT_ALL, &w.window.scn);
+    w.window.scn.flags[mjRND_SHADOW] = w.window.scn.flags[mjRND_REFLECTION] = s.effects;
+    w.log.addOverlays(0, m, w.d.get(), &w.window.scn, s.overlays);
+    const mjrRect vp = w.window.viewport();
+    mjr_render(vp, &w.window.scn, &w.window.con);
+    if (s.hud) {
+      mjr_overlay(mjFONT_NORMAL, mjGRID_TOPLEFT, vp, frame.hud.c_str(), nullptr, &w.window.con);
+      mjr_overlay(mjFONT_NORMAL, mjGRID_BOTTOMLEFT, vp, "keys", "WASD QE space, Ctrl+1-8 push, F C Z G X P H V, esc",
+                  &w.window.con);
+    }
+    glFinish();
+    pass_ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - pass0).count());
+    if (frame.shot_t >= 0) {
+      char name[40];
+      std::snprintf(name, sizeof name, "play_%06ld.png", std::lround(frame.shot_t * 1000));
+      io::writePng(w.p.screenshot_dir / name, readPixels(vp, w.window.con));
+      frame.shot_t = -1;
+      cb.shot_taken();
+    }
+    glfwSwapBuffers(win);
+    glfwPollEvents();
+    if (frame.finished) break;
+    next += std::chrono::duration_cast<std::chrono::steady_clock::duration>(period);
+    const auto now = std::chrono::steady_clock::now();
+    if (next < now) next = now;  // a slow frame is not caught up
+    std::this_thread::sleep_until(next);
   }
   return {static_cast<long>(pass_ms.size()), percentile(pass_ms, 0.5), percentile(pass_ms, 0.99)};
 }

@@ -4,6 +4,8 @@
 // that follows the robot and orbits with the mouse. With `screenshots` it renders those times to PNG files and
 // returns without waiting for the wall clock (what the tests and scripts use).
 #include <filesystem>
+#include <functional>
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -40,5 +42,39 @@ struct ViewStats {
 
 // Throws DisplayError (see above) or io::InputError (a bad run folder).
 ViewStats viewRun(const robot::MjModelPtr& model, const std::filesystem::path& dir, const ViewParams& p);
+
+// The live window of `stylewalk play`: draws the run's latest frame and hands the keys and drags to the run.
+struct LiveFrame {
+  std::vector<double> row;  // the latest log row (the run's log columns)
+  PlanPreview preview;
+  std::string hud;          // the text of the top-left corner
+  double shot_t = -1;       // >= 0: written as a screenshot play_<ms>.png, then LiveCallbacks::shot_taken()
+  bool finished = false;    // the run has ended: the window closes
+};
+
+struct LiveCallbacks {
+  std::function<bool(LiveFrame&)> frame;  // the latest frame into the argument; false when nothing is new
+  std::function<void()> shot_taken;
+  // a key pressed or let go (names as walking::PlayInput takes them), and a Ctrl+drag on a body let go
+  std::function<void(const std::string& key, bool press, bool ctrl)> key;
+  std::function<void(const Eigen::Vector2d& drag_px, double camera_azimuth_deg, double held_s, const std::string& body)> drag;
+};
+
+class PlayWindow {
+ public:
+  // Opens the window (throws DisplayError); `columns`: the run's log columns.
+  PlayWindow(const robot::MjModelPtr& model, const std::vector<std::string>& columns, const ViewParams& p);
+  ~PlayWindow();
+  PlayWindow(const PlayWindow&) = delete;
+  PlayWindow& operator=(const PlayWindow&) = delete;
+  // Draws at up to p.fps (default 30) until the frame says finished or the window is closed.
+  ViewStats run(const LiveCallbacks& cb, double fps = 30);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+extern const char* const kPlayKeys;  // for --help
 
 }  // namespace stylewalk::sim

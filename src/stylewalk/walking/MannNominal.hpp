@@ -52,6 +52,10 @@ class MannNominal final : public NominalSource {
   int steps(const control::Plan& control, double t) const override;  // touchdowns of `control` up to t
   Eigen::Vector2d finalBase(double t) const override { return baseAt(t).head<2>(); }
   void observe(const robot::TrueState& truth) override;  // how the robot followed the joystick
+  bool command(double t, const generation::JoystickInput& in, double ramp) override {
+    joystick_.set(std::max(0.0, t - p_.start_time), in, ramp);  // the schedule's time starts with the network
+    return true;
+  }
   void addSummary(nlohmann::json& s, double t_end) const override;  // "mann", "joystick_schedule", "tracking"
   void addTimings(io::TimingTable& t) const override { t.insert_or_assign("generation", timing_); }
 

@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "stylewalk/control/Plan.hpp"
+#include "stylewalk/generation/Joystick.hpp"
 #include "stylewalk/generation/SimplePlanner.hpp"
 #include "stylewalk/io/Timing.hpp"
 #include "stylewalk/robot/State.hpp"
@@ -25,6 +26,8 @@ class NominalSource {
   virtual int steps(const control::Plan& control, double t) const = 0;
   virtual Eigen::Vector2d finalBase(double t) const = 0;
   virtual void observe(const robot::TrueState&) {}  // the true motion, at 50 Hz (the joystick's tracking)
+  // A live joystick command from robot time t on (`stylewalk play`); false when the source takes none.
+  virtual bool command(double /*t*/, const generation::JoystickInput& /*in*/, double /*ramp*/) { return false; }
   virtual void addSummary(nlohmann::json&, double /*t_end*/) const {}
   virtual void addTimings(io::TimingTable&) const {}
 };

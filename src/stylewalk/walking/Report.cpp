@@ -328,7 +328,7 @@ void writeWalkReport(const std::filesystem::path& dir) {
   if (!in) throw io::InputError("report: no summary.json in " + dir.string());
   const Json s = Json::parse(in, nullptr, false);
   const std::string command = s.is_discarded() ? "" : s.value("command", "");
-  if ((command != "walk" && command != "demo") || !s.contains("footsteps")) {
+  if ((command != "walk" && command != "demo" && command != "play") || !s.contains("footsteps")) {
     throw io::InputError("report: " + (dir / "summary.json").string() + " is not the summary of a walk");
   }
   // the columns the figures draw, at 50 Hz: the memory stays small however long the run was

@@ -215,9 +215,10 @@ class Pacer {
 // kSurvivalWindow after it ended, or by the run's planned end if that comes first, and the run got that far (an
 // interrupted run judges no push it did not see through).
 constexpr double kSurvivalWindow = 10.0;  // s
-nlohmann::json pushSummary(const sim::Plant& plant, const RunOptions& o, double t_planned_end, double t_end_of_run) {
+nlohmann::json pushSummary(const sim::Plant& plant, const std::vector<sim::Push>& given, double t_planned_end,
+                           double t_end_of_run) {
   nlohmann::json pushes = nlohmann::json::array();
-  for (const auto& p : o.pushes) {
+  for (const auto& p : given) {
     const double t_end = p.t_s + p.duration_s;
     const double t_judge = std::max(std::min(t_end + kSurvivalWindow, t_planned_end), t_end);
     const bool applied = t_end_of_run > p.t_s, seen = plant.fallen() || t_end_of_run >= t_judge - 0.5 * plant.params().control_dt;
@@ -245,26 +246,32 @@ void addTimings(nlohmann::json& s, const io::TimingTable& timing) {
 }
 
 // "s, rtf R, pushes N/M[, FELL at T s]": the progress line's note.
-std::string progressNote(const sim::Plant& plant, const RunOptions& o, double t0,
+std::string progressNote(const sim::Plant& plant, const std::vector<sim::Push>& pushes, double t0,
                          std::chrono::steady_clock::time_point wall0) {
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-  const auto pushed = std::count_if(o.pushes.begin(), o.pushes.end(), [&](const sim::Push& p) { return p.t_s < plant.time(); });
+  const auto pushed = std::count_if(pushes.begin(), pushes.end(), [&](const sim::Push& p) { return p.t_s < plant.time(); });
   std::ostringstream note;
   note << "s, rtf " << std::fixed << std::setprecision(2) << (wall_s > 0 ? (plant.time() - t0) / wall_s : 0.0)
-       << ", pushes " << pushed << "/" << o.pushes.size();
+       << ", pushes " << pushed << "/" << pushes.size();
   if (plant.fallen()) note << ", FELL at " << std::setprecision(1) << plant.fallTime() << " s";
   return note.str();
 }
 
 }  // namespace
 
+std::vector<std::string> runLogColumns(const Controller& controller) {
+  std::vector<std::string> columns = logColumns();
+  for (auto& c : controller.logColumns()) columns.push_back(c);
+  return columns;
+}
+
 nlohmann::json run(sim::Plant& plant, Controller& controller, const RunOptions& o) {
   const size_t first_push = plant.pushCount();
-  for (const auto& p : o.pushes) plant.addPush(p);  // validates body names before any output exists
+  std::vector<sim::Push> pushes = o.pushes, new_pushes;
+  for (const auto& p : pushes) plant.addPush(p);  // validates body names before any output exists
   io::ensureDirectory(o.out);
-  std::vector<std::string> columns = logColumns();
-  const size_t own_columns = columns.size();
-  for (auto& c : controller.logColumns()) columns.push_back(c);
+  const std::vector<std::string> columns = runLogColumns(controller);
+  const size_t own_columns = logColumns().size();
   io::TickLog log(o.out / "log.csv", columns);
   std::vector<double> row(columns.size());
   const size_t sole_columns = std::find(columns.begin(), columns.end(), "l_sole_x") - columns.begin();
@@ -283,7 +290,12 @@ nlohmann::json run(sim::Plant& plant, Controller& controller, const RunOptions& 
   int interrupted = 0;
   for (long k = 0; k < ticks; ++k) {
     if (o.interrupt && (interrupted = o.interrupt->load()) != 0) break;
-    if (o.progress && k % 250 == 0) bar.update(static_cast<int>(plant.time() - t0), progressNote(plant, o, t0, wall0));
+    if (o.progress && k % 250 == 0) bar.update(static_cast<int>(plant.time() - t0), progressNote(plant, pushes, t0, wall0));
+    if (o.before_tick) {
+      o.before_tick(plant, new_pushes);
+      for (const auto& p : new_pushes) plant.addPush(p), pushes.push_back(p);
+      new_pushes.clear();
+    }
     {
       io::ScopedTimer timer(timing.at("control"));
       controller.step(plant.sensors(), ref, ref_vel);
@@ -296,12 +308,13 @@ nlohmann::json run(sim::Plant& plant, Controller& controller, const RunOptions& 
     if (k % log_every == 0) {
       controller.logValues(row.data() + own_columns);
       log.row(row);
+      if (o.after_row) o.after_row(plant, row);
     }
     if (plant.fallen() && plant.time() - plant.fallTime() >= o.stop_after_fall_s) break;
     if (o.realtime) pacer.waitForSlot(k);
   }
   controller.finish();
-  bar.finish(static_cast<int>(plant.time() - t0), progressNote(plant, o, t0, wall0));
+  bar.finish(static_cast<int>(plant.time() - t0), progressNote(plant, pushes, t0, wall0));
   log.commit();
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
 
@@ -315,7 +328,7 @@ nlohmann::json run(sim::Plant& plant, Controller& controller, const RunOptions& 
       {"sim_time_s", sim_time},
       {"wall_time_s", wall},
       {"realtime_factor", wall > 0 ? sim_time / wall : 0.0},
-      {"pushes", pushSummary(plant, o, t0 + o.duration_s, t0 + sim_time)},
+      {"pushes", pushSummary(plant, pushes, t0 + o.duration_s, t0 + sim_time)},
       {"realtime", o.realtime},
       {"log", "log.csv"},
       {"log_rate_hz", 1.0 / (static_cast<double>(log_every) * dt)},
@@ -329,9 +342,9 @@ nlohmann::json run(sim::Plant& plant, Controller& controller, const RunOptions& 
   if (o.realtime) s["realtime_lag"] = pacer.summary();
   if (interrupted) s["interrupted"] = {{"signal", interrupted}, {"at_s", plant.time()}};
   controller.addSummary(s, end);
-  for (size_t i = 0; i < o.pushes.size() && s.contains("footsteps"); ++i)
+  for (size_t i = 0; i < pushes.size() && s.contains("footsteps"); ++i)
     if (const Eigen::Vector3d& f = plant.pushForceWorld(first_push + i); f.head<2>().norm() > 0)
-      s["pushes"][i]["next_step"] = nextStepAlongPush(s["footsteps"], o.pushes[i].t_s, f);
+      s["pushes"][i]["next_step"] = nextStepAlongPush(s["footsteps"], pushes[i].t_s, f);
   s.update(o.extra);
   io::writeFileAtomically(o.out / "summary.json", s.dump(2) + "\n");
   return s;

@@ -3,6 +3,7 @@
 // writing the tick log and summary.json of a run (schema in the README).
 #include <atomic>
 #include <filesystem>
+#include <functional>
 #include <ostream>
 #include <string>
 #include <vector>
@@ -30,7 +31,14 @@ struct RunOptions {
   // Set elsewhere (e.g. to a signal's number by its handler) to end the run early: the log so far is kept and
   // the summary gets "interrupted" (the signal) and its time
   const std::atomic<int>* interrupt = nullptr;
+  // Live runs (`stylewalk play`): called before every tick's control step, on the run's thread (a push put in
+  // `new_pushes` is given to the plant and reported with the others), and after every logged row, with it.
+  std::function<void(sim::Plant& plant, std::vector<sim::Push>& new_pushes)> before_tick;
+  std::function<void(const sim::Plant& plant, const std::vector<double>& row)> after_row;
 };
+
+// The columns of a run's log.csv with this controller (what after_row's rows hold).
+std::vector<std::string> runLogColumns(const Controller& controller);
 
 // Runs from the plant's current state; returns the summary it wrote to out/summary.json.
 nlohmann::json run(sim::Plant& plant, Controller& controller, const RunOptions& options);

@@ -401,6 +401,18 @@ void Walking::logValues(double* v) const {
   logFields(ColumnValues{v});
 }
 
+void Walking::preview(double t, sim::PlanPreview& out) const {
+  out.steps.clear();
+  out.com.clear();
+  for (int f = 0; f < 2; ++f) {
+    const auto &C = control_plan_.feet[f].steps, &N = nominal_.feet[f].steps;
+    for (size_t i = 0; i < C.size() && i < N.size(); ++i)
+      if (C[i].t_on >= t - 0.5 && C[i].t_on <= t + 3.0)
+        out.steps.push_back({C[i].t_on, N[i].yaw, N[i].position.head<2>(), C[i].position.head<2>()});
+  }
+  for (int k = 0; k <= 25; ++k) out.com.push_back(control_plan_.centroidal.at(t + 0.04 * k).com);
+}
+
 void Walking::observe(const robot::TrueState& truth) {
   constexpr long kEvery = 10;          // ticks between samples (50 Hz at the 500 Hz control)
   if (tick_ % kEvery != 0) return;

@@ -11,6 +11,7 @@
 #include "stylewalk/estimation/LeggedOdometry.hpp"
 #include "stylewalk/estimation/ExternalWrench.hpp"
 #include "stylewalk/generation/SimplePlanner.hpp"
+#include "stylewalk/sim/LogPlayback.hpp"
 #include "stylewalk/walking/Adjustment.hpp"
 #include "stylewalk/walking/MannNominal.hpp"
 #include "stylewalk/walking/Controller.hpp"
@@ -74,6 +75,10 @@ class Walking : public Controller {
   }
 
   const control::Plan& nominal() const { return nominal_; }
+  // A live joystick command (MannNominal; false for the scripted plan).
+  bool command(double t, const generation::JoystickInput& in, double ramp) { return source_->command(t, in, ramp); }
+  // The landings from t - 0.5 s to t + 3 s (nominal and followed) and the followed CoM over the next second.
+  void preview(double t, sim::PlanPreview& out) const;
   double duration() const { return source_->duration(); }
   const math::QpProblem& lastIkProblem() const { return control_.ik().lastProblem(); }
 
