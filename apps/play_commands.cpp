@@ -193,7 +193,9 @@ PlayCommand::PlayCommand(CLI::App& app) {
   cmd_->add_option("--width", a_.view.width, "window width, px")->check(CLI::Range(64, 4096));
   cmd_->add_option("--height", a_.view.height, "window height, px")->check(CLI::Range(64, 4096));
   cmd_->add_option("--fps", a_.fps, "window frames per second (at most)")->check(kFinite & CLI::Range(1.0, 120.0));
-  cmd_->add_flag("--no-effects", a_.no_effects, "no shadows or reflections (2-3x faster on a software renderer)");
+  cmd_->add_flag("--effects", a_.effects,
+                 "shadows and reflections from the start (V toggles them; off by default: on a software renderer they "
+                 "cost 3x the frame time)");
 }
 
 std::optional<int> PlayCommand::run() const {
@@ -210,7 +212,7 @@ std::optional<int> PlayCommand::run() const {
   s.walking.mann.joystick = "stop";  // standing until a key says otherwise
   s.walking.mann.duration = a.duration;
   s.walking.threaded = !a.lockstep;
-  a.view.effects = !a.no_effects;
+  a.view.effects = a.effects;
   a.view.screenshot_dir = std::filesystem::path(a.out) / "play";
   sim::Plant plant(s.model, s.plant);
   walking::Walking controller(s.model, s.walking, s.plant.control_dt);

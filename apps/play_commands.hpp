@@ -23,7 +23,7 @@ class PlayCommand {
     double fps = 30;         // window frames per second, at most
     bool lockstep = false;
     sim::ViewParams view;
-    bool no_effects = false;
+    bool effects = false;  // shadows and reflections
   };
 
  private:
