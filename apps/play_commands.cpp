@@ -10,6 +10,7 @@
 #include <mutex>
 #include <sstream>
 #include <thread>
+#include <utility>
 
 #include "cli_checks.hpp"
 #include "run_setup.hpp"
@@ -42,11 +43,22 @@ struct Shared {
 // The run's side: input into the stack, frames out of it. Everything here runs on the run's thread.
 class LiveSession {
  public:
-  LiveSession(const PlayCommand::Args& a, Shared& shared, walking::Walking& controller, std::vector<walking::InputEvent> script,
+  LiveSession(const PlayCommand::Args& a, Shared& shared, std::atomic<int>& stop, std::vector<walking::InputEvent> script,
               std::vector<double> shots, const std::vector<std::string>& columns)
-      : a_(a), shared_(shared), controller_(controller), script_(std::move(script)), shots_(std::move(shots)),
+      : a_(a), shared_(shared), stop_(stop), script_(std::move(script)), shots_(std::move(shots)),
         failed_col_(static_cast<int>(std::find(columns.begin(), columns.end(), "mpc_failed_solves") - columns.begin())),
-        columns_(columns.size()), wall0_(std::chrono::steady_clock::now()) {}
+        columns_(columns.size()) {}
+
+  // A run (the first, or one after a reset) starts: its controller, and the session's time at its start (the
+  // scripted events and the screenshots count the session's time). The keys still held are its first command.
+  void attach(walking::Walking& controller, double t_offset, int run) {
+    controller_ = &controller, offset_ = t_offset, run_ = run;
+    last_push_.reset(), nmpc_ = Json(), next_frame_ = 0, next_timing_ = 0, reset_ = false;
+    wall0_ = std::chrono::steady_clock::now();
+    controller.command(0.0, input_.joystick(), kCommandRamp);
+  }
+  bool takeReset() { return std::exchange(reset_, false); }
+  Json takeEvents() { return std::exchange(events_, Json::array()); }
 
   void beforeTick(sim::Plant& plant, std::vector<sim::Push>& new_pushes) {
     const double t = plant.time();
@@ -56,18 +68,19 @@ class LiveSession {
       events.swap(shared_.live);
     }
     for (auto& e : events) e.t = t;
-    for (; next_event_ < script_.size() && script_[next_event_].t <= t; ++next_event_) events.push_back(script_[next_event_]);
+    for (; next_event_ < script_.size() && script_[next_event_].t <= offset_ + t; ++next_event_)
+      events.push_back(script_[next_event_]);
     for (const auto& e : events) apply(e, plant, new_pushes);
   }
 
   void afterRow(const sim::Plant& plant, const std::vector<double>& row) {
     const double t = plant.time();
-    const bool shot = next_shot_ < shots_.size() && t >= shots_[next_shot_];
+    const bool shot = next_shot_ < shots_.size() && offset_ + t >= shots_[next_shot_];
     if (t < next_frame_ && !shot) return;
     next_frame_ = t + kFrameInterval;
     sim::LiveFrame f;
     f.row = row;
-    controller_.preview(t, f.preview);
+    controller_->preview(t, f.preview);
     f.hud = hud(plant, row);
     f.shot_t = shot ? shots_[next_shot_] : -1;
     std::unique_lock lock(shared_.m);
@@ -95,7 +108,7 @@ class LiveSession {
     if (e.key.empty()) j["drag_px"] = {e.drag_px.x(), e.drag_px.y()}, j["body"] = e.body;
     else j["key"] = e.key, j["press"] = e.press, j["ctrl"] = e.ctrl;
     if (act.joystick) {
-      controller_.command(t, *act.joystick, kCommandRamp);
+      controller_->command(t, *act.joystick, kCommandRamp);
       j["joystick"] = generation::motionType(*act.joystick);
     }
     if (act.push) {
@@ -107,8 +120,8 @@ class LiveSession {
     }
     if (act.style) note(t, *act.style == 1 ? "style normal" : "style " + std::to_string(*act.style) +
                                                               ": not trained yet (the network walks one style: normal)");
-    if (act.reset) note(t, "reset: not available yet (start play again)");
     events_.push_back(j);
+    if (act.reset) reset_ = true, stop_ = SIGINT;  // the run ends at the next tick; a new one starts
   }
 
   void note(double t, const std::string& text) { note_ = text, note_until_ = t + 3; }
@@ -118,14 +131,15 @@ class LiveSession {
     if (t >= next_timing_) {  // the NMPC's recent timing, once a second
       next_timing_ = t + 1;
       io::TimingTable table;
-      controller_.addTimings(table);
+      controller_->addTimings(table);
       if (table.count("adjustment")) nmpc_ = table.at("adjustment").recent(100);  // the last 5-6 s
     }
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0_).count();
     char buf[512];
-    int n = std::snprintf(buf, sizeof buf, "t = %.1f s   rtf %.2f   %s   style %s%s\njoystick: %s\n", t,
+    int n = std::snprintf(buf, sizeof buf, "t = %.1f s   rtf %.2f   %s   style %s%s\njoystick: %s%s\n", t,
                           wall > 0 ? t / wall : 0.0, a_.adjust.c_str(), a_.style.c_str(), a_.lockstep ? "   lockstep" : "",
-                          generation::motionType(input_.joystick()).c_str());
+                          generation::motionType(input_.joystick()).c_str(),
+                          run_ > 0 ? ("   (after reset " + std::to_string(run_) + ")").c_str() : "");
     if (!nmpc_.is_null())
       n += std::snprintf(buf + n, sizeof buf - n, "NMPC %.1f / %.1f ms (median / p99), failed %d, late %ld\n",
                          nmpc_["median_ms"].get<double>(), nmpc_["p99_ms"].get<double>(),
@@ -137,14 +151,18 @@ class LiveSession {
       n += std::snprintf(buf + n, sizeof buf - n, "last push: %.0f N x %.1f s at %.1f s: %s\n", last_push_->force_n,
                          last_push_->duration_s, last_push_->t_s, state);
     }
-    if (plant.fallen()) n += std::snprintf(buf + n, sizeof buf - n, "FELL at %.1f s\n", plant.fallTime());
+    if (plant.fallen()) n += std::snprintf(buf + n, sizeof buf - n, "FELL at %.1f s: R resets\n", plant.fallTime());
     if (t < note_until_) std::snprintf(buf + n, sizeof buf - n, "%s\n", note_.c_str());
     return buf;
   }
 
   const PlayCommand::Args& a_;
   Shared& shared_;
-  walking::Walking& controller_;
+  std::atomic<int>& stop_;
+  walking::Walking* controller_ = nullptr;
+  double offset_ = 0;
+  int run_ = 0;
+  bool reset_ = false;
   walking::PlayInput input_;
   std::vector<walking::InputEvent> script_;
   size_t next_event_ = 0;
@@ -214,29 +232,49 @@ std::optional<int> PlayCommand::run() const {
   s.walking.threaded = !a.lockstep;
   a.view.effects = a.effects;
   a.view.screenshot_dir = std::filesystem::path(a.out) / "play";
-  sim::Plant plant(s.model, s.plant);
-  walking::Walking controller(s.model, s.walking, s.plant.control_dt);
-  const auto columns = walking::runLogColumns(controller);
+  auto first = std::make_unique<walking::Walking>(s.model, s.walking, s.plant.control_dt);
+  const auto columns = walking::runLogColumns(*first);
   sim::PlayWindow window(s.model, columns, a.view);  // no display: DisplayError before any output
 
   Shared shared;
-  LiveSession session(a, shared, controller, script, shots, columns);
   std::atomic<int> stop{0};
+  std::atomic<bool> window_closed{false};
+  LiveSession session(a, shared, stop, script, shots, columns);
   walking::RunOptions o;
   o.command = "play";
-  o.duration_s = a.duration;
-  o.out = a.out;
   o.realtime = !a.lockstep;
   o.interrupt = &stop;
   o.pushes = s.pushes;
+  o.stop_after_fall_s = 1e9;  // a fallen robot stays on screen until R or the window's end
   o.before_tick = [&](sim::Plant& p, std::vector<sim::Push>& pushes) { session.beforeTick(p, pushes); };
   o.after_row = [&](const sim::Plant& p, const std::vector<double>& row) { session.afterRow(p, row); };
   o.extra = {{"play", {{"lockstep", a.lockstep}, {"style", a.style}, {"input", a.input.empty() ? Json() : Json(a.input)}}}};
+  std::vector<std::filesystem::path> folders;  // one run folder per reset: OUT, OUT/after_reset_1, ...
   Json summary;
   std::exception_ptr error;
   std::thread runner([&] {
     try {
-      summary = walking::run(plant, controller, o);
+      double t_offset = 0;
+      for (int run = 0; !window_closed; ++run) {
+        const std::filesystem::path out =
+            run == 0 ? std::filesystem::path(a.out) : std::filesystem::path(a.out) / ("after_reset_" + std::to_string(run));
+        s.walking.mann.duration = a.duration - t_offset;
+        auto controller = run == 0 ? std::move(first) : std::make_unique<walking::Walking>(s.model, s.walking, s.plant.control_dt);
+        sim::Plant plant(s.model, s.plant);
+        session.attach(*controller, t_offset, run);
+        o.out = out, o.duration_s = a.duration - t_offset;
+        summary = walking::run(plant, *controller, o);
+        const bool reset = session.takeReset();
+        summary["play"]["events"] = session.takeEvents();
+        summary["play"]["ended_by"] = reset ? "reset" : summary.contains("interrupted") ? "window" : "duration";
+        summary.erase("interrupted");
+        io::writeFileAtomically(out / "summary.json", summary.dump(2) + "\n");
+        walking::writeWalkReport(out);
+        folders.push_back(out);
+        t_offset += summary["sim_time_s"].get<double>();
+        if (!reset || t_offset >= a.duration) break;
+        stop = 0;
+      }
     } catch (...) {
       error = std::current_exception();
     }
@@ -270,21 +308,21 @@ std::optional<int> PlayCommand::run() const {
     shared.live.push_back(e);
   };
   const sim::ViewStats stats = window.run(cb, a.fps);
+  window_closed = true;
   stop = SIGINT;  // the window closed first: the run ends at its next tick
   cb.shot_taken();
   runner.join();
   if (error) std::rethrow_exception(error);
-  summary["play"]["events"] = session.events();
   summary["play"]["window"] = {{"frames", stats.frames}, {"fps_asked", a.fps},
-                               {"fps", stats.frames / std::max(summary["wall_time_s"].get<double>(), 1e-9)}, {"render_median_ms", stats.median_ms}, {"render_p99_ms", stats.p99_ms}};
-  summary["play"]["ended_by"] = summary.contains("interrupted") ? "window" : "duration";
-  summary.erase("interrupted");
-  io::writeFileAtomically(std::filesystem::path(a.out) / "summary.json", summary.dump(2) + "\n");
-  walking::writeWalkReport(a.out);
+                               {"fps", stats.frames / std::max(summary["wall_time_s"].get<double>(), 1e-9)},
+                               {"render_median_ms", stats.median_ms}, {"render_p99_ms", stats.p99_ms}};
+  summary["play"]["runs"] = folders.size();
+  io::writeFileAtomically(folders.back() / "summary.json", summary.dump(2) + "\n");
   std::cout << "play: " << summary["sim_time_s"].get<double>() << " s simulated, "
             << (summary["fell"].get<bool>() ? "FELL" : "no fall") << ", " << summary["pushes"].size()
             << " pushes, window " << stats.frames << " frames (render " << stats.median_ms << " ms median); run folder "
-            << a.out << "\n";
+            << folders.back().string() << (folders.size() > 1 ? " (the last of " + std::to_string(folders.size()) + ")" : "")
+            << "\n";
   return 0;
 }
 

@@ -95,6 +95,30 @@ TEST(Play, ScriptedInputWalksTurnsTakesADragPushAndStops) {
   EXPECT_LT(countPixels(io::readPng(out / "play" / "play_005000.png"), 0, 0, 640, 480, red), 20) << "no push at 5 s";
 }
 
+// R ends the run (a complete folder) and starts a new one from standing in OUT/after_reset_1, with the key still
+// held as its first command; the session's time goes on across it.
+TEST(Play, ResetStartsANewRunFolder) {
+  const fs::path dir = kTmp / "reset";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  std::ofstream(dir / "input.toml") << "[[event]]\nt = 1.0\nkey = \"w\"\naction = \"press\"\n"
+                                    << "[[event]]\nt = 4.0\nkey = \"r\"\n";
+  const std::string cmd = "xvfb-run -a -s '-screen 0 1280x1024x24' " + std::string(STYLEWALK_BINARY) +
+                          " play --lockstep --input " + (dir / "input.toml").string() + " --duration 7 --out " +
+                          (dir / "run").string() + " --width 320 --height 240 > " + (dir / "play.txt").string() + " 2>&1";
+  ASSERT_EQ(sh(cmd), 0) << cmd << "\n" << std::ifstream(dir / "play.txt").rdbuf();
+  const Json first = Json::parse(std::ifstream(dir / "run" / "summary.json"));
+  const Json second = Json::parse(std::ifstream(dir / "run" / "after_reset_1" / "summary.json"));
+  EXPECT_EQ(first["play"]["ended_by"], "reset");
+  EXPECT_NEAR(first["sim_time_s"].get<double>(), 4.0, 0.01);
+  EXPECT_EQ(second["play"]["ended_by"], "duration");
+  EXPECT_NEAR(second["sim_time_s"].get<double>(), 3.0, 0.01);
+  EXPECT_EQ(second["play"]["runs"], 2);
+  EXPECT_EQ(second["joystick_schedule"].back()["type"], "forward");  // the key still held
+  EXPECT_TRUE(fs::exists(dir / "run" / "report.md"));
+  EXPECT_TRUE(fs::exists(dir / "run" / "after_reset_1" / "report.md"));
+}
+
 TEST(Play, WithoutADisplayExitsWith2AndWritesNothing) {
   const fs::path out = kTmp / "nodisplay";
   fs::remove_all(out);
