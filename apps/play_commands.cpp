@@ -106,6 +106,7 @@ class LiveSession {
     const auto act = input_.apply(e, math::yawOf(plant.truth().base_quat.toRotationMatrix()));
     Json j = {{"t_s", t}};
     if (e.key.empty()) j["drag_px"] = {e.drag_px.x(), e.drag_px.y()}, j["body"] = e.body;
+    else if (e.key == "gamepad") j["motion"] = {e.motion.x(), e.motion.y()}, j["facing"] = {e.facing.x(), e.facing.y()};
     else j["key"] = e.key, j["press"] = e.press, j["ctrl"] = e.ctrl;
     if (act.joystick) {
       controller_->command(t, *act.joystick, kCommandRamp);
@@ -304,6 +305,13 @@ std::optional<int> PlayCommand::run() const {
   cb.drag = [&](const Eigen::Vector2d& px, double azimuth, double held, const std::string& body) {
     walking::InputEvent e;
     e.key.clear(), e.drag_px = px, e.camera_azimuth_deg = azimuth, e.held_s = held, e.body = body;
+    std::lock_guard lock(shared.m);
+    shared.live.push_back(e);
+  };
+  cb.sticks = [&](double lx, double ly, double rx) {
+    walking::InputEvent e;
+    const auto in = walking::gamepadJoystick(lx, ly, rx);
+    e.key = "gamepad", e.motion = in.motion, e.facing = in.facing;
     std::lock_guard lock(shared.m);
     shared.live.push_back(e);
   };

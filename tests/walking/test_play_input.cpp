@@ -105,3 +105,33 @@ TEST(JoystickSchedule, LiveCommandsReplaceTheFuture) {
   ASSERT_EQ(s.commands().size(), 2u);
   EXPECT_EQ(sw::generation::motionType(s.at(3.0)), "turn_left");
 }
+
+// A gamepad's sticks drive the joystick while off centre; the keys held take over when they are back.
+TEST(PlayInput, GamepadSticksOverrideTheKeysWhileOffCentre) {
+  const auto still = sw::walking::gamepadJoystick(0.1, -0.15, 0.19);  // inside the dead zone
+  EXPECT_EQ(sw::generation::motionType(still), "stop");
+  const auto turn = sw::walking::gamepadJoystick(0, -1, -1);  // stick forward, right stick to the left
+  EXPECT_NEAR(turn.motion.x(), 1, 1e-12);
+  EXPECT_NEAR(turn.facing.y(), 1, 1e-12);
+  EXPECT_EQ(sw::generation::motionType(turn), "turn_left");
+  sw::walking::PlayInput in;
+  in.apply(key("s"), 0);
+  InputEvent pad;
+  pad.key = "gamepad", pad.motion = turn.motion, pad.facing = turn.facing;
+  auto a = in.apply(pad, 0);
+  ASSERT_TRUE(a.joystick);
+  EXPECT_EQ(sw::generation::motionType(*a.joystick), "turn_left");
+  pad.motion = still.motion, pad.facing = still.facing;
+  a = in.apply(pad, 0);
+  ASSERT_TRUE(a.joystick);
+  EXPECT_EQ(sw::generation::motionType(*a.joystick), "backward");  // S still held
+  const auto dir = std::filesystem::temp_directory_path() / "stylewalk_play_input";
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / "pad.toml") << "[[event]]\nt = 2\nmotion = [0.5, 0]\nfacing = [0, 1]\n";
+  const auto events = sw::walking::readInputScript(dir / "pad.toml");
+  ASSERT_EQ(events.size(), 1u);
+  EXPECT_EQ(events[0].key, "gamepad");
+  EXPECT_DOUBLE_EQ(events[0].motion.x(), 0.5);
+  std::ofstream(dir / "pad_bad.toml") << "[[event]]\nt = 2\nmotion = [2, 0]\n";
+  EXPECT_THROW(sw::walking::readInputScript(dir / "pad_bad.toml"), sw::io::InputError);
+}

@@ -232,6 +232,34 @@ void onPlayButton(GLFWwindow* w, int button, int action, int mods) {
   onButton(w, button, action, mods);
 }
 
+// The first gamepad plugged in (GLFW's mapping database; looked for every frame, so one plugged in later is
+// found): its sticks when they move, its buttons as keys (LiveCallbacks). Returns its name, or "" for none.
+struct GamepadReader {
+  std::string poll(const LiveCallbacks& cb) {
+    for (int jid = GLFW_JOYSTICK_1; jid <= GLFW_JOYSTICK_LAST; ++jid) {
+      GLFWgamepadstate g;
+      if (!glfwJoystickIsGamepad(jid) || !glfwGetGamepadState(jid, &g)) continue;
+      const std::array<double, 3> axes = {g.axes[GLFW_GAMEPAD_AXIS_LEFT_X], g.axes[GLFW_GAMEPAD_AXIS_LEFT_Y],
+                                          g.axes[GLFW_GAMEPAD_AXIS_RIGHT_X]};
+      if (axes != axes_) cb.sticks(axes[0], axes[1], axes[2]), axes_ = axes;
+      const bool bumper = g.buttons[GLFW_GAMEPAD_BUTTON_LEFT_BUMPER];
+      const std::pair<int, const char*> keys[] = {
+          {GLFW_GAMEPAD_BUTTON_A, "space"},    {GLFW_GAMEPAD_BUTTON_START, "r"},   {GLFW_GAMEPAD_BUTTON_DPAD_UP, "1"},
+          {GLFW_GAMEPAD_BUTTON_DPAD_LEFT, "3"}, {GLFW_GAMEPAD_BUTTON_DPAD_DOWN, "5"}, {GLFW_GAMEPAD_BUTTON_DPAD_RIGHT, "7"}};
+      for (const auto& [button, key] : keys) {
+        const bool down = g.buttons[button] == GLFW_PRESS;
+        if (down != (buttons_[button] != 0)) cb.key(key, down, bumper);
+        buttons_[button] = down;
+      }
+      const char* name = glfwGetGamepadName(jid);
+      return name ? name : "gamepad";
+    }
+    return "";
+  }
+  std::array<double, 3> axes_ = {0, 0, 0};
+  std::array<unsigned char, GLFW_GAMEPAD_BUTTON_LAST + 1> buttons_{};
+};
+
 double percentile(std::vector<double> v, double q) {
   if (v.empty()) return 0;
   const auto k = v.begin() + static_cast<long>(q * (v.size() - 1));
@@ -338,10 +366,12 @@ ViewStats PlayWindow::run(const LiveCallbacks& cb, double fps) {
   glfwSetScrollCallback(win, onScroll);
   glfwSwapInterval(0);  // paced below, not by the display
   LiveFrame frame;
+  GamepadReader gamepad;
   std::vector<double> pass_ms;
   const auto period = std::chrono::duration<double>(1.0 / fps);
   auto next = std::chrono::steady_clock::now();
   while (!glfwWindowShouldClose(win) && !s.quit) {
+    const std::string pad = gamepad.poll(cb);
     if (cb.frame(frame)) w.log.setLive(frame.row, frame.preview);
     const auto pass0 = std::chrono::steady_clock::now();
     w.log.setState(0, w.d.get());
@@ -353,8 +383,8 @@ ViewStats PlayWindow::run(const LiveCallbacks& cb, double fps) {
     mjr_render(vp, &w.window.scn, &w.window.con);
     if (s.hud) {
       mjr_overlay(mjFONT_NORMAL, mjGRID_TOPLEFT, vp, frame.hud.c_str(), nullptr, &w.window.con);
-      mjr_overlay(mjFONT_NORMAL, mjGRID_BOTTOMLEFT, vp, "keys", "WASD QE space, Ctrl+1-8 push, F C Z G X P H V, esc",
-                  &w.window.con);
+      mjr_overlay(mjFONT_NORMAL, mjGRID_BOTTOMLEFT, vp, pad.empty() ? "keys" : pad.c_str(),
+                  "WASD QE space, Ctrl+1-8 push, F C Z G X P H V, esc", &w.window.con);
     }
     glFinish();
     pass_ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - pass0).count());

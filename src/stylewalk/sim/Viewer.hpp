@@ -58,6 +58,9 @@ struct LiveCallbacks {
   // a key pressed or let go (names as walking::PlayInput takes them), and a Ctrl+drag on a body let go
   std::function<void(const std::string& key, bool press, bool ctrl)> key;
   std::function<void(const Eigen::Vector2d& drag_px, double camera_azimuth_deg, double held_s, const std::string& body)> drag;
+  // a gamepad's sticks when they move (left x, left y, right x; -1..1, y down); its buttons come as keys: A
+  // "space", Start "r", the d-pad with the left bumper Ctrl+"1" (up), "3" (left), "5" (down), "7" (right)
+  std::function<void(double left_x, double left_y, double right_x)> sticks;
 };
 
 class PlayWindow {

@@ -20,6 +20,7 @@ bool isDigit(const std::string& k) { return k.size() == 1 && k[0] >= '1' && k[0]
 }  // namespace
 
 generation::JoystickInput PlayInput::joystick() const {
+  if (gamepad_) return *gamepad_;
   const auto on = [&](const char* a, const char* b) { return held_.count(a) || held_.count(b); };
   generation::JoystickInput in;
   in.motion = {double(on("w", "up")) - double(on("s", "down")), double(on("a", "left")) - double(on("d", "right"))};
@@ -41,6 +42,15 @@ InputActions PlayInput::apply(const InputEvent& e, double heading_yaw) {
     p.body = e.body;
     p.label = "drag";
     a.push = p;
+    return a;
+  }
+  if (e.key == "gamepad") {
+    const generation::JoystickInput before = joystick();
+    generation::JoystickInput in;
+    in.motion = e.motion, in.facing = e.facing.normalized();
+    if (in == generation::JoystickInput{}) gamepad_.reset();
+    else gamepad_ = in;
+    if (!(joystick() == before)) a.joystick = joystick();
     return a;
   }
   if (!e.press) {
@@ -66,6 +76,16 @@ InputActions PlayInput::apply(const InputEvent& e, double heading_yaw) {
   return a;
 }
 
+generation::JoystickInput gamepadJoystick(double left_x, double left_y, double right_x) {
+  const auto dead = [](double v) { return std::abs(v) < 0.2 ? 0.0 : (v - std::copysign(0.2, v)) / 0.8; };
+  generation::JoystickInput in;
+  in.motion = {-dead(left_y), -dead(left_x)};
+  if (in.motion.norm() > 1) in.motion.normalize();
+  const double angle = -dead(right_x) * std::numbers::pi / 2;
+  in.facing = {std::cos(angle), std::sin(angle)};
+  return in;
+}
+
 Eigen::Vector2d dragForce(const Eigen::Vector2d& drag_px, double azimuth_deg) {
   const double az = azimuth_deg * std::numbers::pi / 180;
   const Eigen::Vector2d forward(std::cos(az), std::sin(az)), right(std::sin(az), -std::cos(az));
@@ -89,7 +109,8 @@ std::vector<InputEvent> readInputScript(const std::filesystem::path& file) {
     const auto* e = (*events)[i].as_table();
     if (!e) fail("not a table");
     for (const auto& [k, v] : *e)
-      if (!std::set<std::string>{"t", "key", "action", "ctrl", "drag", "body", "held", "azimuth"}.count(std::string(k.str())))
+      if (!std::set<std::string>{"t", "key", "action", "ctrl", "drag", "body", "held", "azimuth", "motion", "facing"}
+               .count(std::string(k.str())))
         fail("unknown key '" + std::string(k.str()) + "'");
     InputEvent ev;
     const auto time = (*e)["t"].value<double>();
@@ -103,6 +124,19 @@ std::vector<InputEvent> readInputScript(const std::filesystem::path& file) {
       ev.body = (*e)["body"].value_or(std::string("chest"));
       ev.held_s = (*e)["held"].value_or(0.2);
       ev.camera_azimuth_deg = (*e)["azimuth"].value_or(150.0);
+      out.push_back(ev);
+      continue;
+    }
+    if (const auto* motion = (*e)["motion"].as_array()) {
+      const auto pair = [&](const toml::array* v, const char* name) {
+        if (!v || v->size() != 2 || !(*v)[0].is_number() || !(*v)[1].is_number())
+          fail(std::string("'") + name + "' must be [x, y]");
+        return Eigen::Vector2d((*v)[0].value<double>().value(), (*v)[1].value<double>().value());
+      };
+      ev.key = "gamepad";
+      ev.motion = pair(motion, "motion");
+      if ((*e)["facing"]) ev.facing = pair((*e)["facing"].as_array(), "facing");
+      if (ev.motion.norm() > 1 + 1e-9 || ev.facing.norm() < 1e-9) fail("'motion' must lie in the unit disc, 'facing' be non-zero");
       out.push_back(ev);
       continue;
     }
