@@ -86,6 +86,7 @@ Json stepSummary(const std::vector<Landing>& landings) {
 GenerateCommand::GenerateCommand(CLI::App& app) {
   auto* c = cmd_ = app.add_subcommand("generate", "generate walking with the MANN from a joystick (no physics)");
   c->add_option("--joystick", a_.joystick, "forward, backward, left, right, stop, spot-left, spot-right, random:SEED or a schedule SCHEDULE.toml");
+  c->add_option("--style", a_.style, "walking style (generation.style): one of the model's (an unknown one lists them)");
   c->add_option("--duration", a_.duration, "robot time to generate, s")->check(kDuration & CLI::PositiveNumber);
   c->add_option("--out", a_.out, "output folder: log.csv, summary.json, render/")->required();
   c->add_option("--model", a_.model, "MANN model file (default: the config's planner.mann.model, else models/mann/default.mann)");
@@ -97,7 +98,8 @@ std::optional<int> GenerateCommand::run() const {
   if (!cmd_->parsed()) return std::nullopt;
   // everything is read and checked before any output
   io::Config config = a_.config.empty() ? io::Config{} : io::Config::fromFile(a_.config);
-  const auto p = gen::MannGeneratorParams::fromConfig(config);
+  auto p = gen::MannGeneratorParams::fromConfig(config);
+  if (!a_.style.empty()) p.style = a_.style;
   const auto model_param = walking::MannPlannerParams::fromConfig(config).model;  // as `walk` reads it
   acceptEveryKey(config);  // one config file serves every subcommand
   config.rejectUnknown();
@@ -157,6 +159,7 @@ std::optional<int> GenerateCommand::run() const {
   Json summary = {{"command", "generate"},
                   {"model", std::filesystem::absolute(model_file).string()},
                   {"joystick", a_.joystick},
+                  {"style", p.style},
                   {"joystick_schedule", schedule.toJson(last.t)},
                   {"tracking", tracker.summary()},
                   {"duration_s", last.t},

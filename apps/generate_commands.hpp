@@ -17,7 +17,7 @@ class GenerateCommand {
 
  private:
   struct Args {
-    std::string joystick = "forward", out, model, config;
+    std::string joystick = "forward", out, model, config, style;
     double duration = 10;
     bool no_render = false;
   };

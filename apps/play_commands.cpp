@@ -26,7 +26,6 @@ namespace {
 
 using Json = nlohmann::json;
 
-const std::vector<std::string> kStyles = {"normal"};  // what the shipped network walks
 constexpr double kFrameInterval = 1.0 / 30;  // s of simulated time between the frames handed to the window
 constexpr double kCommandRamp = 0.5;         // s from one joystick command to the next
 constexpr double kSurvival = 10.0;           // s after a push without a fall: survived (as the summary judges)
@@ -119,8 +118,7 @@ class LiveSession {
       last_push_ = p;
       j["push"] = {{"force_n", p.force_n}, {"duration_s", p.duration_s}, {"dir_deg", p.dir_deg}, {"body", p.body}};
     }
-    if (act.style) note(t, *act.style == 1 ? "style normal" : "style " + std::to_string(*act.style) +
-                                                              ": not trained yet (the network walks one style: normal)");
+    if (act.style) note(t, "style " + std::to_string(*act.style) + ": changing style while walking is not built yet (--style)");
     events_.push_back(j);
     if (act.reset) reset_ = true, stop_ = SIGINT;  // the run ends at the next tick; a new one starts
   }
@@ -201,7 +199,9 @@ PlayCommand::PlayCommand(CLI::App& app) {
   cmd_->add_option("--out", a_.out, "run folder written (log.csv, summary.json, report.md); default out/play");
   cmd_->add_option("--config", a_.config, "TOML configuration (keys documented in config/default.toml)");
   cmd_->add_option("--adjust", a_.adjust, "trajectory adjustment: mpc (default) or rhp")->check(CLI::IsMember({"mpc", "rhp"}));
-  cmd_->add_option("--style", a_.style, "walking style (the shipped network: normal)");
+  cmd_->add_option("--style", a_.style, "walking style (generation.style): one of the model's (an unknown one lists them)");
+  cmd_->add_option("--model", a_.model, "MANN model file (default: planner.mann.model of the config, else the shipped one)")
+      ->check(CLI::ExistingFile);
   cmd_->add_option("--input", a_.input, "scripted input: [[event]] t = S, key = W, action = press|release|tap, "
                                         "ctrl = true; or drag = [dx, dy] (px), body, held (docs/cli.md)")
       ->check(CLI::ExistingFile);
@@ -220,9 +220,10 @@ PlayCommand::PlayCommand(CLI::App& app) {
 std::optional<int> PlayCommand::run() const {
   if (!cmd_->parsed()) return std::nullopt;
   Args a = a_;
-  if (std::find(kStyles.begin(), kStyles.end(), a.style) == kStyles.end())
-    throw io::InputError("--style: unknown style '" + a.style + "' (known: normal)");
   Setup s = loadSetup(a.config, {}, {});
+  if (!a.style.empty()) s.walking.mann.generator.style = a.style;
+  if (!a.model.empty()) s.walking.mann.model = a.model;
+  a.style = s.walking.mann.generator.style;
   const auto script = a.input.empty() ? std::vector<walking::InputEvent>{} : walking::readInputScript(a.input);
   if (!script.empty() && cmd_->count("--duration") == 0) a.duration = script.back().t + 5;
   const auto shots = parseTimes(a.screenshots, "--screenshots");

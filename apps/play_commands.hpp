@@ -18,7 +18,7 @@ class PlayCommand {
   std::optional<int> run() const;
 
   struct Args {
-    std::string out = "out/play", config, adjust = "mpc", style = "normal", input, screenshots;
+    std::string out = "out/play", config, adjust = "mpc", style, model, input, screenshots;
     double duration = 3600;  // s
     double fps = 30;         // window frames per second, at most
     bool lockstep = false;

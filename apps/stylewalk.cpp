@@ -113,6 +113,7 @@ struct WalkArgs {
   std::string adjust;    // empty: adjustment.mode of the config (default none)
   std::string joystick;  // empty: planner.mann.joystick of the config
   std::string model;     // empty: planner.mann.model of the config
+  std::string style;     // empty: generation.style of the config
   bool realtime = false; // pace to the wall clock, the NMPC in its own thread
   bool no_report = false; // log and summary only (the sweep's cases)
 };
@@ -128,6 +129,7 @@ nlohmann::json walkAndReport(const WalkArgs& a, const std::string& command, cons
     s.walking.adjust = sw::walking::AdjustMode::Mpc;
   if (!a.joystick.empty()) s.walking.mann.joystick = a.joystick;
   if (!a.model.empty()) s.walking.mann.model = a.model;
+  if (!a.style.empty()) s.walking.mann.generator.style = a.style;
   s.walking.threaded = a.realtime;
   sw::sim::Plant plant(s.model, s.plant);
   sw::walking::Walking controller(s.model, s.walking, s.plant.control_dt);
@@ -278,6 +280,7 @@ int main(int argc, char** argv) {
                        "segments) or a schedule SCHEDULE.toml (times from the start)");
   walk_cmd->add_option("--model", walk_args.model, "mann: MANN model file (default models/mann/default.mann)")
       ->check(CLI::ExistingFile);
+  walk_cmd->add_option("--style", walk_args.style, "mann: walking style (generation.style): one of the model's");
   walk_cmd->add_option("--adjust", walk_args.adjust)->check(CLI::IsMember(sw::walking::adjustModeNames()));
   walk_cmd->get_option("--adjust")->description(
       "trajectory adjustment: none, mpc (measured feedback), rhp (receding-horizon planner) or timing (mpc with "
@@ -298,6 +301,8 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"mpc", "rhp"}));
   demo_cmd->add_option("--joystick", demo_args.walk.joystick,
                        "instead of the experiment's schedule: a preset, random:SEED or a schedule SCHEDULE.toml");
+  demo_cmd->add_option("--style", demo_args.walk.style, "walking style (generation.style): one of the model's");
+  demo_cmd->add_option("--model", demo_args.walk.model, "MANN model file (default: the experiment's)")->check(CLI::ExistingFile);
   demo_cmd->add_flag("--realtime", demo_args.walk.realtime,
                      "pace the simulation to the wall clock (real-time factor 1), the NMPC in its own thread");
 

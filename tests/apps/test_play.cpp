@@ -135,5 +135,5 @@ TEST(Play, WithoutADisplayExitsWith2AndWritesNothing) {
   EXPECT_EQ(WEXITSTATUS(style), 2);
   std::stringstream why_style;
   why_style << std::ifstream(text).rdbuf();
-  EXPECT_NE(why_style.str().find("known: normal"), std::string::npos) << why_style.str();
+  EXPECT_NE(why_style.str().find("not one the model walks (normal)"), std::string::npos) << why_style.str();
 }

@@ -3,6 +3,8 @@
 // z = O(1): joints around the initial walking posture, the base walking forward at `speed` and turning at
 // `yaw_rate`. Not a walking model: enough to exercise the autoregression's plumbing deterministically.
 #include <random>
+#include <string>
+#include <vector>
 
 #include "stylewalk/generation/Mann.hpp"
 #include "stylewalk/generation/MannFeatures.hpp"
@@ -15,6 +17,7 @@ struct TestModelOptions {
   float joint_std = 0.05f, base_std = 0.02f;  // spread of the outputs
   int hidden = 32;                     // expert width (the authors: 512)
   unsigned seed = 3;
+  std::vector<std::string> styles;     // a style-conditioned model's style_<name> inputs (named layout)
 };
 
 inline generation::MannWeights testMannWeights(const TestModelOptions& o = {}) {
@@ -26,7 +29,7 @@ inline generation::MannWeights testMannWeights(const TestModelOptions& o = {}) {
     for (int i = 0; i < m.size(); ++i) m.data()[i] = a * u(rng);
     return m;
   };
-  const int in = g::kInputSize, out = g::kOutputSize, k = 4, gh = 16, eh = o.hidden;
+  const int in = g::kInputSize + static_cast<int>(o.styles.size()), out = g::kOutputSize, k = 4, gh = 16, eh = o.hidden;
   const auto layer = [&](int rows, int cols, int per) {
     return g::MannLayer{fill(rows, cols, std::sqrt(6.0f / float(rows / per + cols))), fill(rows, 1, 0.1f).col(0)};
   };
@@ -53,6 +56,14 @@ inline generation::MannWeights testMannWeights(const TestModelOptions& o = {}) {
   w.y_mean[g::kOutBaseVelocity] = float(o.speed);
   w.y_mean[g::kOutBaseVelocity + 2] = float(o.yaw_rate);
   w.y_std[g::kOutBaseVelocity + 2] = o.base_std * 0.1f;
+  if (!o.styles.empty()) {  // the names checkMannLayout reads, and the style inputs
+    w.input_names.assign(g::kInputSize, "x");
+    w.input_names[0] = "base_pos_x_0", w.input_names[g::kInFacing] = "facing_x_0";
+    w.input_names[g::kInVelocity] = "base_vel_x_0";
+    w.input_names[g::kInJoints] = "s_" + std::string(robot::kJointNames[0]);
+    w.input_names[g::kInJoints + robot::kJoints] = "ds_" + std::string(robot::kJointNames[0]);
+    for (const auto& s : o.styles) w.input_names.push_back(g::kStyleInput + s);
+  }
   return w;
 }
 

@@ -45,6 +45,33 @@ TEST(MannAutoregression, RejectsAModelOfAnotherLayout) {
   EXPECT_THROW(gen::MannAutoregression(small, model(), {}), io::InputError);
 }
 
+// A style-conditioned model walks the style asked for: its style inputs are that style's one-hot vector; a style
+// it lacks is an error that lists the ones it has. A model of one style walks "normal" only.
+TEST(MannAutoregression, StyleInputsAreTheStyleAskedFor) {
+  test::TestModelOptions o;
+  o.styles = {"normal", "elderly", "active"};
+  gen::MannAutoregression net(test::testMannWeights(o), model(), {});
+  ASSERT_EQ(net.styles(), o.styles);
+  net.setStyleWeights(net.styleWeights("elderly"));
+  auto x = net.initialState(robot::initialPosture(), standingBase());
+  net.step(x, gen::desiredTrajectory({}, gen::joystickPreset("forward")));
+  EXPECT_EQ(net.lastInput().size(), gen::kInputSize + 3);
+  EXPECT_EQ(net.lastInput().tail(3), Eigen::Vector3f(0, 1, 0));
+  try {
+    net.styleWeights("bouncy");
+    FAIL() << "no error";
+  } catch (const io::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("normal, elderly, active"), std::string::npos) << e.what();
+  }
+  gen::MannAutoregression plain(test::testMannWeights(), model(), {});
+  EXPECT_TRUE(plain.styles().empty());
+  EXPECT_EQ(plain.styleWeights("normal").size(), 0);
+  EXPECT_THROW(plain.styleWeights("elderly"), io::InputError);
+  auto p = params(1.0);
+  p.style = "youthful";
+  EXPECT_THROW(gen::MannTrajectoryGenerator(test::testMannWeights(o), model(), p), io::InputError);
+}
+
 TEST(MannAutoregression, RejectsAnInferenceThreadCountOutOfRange) {
   for (const char* bad : {"0", "9"}) {
     auto c = io::Config::fromString(std::string("[generation]\ninference_threads = ") + bad + "\n");

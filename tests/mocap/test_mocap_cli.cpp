@@ -78,6 +78,20 @@ TEST(MocapCli, DatasetOfAFolder) {
   const auto e = io::readDataset(out.string() + "_elderly");
   ASSERT_EQ(e.clips.size(), 1u);
   EXPECT_EQ(e.clips[0].style, "elderly");
+  // A style-conditioned dataset: one style_<name> input per style, 1 on its own clips; other styles left out.
+  std::ofstream(in.string() + "_styles.toml") << "[mocap.dataset]\nstyles = \"elderly,active\"\nmirror = false\n";
+  const auto [st3, text3] = runStylewalk("dataset " + in.string() + " --config " + in.string() + "_styles.toml --out " +
+                                             out.string() + "_styles",
+                                         in.string() + ".log");
+  ASSERT_EQ(st3, 0) << text3;
+  const auto c = io::readDataset(out.string() + "_styles");
+  ASSERT_EQ(c.inputSize(), 126);
+  EXPECT_EQ(c.input_names[124], "style_elderly");
+  EXPECT_EQ(c.input_names[125], "style_active");
+  ASSERT_EQ(c.clips.size(), 1u);  // the elderly clip; no active one in the folder, the normal ones left out
+  EXPECT_EQ(c.X(c.clips[0].first, 124), 1.0f);
+  EXPECT_EQ(c.X(c.clips[0].first, 125), 0.0f);
+  EXPECT_EQ(readJson(fs::path(out.string() + "_styles") / "summary.json")["clips_of_other_styles"], 3);
 }
 
 // Must-show: a malformed BVH in the folder: non-zero exit, the file and the line, no dataset left behind.

@@ -1,7 +1,9 @@
 #include "stylewalk/generation/Autoregression.hpp"
 
+#include <algorithm>
 #include <cmath>
 
+#include "stylewalk/io/Config.hpp"
 #include "stylewalk/math/SO3.hpp"
 
 
@@ -47,9 +49,28 @@ MannAutoregression::MannAutoregression(MannWeights weights, const robot::MjModel
       chest_(model_.frame("chest")),
       root_(model_.frame("root_link")),
       sole_{model_.frame("l_sole"), model_.frame("r_sole")},
-      input_(kInputSize) {
+      input_(Eigen::VectorXf::Zero(mann_.weights().inputSize())),
+      styles_(mannStyles(mann_.weights())) {
+  if (!styles_.empty()) setStyleWeights(styleWeights(styles_.front()));
   const double x = p.foot_corner_x, y = p.foot_corner_y;
   corners_ = {Eigen::Vector3d(x, y, 0), Eigen::Vector3d(x, -y, 0), Eigen::Vector3d(-x, y, 0), Eigen::Vector3d(-x, -y, 0)};
+}
+
+Eigen::VectorXf MannAutoregression::styleWeights(const std::string& name) const {
+  const auto it = std::find(styles_.begin(), styles_.end(), name);
+  if (it == styles_.end() && !(styles_.empty() && name == kDefaultStyle)) {
+    std::string known;
+    for (const auto& s : styles_.empty() ? std::vector<std::string>{kDefaultStyle} : styles_) known += (known.empty() ? "" : ", ") + s;
+    throw io::InputError("style '" + name + "' is not one the model walks (" + known + ")");
+  }
+  Eigen::VectorXf w = Eigen::VectorXf::Zero(static_cast<long>(styles_.size()));
+  if (it != styles_.end()) w[it - styles_.begin()] = 1;
+  return w;
+}
+
+void MannAutoregression::setStyleWeights(const Eigen::VectorXf& weights) {
+  if (weights.size() != static_cast<long>(styles_.size())) throw std::logic_error("style weights of another model");
+  input_.tail(weights.size()) = weights;
 }
 
 AutoregressiveState MannAutoregression::initialState(const robot::JointVector& s, const Eigen::Isometry3d& base) {
@@ -97,7 +118,7 @@ void MannAutoregression::step(AutoregressiveState& x, const DesiredTrajectory& d
               unchanged(input_, x.previous_input, kInVelocity, kInFacing, tol) &&
               unchanged(input_, x.previous_input, kInJoints, robot::kJoints, tol) &&
               unchanged(input_, x.previous_input, kInJoints + robot::kJoints, robot::kJoints, tol);
-  x.previous_input = input_;
+  x.previous_input = input_.head<kInputSize>();
   const Eigen::VectorXf& y = mann_.predict(input_);
 
   for (int i = 0; i < kFuturePoints; ++i) {

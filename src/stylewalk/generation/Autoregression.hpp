@@ -82,6 +82,12 @@ class MannAutoregression {
   const robot::RobotModel& model() const { return model_; }
   // The network input of the last step (dataset units).
   const Eigen::VectorXf& lastInput() const { return input_; }
+  // The styles of a style-conditioned model (empty: one style, kDefaultStyle) and the one it walks: every
+  // step's style inputs are `weights` (one per style; a one-hot vector, or a blend while changing style).
+  const std::vector<std::string>& styles() const { return styles_; }
+  void setStyleWeights(const Eigen::VectorXf& weights);
+  // The one-hot weights of style `name`; throws io::InputError listing the model's styles for another name.
+  Eigen::VectorXf styleWeights(const std::string& name) const;
 
  private:
   void buildInput(const AutoregressiveState& x, const DesiredTrajectory& d);
@@ -96,6 +102,7 @@ class MannAutoregression {
   robot::Frame chest_, root_, sole_[2];
   std::array<Eigen::Vector3d, 4> corners_;
   Eigen::VectorXf input_;
+  std::vector<std::string> styles_;
   robot::Jacobian J_, A_;
 };
 

@@ -7,11 +7,20 @@
 
 namespace stylewalk::generation {
 
+std::vector<std::string> mannStyles(const MannWeights& w) {
+  std::vector<std::string> styles;
+  for (size_t i = kInputSize; i < w.input_names.size(); ++i)
+    if (w.input_names[i].rfind(kStyleInput, 0) == 0) styles.push_back(w.input_names[i].substr(std::string(kStyleInput).size()));
+  return styles;
+}
+
 void checkMannLayout(const MannWeights& w, const std::string& origin) {
-  if (w.inputSize() != kInputSize || w.outputSize() != kOutputSize) {
+  const int styles = static_cast<int>(mannStyles(w).size());
+  if (w.inputSize() != kInputSize + styles || w.outputSize() != kOutputSize) {
     throw io::InputError(origin + ": the model has " + std::to_string(w.inputSize()) + " inputs and " +
                          std::to_string(w.outputSize()) + " outputs; the generation needs " +
-                         std::to_string(kInputSize) + " and " + std::to_string(kOutputSize));
+                         std::to_string(kInputSize) + " (and one style_<name> per style) and " +
+                         std::to_string(kOutputSize));
   }
   const std::string s0 = "s_" + std::string(robot::kJointNames[0]), d0 = "ds_" + std::string(robot::kJointNames[0]);
   const std::pair<int, const char*> in[] = {{0, "base_pos_x_0"}, {kInFacing, "facing_x_0"},

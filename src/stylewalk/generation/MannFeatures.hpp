@@ -6,7 +6,7 @@
 //    chest and root x axes projected on the ground;
 //  * 12 points at t + 0.2 s * i, i = -5 .. 6 (every 10th frame at 50 Hz): six past and present, six future;
 //  * input  (124) = positions | facing directions | velocities of the 12 points (x, y interleaved), in the
-//                   facing frame of t | s_t (26) | ds_t (26);
+//                   facing frame of t | s_t (26) | ds_t (26); a style-conditioned model has one more per style;
 //  * output  (91) = the 6 future points of t+1 (positions | facing | velocities, frame of t+1) | s_{t+1} |
 //                   ds_{t+1} | base velocity at t+1 (vx, vy in its facing frame, yaw rate).
 #include <string>
@@ -46,5 +46,11 @@ inline Eigen::Matrix2d toFacingFrame(const Eigen::Vector2d& d) {
 // naming `origin`. Models without names (tests) pass on the sizes.
 struct MannWeights;
 void checkMannLayout(const MannWeights& w, const std::string& origin);
+
+// A style-conditioned model's styles: the names of its inputs style_<name> after the 124 (one 1, the rest 0:
+// the style it walks). Empty: a model of one style.
+inline constexpr const char* kStyleInput = "style_";
+std::vector<std::string> mannStyles(const MannWeights& w);
+inline constexpr const char* kDefaultStyle = "normal";  // what a model without style inputs walks
 
 }  // namespace stylewalk::generation

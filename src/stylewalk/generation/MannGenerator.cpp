@@ -35,6 +35,7 @@ MannGeneratorParams MannGeneratorParams::fromConfig(io::Config& c) {
   p.min_swing_time = g.number("min_swing_time", p.min_swing_time, 0, 1);
   p.joystick = JoystickParams::fromConfig(c);
   p.command_reference = g.path("command_reference", p.command_reference);  // "": none
+  p.style = g.string("style", p.style);
   p.validate();
   return p;
 }
@@ -62,6 +63,11 @@ MannTrajectoryGenerator::MannTrajectoryGenerator(MannWeights weights, const robo
                                                  const MannGeneratorParams& p, const std::string& origin)
     : p_(p), net_(std::move(weights), model, p.autoregression, origin) {
   p_.validate();
+  try {
+    net_.setStyleWeights(net_.styleWeights(p.style));
+  } catch (const io::InputError& e) {
+    throw io::InputError("generation.style: " + std::string(e.what()) + " (" + origin + ")");
+  }
 }
 
 GenerationState MannTrajectoryGenerator::initialState(const robot::JointVector& s, const Eigen::Isometry3d& base,

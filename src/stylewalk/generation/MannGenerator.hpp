@@ -43,6 +43,8 @@ struct MannGeneratorParams {
   double min_step_yaw = 0.15;     // rad
   double min_swing_time = 0.1;    // s of network time
   JoystickParams joystick;
+  // the style walked: one of a style-conditioned model's (mannStyles), or "normal" for a model of one style
+  std::string style = kDefaultStyle;
   // what each command should give (the tracking's reference: `stylewalk dataset` writes it); empty: none
   std::filesystem::path command_reference = defaultCommandReferencePath();
   static MannGeneratorParams fromConfig(io::Config& c);  // keys generation.*
@@ -93,6 +95,7 @@ class MannTrajectoryGenerator {
   // One horizon from x0 with the joystick held; `out` is reused (no allocation once it has its size).
   void generate(const GenerationState& x0, const JoystickInput& joystick, GeneratedTrajectory& out);
   const MannGeneratorParams& params() const { return p_; }
+  const std::vector<std::string>& styles() const { return net_.styles(); }  // empty: one style
 
  private:
   void advance(GenerationState& x, const DesiredTrajectory& d, std::array<control::ContactSequence, 2>& feet);

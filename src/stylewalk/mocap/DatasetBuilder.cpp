@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <set>
+#include <sstream>
 #include <thread>
 
 #include "stylewalk/io/Progress.hpp"
@@ -22,6 +23,9 @@ DatasetParams DatasetParams::fromConfig(io::Config& c) {
   p.contact_height = g.number("contact_height", p.contact_height, 0.0, 0.1);
   p.mirror = g.boolean("mirror", p.mirror);
   p.reverse_forward = g.boolean("reverse_forward", p.reverse_forward);
+  std::stringstream styles(g.string("styles", ""));  // comma-separated
+  for (std::string s; std::getline(styles, s, ',');)
+    if (!s.empty()) p.styles.push_back(s);
   p.threads = g.integer("threads", p.threads, 1, 64);
   return p;
 }
@@ -142,14 +146,21 @@ ClipResult processClip(Retargeter& r, const Mirror& mirror, const ClipSource& c,
 bool isValidation(int i, double f) { return std::floor((i + 1) * f) > std::floor(i * f); }
 
 void addClip(io::Dataset& d, robot::RobotModel& model, const RobotMotion& m, const ClipSource& c, bool validation,
-             bool mirrored, bool reversed = false) {
+             const std::vector<std::string>& styles, bool mirrored, bool reversed = false) {
   io::DatasetClip clip;
   clip.name = c.name + (reversed ? kReversedSuffix : "") + (mirrored ? "_mirrored" : "");
   clip.style = c.style;
   clip.first = d.samples();
   clip.validation = validation;
   clip.mirrored = mirrored;
-  appendFeatures(model, m, d.X, d.Y);
+  io::FeatureMatrix X(0, kInputSize), Y(0, kOutputSize);
+  appendFeatures(model, m, X, Y);
+  const long r0 = d.X.rows(), n = X.rows();
+  d.X.conservativeResize(r0 + n, d.X.cols());
+  d.Y.conservativeResize(r0 + n, d.Y.cols());
+  d.X.block(r0, 0, n, kInputSize) = X;
+  d.Y.block(r0, 0, n, kOutputSize) = Y;
+  for (size_t k = 0; k < styles.size(); ++k) d.X.col(kInputSize + static_cast<long>(k)).tail(n).setConstant(styles[k] == c.style);
   clip.count = d.samples() - clip.first;
   if (clip.count > 0) d.clips.push_back(clip);
 }
@@ -175,6 +186,7 @@ nlohmann::json provenance(const std::vector<ClipSource>& clips, const DatasetPar
           {"window_offsets_s", {-1.0, -0.8, -0.6, -0.4, -0.2, 0.0, 0.2, 0.4, 0.6, 0.8, 1.0, 1.2}},
           {"mirrored", dp.mirror},
           {"reverse_forward", dp.reverse_forward},
+          {"styles", dp.styles},
           {"validation_fraction", dp.validation_fraction},
           {"licences", licences},
           {"non_commercial", licences.count("CC BY-NC 4.0") > 0},
@@ -184,10 +196,13 @@ nlohmann::json provenance(const std::vector<ClipSource>& clips, const DatasetPar
 
 }  // namespace
 
-DatasetBuild buildDataset(const std::vector<ClipSource>& clips, const robot::MjModelPtr& model,
+DatasetBuild buildDataset(const std::vector<ClipSource>& all_clips, const robot::MjModelPtr& model,
                           const RetargetParams& rp, const DatasetParams& dp, const std::string& command,
                           std::ostream* progress) {
   const auto t0 = std::chrono::steady_clock::now();
+  std::vector<ClipSource> clips;  // of the styles asked for (all of them without)
+  for (const auto& c : all_clips)
+    if (dp.styles.empty() || std::count(dp.styles.begin(), dp.styles.end(), c.style)) clips.push_back(c);
   std::vector<ClipResult> results(clips.size());
   std::atomic<int> next{0}, done{0};
   std::exception_ptr error;
@@ -216,18 +231,20 @@ DatasetBuild buildDataset(const std::vector<ClipSource>& clips, const robot::MjM
   DatasetBuild b;
   auto& d = b.dataset;
   d.input_names = inputNames();
+  for (const auto& s : dp.styles) d.input_names.push_back(kStyleInputPrefix + s);
   d.output_names = outputNames();
-  d.X.resize(0, kInputSize);
+  d.X.resize(0, kInputSize + static_cast<long>(dp.styles.size()));
   d.Y.resize(0, kOutputSize);
   robot::RobotModel fk(model);
   MotionQuality worst;
   long source_frames = 0, motion_frames = 0;
   for (size_t i = 0; i < clips.size(); ++i) {
     const bool val = isValidation(static_cast<int>(i), dp.validation_fraction);
-    addClip(d, fk, results[i].motion, clips[i], val, false);
-    if (dp.mirror) addClip(d, fk, results[i].mirrored, clips[i], val, true);
-    if (results[i].reversed.size() > 0) addClip(d, fk, results[i].reversed, clips[i], val, false, true);
-    if (results[i].reversed_mirrored.size() > 0) addClip(d, fk, results[i].reversed_mirrored, clips[i], val, true, true);
+    addClip(d, fk, results[i].motion, clips[i], val, dp.styles, false);
+    if (dp.mirror) addClip(d, fk, results[i].mirrored, clips[i], val, dp.styles, true);
+    if (results[i].reversed.size() > 0) addClip(d, fk, results[i].reversed, clips[i], val, dp.styles, false, true);
+    if (results[i].reversed_mirrored.size() > 0)
+      addClip(d, fk, results[i].reversed_mirrored, clips[i], val, dp.styles, true, true);
     worst.max_stance_slip_m = std::max(worst.max_stance_slip_m, results[i].quality.max_stance_slip_m);
     worst.max_penetration_m = std::max(worst.max_penetration_m, results[i].quality.max_penetration_m);
     worst.max_other_foot_slide_m =
@@ -238,7 +255,7 @@ DatasetBuild buildDataset(const std::vector<ClipSource>& clips, const robot::MjM
     source_frames += results[i].source_frames;
     motion_frames += results[i].motion.size();
   }
-  if (d.samples() == 0) throw io::InputError("no samples: every selected clip is shorter than the 2.24 s window");
+  if (d.samples() == 0) throw io::InputError("no samples: every selected clip is shorter than the 2.24 s window, or of another style");
   d.computeNormalisation();
   d.meta = provenance(clips, dp, command);
   b.summary = {{"command", "dataset"},
@@ -246,6 +263,7 @@ DatasetBuild buildDataset(const std::vector<ClipSource>& clips, const robot::MjM
                {"input_size", d.inputSize()},
                {"output_size", d.outputSize()},
                {"clips", clips.size()},
+               {"clips_of_other_styles", all_clips.size() - clips.size()},
                {"dataset_clips", d.clips.size()},
                {"validation_samples", d.rows(true).size()},
                {"max_stance_slip_m", worst.max_stance_slip_m},

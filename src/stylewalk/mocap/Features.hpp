@@ -21,6 +21,7 @@ inline constexpr int kInputSize = 6 * kPoints + 2 * robot::kJoints;             
 inline constexpr int kOutputSize = 3 * (kPoints - kPastPoints) * 2 + 2 * robot::kJoints + 3;  // 91
 
 std::vector<std::string> inputNames();
+inline constexpr const char* kStyleInputPrefix = "style_";  // a style-conditioned dataset's extra inputs
 std::vector<std::string> outputNames();
 
 // Ground-plane quantities per frame of a motion sampled at kFeatureRate.

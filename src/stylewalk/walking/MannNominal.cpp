@@ -150,7 +150,7 @@ void MannNominal::observe(const robot::TrueState& truth) {
 
 void MannNominal::addSummary(nlohmann::json& s, double t_end) const {
   s["mann"] = {{"model", std::filesystem::absolute(p_.model).string()}, {"joystick", p_.joystick},
-               {"start_time_s", p_.start_time}, {"time_scaling", p_.generator.time_scaling},
+               {"style", p_.generator.style}, {"start_time_s", p_.start_time}, {"time_scaling", p_.generator.time_scaling},
                {"spatial_scaling", p_.generator.spatial_scaling},
                {"regeneration_period_s", period()}, {"regenerations", regenerations_}};
   s["joystick_schedule"] = joystick_.toJson(t_end - p_.start_time);
