@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
@@ -198,4 +199,35 @@ TEST(MannReversedTracking, BackwardFollowsTheDataReference) {
     EXPECT_GE(seg["steps"].get<int>(), 6) << name;
     EXPECT_FALSE(s.value("fell", false)) << name;
   }
+}
+
+// The shipped style-conditioned model walks the style asked for: in `generate`, normal, masculine and youthful
+// walk forward (11-13 steps in 20 s; measured 0.160-0.182 m/s), youthful faster than masculine (0.182 vs 0.160);
+// a style it lacks is an error that lists its styles.
+TEST(MannStyles, TheShippedStylesWalkTheirOwnWay) {
+  const auto model = fs::path(STYLEWALK_ROOT) / "models" / "mann" / "styles.mann";
+  std::map<std::string, double> speed;
+  for (const char* style : {"normal", "masculine", "youthful"}) {
+    const auto out = kTmp / "styles" / style;
+    fs::create_directories(out);
+    const std::string cmd = std::string(STYLEWALK_BINARY) + " generate --joystick forward --duration 20 --no-render --model " +
+                            model.string() + " --style " + style + " --out " + out.string() + " > " +
+                            (out / "output.txt").string() + " 2>&1";
+    ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+    const Json s = Json::parse(std::ifstream(out / "summary.json"));
+    EXPECT_EQ(s["style"], style);
+    EXPECT_GE(s["steps"].get<int>(), 10) << style;
+    speed[style] = s["tracking"]["segments"][0]["forward_velocity_mps"].get<double>();
+  }
+  EXPECT_GT(speed["youthful"], speed["masculine"] + 0.01);
+  const auto out = kTmp / "styles" / "unknown";
+  fs::create_directories(out);
+  const std::string cmd = std::string(STYLEWALK_BINARY) + " generate --joystick forward --duration 1 --no-render --model " +
+                          model.string() + " --style bouncy --out " + out.string() + " > " + (out / "output.txt").string() +
+                          " 2>&1";
+  const int rc = std::system(cmd.c_str());
+  EXPECT_EQ(WEXITSTATUS(rc), 2);
+  std::stringstream text;
+  text << std::ifstream(out / "output.txt").rdbuf();
+  EXPECT_NE(text.str().find("normal, active, elderly, exhausted, feminine, masculine, youthful"), std::string::npos) << text.str();
 }
