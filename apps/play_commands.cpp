@@ -52,9 +52,12 @@ class LiveSession {
   // scripted events and the screenshots count the session's time). The keys still held are its first command.
   void attach(walking::Walking& controller, double t_offset, int run) {
     controller_ = &controller, offset_ = t_offset, run_ = run;
+    if (style_.empty()) style_ = a_.style;
     last_push_.reset(), nmpc_ = Json(), next_frame_ = 0, next_timing_ = 0, reset_ = false;
     wall0_ = std::chrono::steady_clock::now();
-    controller.command(0.0, input_.joystick(), kCommandRamp);
+    generation::JoystickInput first = input_.joystick();
+    first.style = style_;
+    controller.command(0.0, first, kCommandRamp);
   }
   bool takeReset() { return std::exchange(reset_, false); }
   Json takeEvents() { return std::exchange(events_, Json::array()); }
@@ -118,12 +121,27 @@ class LiveSession {
       last_push_ = p;
       j["push"] = {{"force_n", p.force_n}, {"duration_s", p.duration_s}, {"dir_deg", p.dir_deg}, {"body", p.body}};
     }
-    if (act.style) note(t, "style " + std::to_string(*act.style) + ": changing style while walking is not built yet (--style)");
+    if (act.style) changeStyle(t, *act.style, j);
     events_.push_back(j);
     if (act.reset) reset_ = true, stop_ = SIGINT;  // the run ends at the next tick; a new one starts
   }
 
   void note(double t, const std::string& text) { note_ = text, note_until_ = t + 3; }
+
+  // Key k: the model's k-th style, blended in over kStyleBlendTime (a model of one style has none to change to).
+  void changeStyle(double t, int k, Json& j) {
+    const auto& styles = controller_->styles();
+    if (k > static_cast<int>(styles.size())) {
+      note(t, "style " + std::to_string(k) + ": the model walks " +
+                  (styles.empty() ? std::string("one style") : std::to_string(styles.size()) + " styles"));
+      return;
+    }
+    generation::JoystickInput in = input_.joystick();
+    in.style = style_ = styles[k - 1];
+    controller_->command(t, in, kCommandRamp);
+    note(t, "style " + style_);
+    j["style"] = style_;
+  }
 
   std::string hud(const sim::Plant& plant, const std::vector<double>& row) {
     const double t = plant.time();
@@ -136,7 +154,7 @@ class LiveSession {
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0_).count();
     char buf[512];
     int n = std::snprintf(buf, sizeof buf, "t = %.1f s   rtf %.2f   %s   style %s%s\njoystick: %s%s\n", t,
-                          wall > 0 ? t / wall : 0.0, a_.adjust.c_str(), a_.style.c_str(), a_.lockstep ? "   lockstep" : "",
+                          wall > 0 ? t / wall : 0.0, a_.adjust.c_str(), style_.c_str(), a_.lockstep ? "   lockstep" : "",
                           generation::motionType(input_.joystick()).c_str(),
                           run_ > 0 ? ("   (after reset " + std::to_string(run_) + ")").c_str() : "");
     if (!nmpc_.is_null())
@@ -161,6 +179,7 @@ class LiveSession {
   walking::Walking* controller_ = nullptr;
   double offset_ = 0;
   int run_ = 0;
+  std::string style_;  // the style walked now
   bool reset_ = false;
   walking::PlayInput input_;
   std::vector<walking::InputEvent> script_;

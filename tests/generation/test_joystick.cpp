@@ -177,3 +177,22 @@ TEST(Joystick, ScheduleFileAndItsErrors) {
   }
   EXPECT_THROW(gen::JoystickSchedule::parse("nowhere.toml"), io::InputError);
 }
+
+// A style named by a command holds until another is named, and blends in over kStyleBlendTime after the change.
+TEST(JoystickSchedule, StylesHoldAndBlendIn) {
+  const auto dir = std::filesystem::temp_directory_path() / "stylewalk_joystick_styles";
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / "s.toml") << "[[command]]\nt = 0\npreset = \"forward\"\nstyle = \"normal\"\n"
+                                << "[[command]]\nt = 4\npreset = \"left\"\n"
+                                << "[[command]]\nt = 8\npreset = \"forward\"\nstyle = \"elderly\"\n";
+  const auto s = stylewalk::generation::JoystickSchedule::fromFile(dir / "s.toml");
+  EXPECT_EQ(s.at(5).style, "normal");  // kept
+  EXPECT_TRUE(s.at(5).style_from.empty());
+  const auto mid = s.at(8.5);
+  EXPECT_EQ(mid.style, "elderly");
+  EXPECT_EQ(mid.style_from, "normal");
+  EXPECT_NEAR(mid.style_blend, 0.5, 1e-9);
+  EXPECT_TRUE(s.at(9.5).style_from.empty());
+  EXPECT_EQ(s.styles(), (std::vector<std::string>{"normal", "elderly"}));
+  EXPECT_EQ(s.toJson(20)[2]["style"], "elderly");
+}

@@ -231,3 +231,31 @@ TEST(MannStyles, TheShippedStylesWalkTheirOwnWay) {
   text << std::ifstream(out / "output.txt").rdbuf();
   EXPECT_NE(text.str().find("normal, active, elderly, exhausted, feminine, masculine, youthful"), std::string::npos) << text.str();
 }
+
+// A style change mid-walk blends in over 1 s: normal, then exhausted from 8 s, in closed loop (`walk --planner
+// mann --adjust mpc`): no fall, both styles step, and the joint references move by no more per tick than in the
+// walk's start (measured: 0.0080 rad with and without the change). The schedule records the styles.
+TEST(MannStyles, AStyleChangeMidWalkIsSmooth) {
+  const auto dir = kTmp / "style_change";
+  fs::create_directories(dir);
+  std::ofstream(dir / "schedule.toml") << "[[command]]\nt = 0\npreset = \"forward\"\nstyle = \"normal\"\n"
+                                       << "[[command]]\nt = 8\npreset = \"forward\"\nstyle = \"exhausted\"\n";
+  const auto model = fs::path(STYLEWALK_ROOT) / "models" / "mann" / "styles.mann";
+  const std::string cmd = std::string(STYLEWALK_BINARY) + " walk --planner mann --adjust mpc --duration 22 --no-report --model " +
+                          model.string() + " --joystick " + (dir / "schedule.toml").string() + " --out " + (dir / "run").string() +
+                          " > " + (dir / "output.txt").string() + " 2>&1";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  const Json s = Json::parse(std::ifstream(dir / "run" / "summary.json"));
+  EXPECT_FALSE(s["fell"].get<bool>());
+  ASSERT_EQ(s["tracking"]["segments"].size(), 2u);
+  for (const auto& seg : s["tracking"]["segments"]) EXPECT_GE(seg["steps"].get<int>(), 5);
+  EXPECT_EQ(s["joystick_schedule"][1]["style"], "exhausted");
+  EXPECT_LE(s["max_joint_reference_step"]["rad"].get<double>(), 0.01);
+  // an unknown style in a schedule: an error before the walk, naming the schedule
+  std::ofstream(dir / "bad.toml") << "[[command]]\nt = 0\npreset = \"forward\"\nstyle = \"bouncy\"\n";
+  const std::string bad = std::string(STYLEWALK_BINARY) + " walk --planner mann --duration 2 --no-report --model " +
+                          model.string() + " --joystick " + (dir / "bad.toml").string() + " --out " + (dir / "bad").string() +
+                          " > " + (dir / "bad.txt").string() + " 2>&1";
+  EXPECT_EQ(WEXITSTATUS(std::system(bad.c_str())), 2);
+  EXPECT_FALSE(fs::exists(dir / "bad" / "summary.json"));
+}

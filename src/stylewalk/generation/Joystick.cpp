@@ -187,7 +187,7 @@ JoystickSchedule JoystickSchedule::fromFile(const std::filesystem::path& file) {
       return v;
     };
     for (const auto& [key, v] : *c) {
-      if (key != "t" && key != "preset" && key != "motion" && key != "facing" && key != "ramp")
+      if (key != "t" && key != "preset" && key != "motion" && key != "facing" && key != "ramp" && key != "style")
         fail(i, "unknown key '" + std::string(key.str()) + "'");
     }
     const auto time = (*c)["t"].value<double>();
@@ -209,6 +209,8 @@ JoystickSchedule JoystickSchedule::fromFile(const std::filesystem::path& file) {
       in.motion = vec2("motion", in.motion);
       in.facing = vec2("facing", in.facing);
     }
+    in.style = (*c)["style"].value_or(s.commands_.empty() ? std::string() : s.commands_.back().input.style);
+    if ((*c).contains("style") && (!(*c)["style"].is_string() || in.style.empty())) fail(i, "style must be a style's name");
     s.commands_.push_back({*time, ramp, in});
     ++i;
   }
@@ -256,7 +258,15 @@ JoystickSchedule JoystickSchedule::parse(const std::string& spec) {
   return fromFile(spec);
 }
 
-void JoystickSchedule::set(double t, const JoystickInput& in, double ramp) {
+std::vector<std::string> JoystickSchedule::styles() const {
+  std::vector<std::string> out;
+  for (const auto& c : commands_)
+    if (!c.input.style.empty() && std::find(out.begin(), out.end(), c.input.style) == out.end()) out.push_back(c.input.style);
+  return out;
+}
+
+void JoystickSchedule::set(double t, JoystickInput in, double ramp) {
+  if (in.style.empty()) in.style = commands_.back().input.style;
   while (commands_.size() > 1 && commands_.back().t > t) commands_.pop_back();
   t = std::max(t, commands_.back().t);
   if (commands_.back().input == in) return;
@@ -268,14 +278,18 @@ JoystickInput JoystickSchedule::at(double t) const {
   size_t i = 0;
   while (i + 1 < commands_.size() && commands_[i + 1].t <= t) ++i;
   const JoystickCommand& c = commands_[i];
-  if (i == 0 || t >= c.t + c.ramp) return c.input;
+  JoystickInput in = c.input;
+  if (i == 0) return in;
   const JoystickInput& from = commands_[i - 1].input;
-  const double a = (t - c.t) / c.ramp;
-  const double fa = facingAngle(from.facing), fb = facingAngle(c.input.facing);
-  const double angle = fa + a * (fb - fa);
-  JoystickInput in;
-  in.motion = (1 - a) * from.motion + a * c.input.motion;
-  in.facing = {std::cos(angle), std::sin(angle)};
+  if (t < c.t + c.ramp) {
+    const double a = (t - c.t) / c.ramp;
+    const double fa = facingAngle(from.facing), fb = facingAngle(c.input.facing);
+    const double angle = fa + a * (fb - fa);
+    in.motion = (1 - a) * from.motion + a * c.input.motion;
+    in.facing = {std::cos(angle), std::sin(angle)};
+  }
+  if (from.style != c.input.style && t < c.t + kStyleBlendTime)
+    in.style_from = from.style, in.style_blend = (t - c.t) / kStyleBlendTime;
   return in;
 }
 
@@ -288,6 +302,7 @@ nlohmann::json JoystickSchedule::toJson(double until) const {
                  {"type", motionType(c.input)},
                  {"motion", {c.input.motion.x(), c.input.motion.y()}},
                  {"facing", {c.input.facing.x(), c.input.facing.y()}}});
+    if (!c.input.style.empty()) a.back()["style"] = c.input.style;
   }
   return a;
 }

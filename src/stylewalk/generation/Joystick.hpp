@@ -60,8 +60,13 @@ struct JoystickParams {
 struct JoystickInput {
   Eigen::Vector2d motion = Eigen::Vector2d::Zero();
   Eigen::Vector2d facing = Eigen::Vector2d::UnitX();
+  // The style walked ("": the generation's own, generation.style); for kStyleBlendTime after a change the
+  // network's style inputs blend from `style_from` ((1 - style_blend) of it) to `style`.
+  std::string style, style_from;
+  double style_blend = 1.0;
   bool operator==(const JoystickInput&) const = default;
 };
+inline constexpr double kStyleBlendTime = 1.0;  // s of robot time over which a style change blends in
 
 // The named inputs of `generate --joystick`: forward, backward, left (walk forward turning left), right, stop,
 // spot-left and spot-right (turn on the spot).
@@ -88,7 +93,7 @@ class JoystickSchedule {
  public:
   explicit JoystickSchedule(JoystickInput constant = {});
   // A TOML file of [[command]] tables: t = S, then preset = "NAME" or motion = [x, y] (and facing = [x, y]),
-  // and optionally ramp = S.
+  // and optionally ramp = S and style = "NAME" (kept by the commands after it until one names another).
   static JoystickSchedule fromFile(const std::filesystem::path& file);
   // Seeded random commands: segments of 2-10 s (forward, backward, turn left/right while walking, turn on the
   // spot, stop), each reached over a 0.5-1 s ramp, up to `until` seconds.
@@ -98,8 +103,10 @@ class JoystickSchedule {
   static bool isSpec(const std::string& spec);  // a preset or random:SEED (not a file)
   JoystickInput at(double t) const;
   // A live command (`stylewalk play`): from t on (no earlier than the last command), reached over `ramp` s from
-  // the previous command; the commands after t are dropped.
-  void set(double t, const JoystickInput& in, double ramp);
+  // the previous command; the commands after t are dropped. An empty style keeps the previous command's.
+  void set(double t, JoystickInput in, double ramp);
+  // Every style a command names.
+  std::vector<std::string> styles() const;
   const std::vector<JoystickCommand>& commands() const { return commands_; }
   // The commands that start before `until` (t, ramp, type, motion, facing), for summary.json.
   nlohmann::json toJson(double until) const;

@@ -1,5 +1,7 @@
 #include "stylewalk/generation/MannGenerator.hpp"
 
+#include <algorithm>
+
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -166,6 +168,12 @@ GeneratedKnot knotOf(const GenerationState& x, const MannGeneratorParams& p) {
 void MannTrajectoryGenerator::generate(const GenerationState& x0, const JoystickInput& joystick,
                                        GeneratedTrajectory& out) {
   const DesiredTrajectory d = desiredTrajectory(p_.joystick, joystick);
+  if (!net_.styles().empty()) {  // the horizon's style inputs: the command's style, blended in after a change
+    const auto weights = [&](const std::string& s) { return net_.styleWeights(s.empty() ? p_.style : s); };
+    const Eigen::VectorXf to = weights(joystick.style);
+    const float b = static_cast<float>(std::clamp(joystick.style_blend, 0.0, 1.0));
+    net_.setStyleWeights(joystick.style_from == joystick.style || b >= 1 ? to : (1 - b) * weights(joystick.style_from) + b * to);
+  }
   out.knots.clear();
   out.states.clear();
   for (int f = 0; f < 2; ++f) {

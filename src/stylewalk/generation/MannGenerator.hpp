@@ -96,6 +96,8 @@ class MannTrajectoryGenerator {
   void generate(const GenerationState& x0, const JoystickInput& joystick, GeneratedTrajectory& out);
   const MannGeneratorParams& params() const { return p_; }
   const std::vector<std::string>& styles() const { return net_.styles(); }  // empty: one style
+  // Throws io::InputError listing the model's styles when it does not walk `name`.
+  void checkStyle(const std::string& name) const { net_.styleWeights(name); }
 
  private:
   void advance(GenerationState& x, const DesiredTrajectory& d, std::array<control::ContactSequence, 2>& feet);

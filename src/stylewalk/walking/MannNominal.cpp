@@ -44,6 +44,13 @@ MannNominal::MannNominal(const MannPlannerParams& p, const robot::MjModelPtr& mo
       truth_kinematics_(model) {
   truth_soles_[0] = truth_kinematics_.frame("l_sole");
   truth_soles_[1] = truth_kinematics_.frame("r_sole");
+  for (const auto& s : joystick_.styles()) {  // before the thread generates with one
+    try {
+      generator_.generator().checkStyle(s);
+    } catch (const io::InputError& e) {
+      throw io::InputError("joystick schedule " + p.joystick + ": " + e.what());
+    }
+  }
   const generation::GenerationState x0 = generator_.generator().initialState(posture, base, p.start_time);
   const robot::JointVector standing = posture;  // `posture` may be plan.posture
   plan = {};

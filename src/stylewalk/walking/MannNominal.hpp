@@ -56,6 +56,7 @@ class MannNominal final : public NominalSource {
     joystick_.set(std::max(0.0, t - p_.start_time), in, ramp);  // the schedule's time starts with the network
     return true;
   }
+  const std::vector<std::string>& styles() override { return generator_.generator().styles(); }
   void addSummary(nlohmann::json& s, double t_end) const override;  // "mann", "joystick_schedule", "tracking"
   void addTimings(io::TimingTable& t) const override { t.insert_or_assign("generation", timing_); }
 

@@ -28,6 +28,10 @@ class NominalSource {
   virtual void observe(const robot::TrueState&) {}  // the true motion, at 50 Hz (the joystick's tracking)
   // A live joystick command from robot time t on (`stylewalk play`); false when the source takes none.
   virtual bool command(double /*t*/, const generation::JoystickInput& /*in*/, double /*ramp*/) { return false; }
+  virtual const std::vector<std::string>& styles() {  // the styles a live command may name (none: one style)
+    static const std::vector<std::string> kNone;
+    return kNone;
+  }
   virtual void addSummary(nlohmann::json&, double /*t_end*/) const {}
   virtual void addTimings(io::TimingTable&) const {}
 };

@@ -157,6 +157,11 @@ class RunMetrics {
     slip_.update(t, soles, !plant.fallen());
     limit_violations_ += ((ref - kinematics_.jointLower()).minCoeff() < -1e-9 ||
                           (kinematics_.jointUpper() - ref).minCoeff() < -1e-9);
+    if (ticks_++ > 0 && t.t - t0_ >= settle_s_) {  // the joint references' largest change in one tick
+      const double step = (ref - last_ref_).cwiseAbs().maxCoeff();
+      if (step > max_ref_step_) max_ref_step_ = step, max_ref_step_t_ = t.t;
+    }
+    last_ref_ = ref;
     max_com_drift_ = std::max(max_com_drift_, (t.com - com0_).head<2>().norm());
     if (t.t - t0_ >= settle_s_ && !plant.fallen()) {
       min_contacts_[0] = std::min(min_contacts_[0], t.l_contacts);
@@ -172,6 +177,7 @@ class RunMetrics {
     s["max_stance_slip_m"] = slip_.maxSlip();
     s["max_stance_yaw_slip_deg"] = slip_.maxYawSlip() * 180 / M_PI;
     s["joint_limit_violations"] = limit_violations_;
+    s["max_joint_reference_step"] = {{"rad", max_ref_step_}, {"t_s", max_ref_step_t_}};
     if (velocity_samples_ > 0) {
       const double kf = std::sqrt(velocity_sq_[0] / velocity_samples_), fd = std::sqrt(velocity_sq_[1] / velocity_samples_);
       s["joint_velocity_rmse_rad_s"] = {{"kalman", kf}, {"finite_differences", fd}, {"ratio", kf / fd}};
@@ -187,6 +193,9 @@ class RunMetrics {
   double max_com_drift_ = 0;
   int min_contacts_[2] = {kNone, kNone};
   long limit_violations_ = 0;
+  long ticks_ = 0;
+  robot::JointVector last_ref_ = robot::JointVector::Zero();
+  double max_ref_step_ = 0, max_ref_step_t_ = 0;  // rad, s
   double velocity_sq_[2] = {0, 0};  // squared joint velocity errors of the estimates (kalman, finite differences)
   long velocity_samples_ = 0;
 };

@@ -77,6 +77,7 @@ class Walking : public Controller {
   const control::Plan& nominal() const { return nominal_; }
   // A live joystick command (MannNominal; false for the scripted plan).
   bool command(double t, const generation::JoystickInput& in, double ramp) { return source_->command(t, in, ramp); }
+  const std::vector<std::string>& styles() { return source_->styles(); }  // of a style-conditioned network
   // The landings from t - 0.5 s to t + 3 s (nominal and followed) and the followed CoM over the next second.
   void preview(double t, sim::PlanPreview& out) const;
   double duration() const { return source_->duration(); }
