@@ -56,8 +56,8 @@ class LiveSession {
     last_push_.reset(), nmpc_ = Json(), next_frame_ = 0, next_timing_ = 0, reset_ = false;
     wall0_ = std::chrono::steady_clock::now();
     generation::JoystickInput first = input_.joystick();
-    first.style = style_;
-    controller.command(0.0, first, kCommandRamp);
+    if (style_ != a_.style) first.style = style_;  // the new controller walks a_.style unless told
+    if (!(first == generation::JoystickInput{})) controller.command(0.0, first, kCommandRamp);
   }
   bool takeReset() { return std::exchange(reset_, false); }
   Json takeEvents() { return std::exchange(events_, Json::array()); }
