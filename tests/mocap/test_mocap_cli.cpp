@@ -92,6 +92,17 @@ TEST(MocapCli, DatasetOfAFolder) {
   EXPECT_EQ(c.X(c.clips[0].first, 124), 1.0f);
   EXPECT_EQ(c.X(c.clips[0].first, 125), 0.0f);
   EXPECT_EQ(readJson(fs::path(out.string() + "_styles") / "summary.json")["clips_of_other_styles"], 3);
+  // balance_styles repeats the smaller style's training clips: the one elderly clip against three normal ones
+  std::ofstream(in.string() + "_balance.toml") << "[mocap.dataset]\nstyles = \"normal,elderly\"\nmirror = false\n"
+                                               << "validation_fraction = 0.0\nbalance_styles = true\n";
+  const auto [st4, text4] = runStylewalk("dataset " + in.string() + " --config " + in.string() + "_balance.toml --out " +
+                                             out.string() + "_balance",
+                                         in.string() + ".log");
+  ASSERT_EQ(st4, 0) << text4;
+  const auto b = io::readDataset(out.string() + "_balance");
+  int elderly = 0;
+  for (const auto& clip : b.clips) elderly += clip.style == "elderly";
+  EXPECT_GE(elderly, 2) << "repeated";
 }
 
 // Must-show: a malformed BVH in the folder: non-zero exit, the file and the line, no dataset left behind.

@@ -4,6 +4,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <map>
 #include <set>
 #include <sstream>
 #include <thread>
@@ -23,6 +24,7 @@ DatasetParams DatasetParams::fromConfig(io::Config& c) {
   p.contact_height = g.number("contact_height", p.contact_height, 0.0, 0.1);
   p.mirror = g.boolean("mirror", p.mirror);
   p.reverse_forward = g.boolean("reverse_forward", p.reverse_forward);
+  p.balance_styles = g.boolean("balance_styles", p.balance_styles);
   std::stringstream styles(g.string("styles", ""));  // comma-separated
   for (std::string s; std::getline(styles, s, ',');)
     if (!s.empty()) p.styles.push_back(s);
@@ -238,10 +240,17 @@ DatasetBuild buildDataset(const std::vector<ClipSource>& all_clips, const robot:
   robot::RobotModel fk(model);
   MotionQuality worst;
   long source_frames = 0, motion_frames = 0;
+  std::map<std::string, double> frames_of;  // balance_styles: each style's training clips repeated towards the largest's
+  for (size_t i = 0; i < clips.size(); ++i) frames_of[clips[i].style] += results[i].motion.size();
+  double most = 0;
+  for (const auto& [style, n] : frames_of) most = std::max(most, n);
   for (size_t i = 0; i < clips.size(); ++i) {
     const bool val = isValidation(static_cast<int>(i), dp.validation_fraction);
-    addClip(d, fk, results[i].motion, clips[i], val, dp.styles, false);
-    if (dp.mirror) addClip(d, fk, results[i].mirrored, clips[i], val, dp.styles, true);
+    const int copies = dp.balance_styles && !val ? std::max(1, static_cast<int>(most / frames_of[clips[i].style])) : 1;
+    for (int k = 0; k < copies; ++k) {
+      addClip(d, fk, results[i].motion, clips[i], val, dp.styles, false);
+      if (dp.mirror) addClip(d, fk, results[i].mirrored, clips[i], val, dp.styles, true);
+    }
     if (results[i].reversed.size() > 0) addClip(d, fk, results[i].reversed, clips[i], val, dp.styles, false, true);
     if (results[i].reversed_mirrored.size() > 0)
       addClip(d, fk, results[i].reversed_mirrored, clips[i], val, dp.styles, true, true);

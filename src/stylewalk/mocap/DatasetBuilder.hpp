@@ -21,6 +21,9 @@ struct DatasetParams {
   // the clip's style, else 0) after the 124 features; clips of another style are left out. Empty: no style
   // input, every clip.
   std::vector<std::string> styles;
+  // The training clips of each style repeated floor(largest style's frames / its frames) times (validation clips
+  // once): every style about as many samples as the largest.
+  bool balance_styles = false;
   int threads = 2;                   // clips retargeted in parallel
   static DatasetParams fromConfig(io::Config& c);  // [mocap.dataset]
 };
