@@ -196,20 +196,6 @@ class LiveSession {
   std::chrono::steady_clock::time_point wall0_;
 };
 
-std::vector<double> parseTimes(const std::string& list, const char* option) {
-  std::vector<double> out;
-  std::stringstream ss(list);
-  for (std::string item; std::getline(ss, item, ',');) {
-    try {
-      out.push_back(std::stod(item));
-    } catch (const std::exception&) {
-      throw io::InputError(std::string(option) + ": '" + item + "' is not a time in seconds");
-    }
-  }
-  std::sort(out.begin(), out.end());
-  return out;
-}
-
 }  // namespace
 
 PlayCommand::PlayCommand(CLI::App& app) {
@@ -227,7 +213,9 @@ PlayCommand::PlayCommand(CLI::App& app) {
   cmd_->add_option("--duration", a_.duration, "simulated time, s (default 3600; with --input: 5 s after its last event)")
       ->check(kDuration);
   cmd_->add_flag("--lockstep", a_.lockstep, "as fast as it computes, deterministic (the NMPC in the control tick)");
-  cmd_->add_option("--screenshots", a_.screenshots, "T1,T2,...: s of simulated time; OUT/play/play_<ms>.png");
+  cmd_->add_option("--screenshots", a_.screenshots, "T1,T2,...: s of simulated time; OUT/play/play_<ms>.png")
+      ->delimiter(',')
+      ->check(kFinite & CLI::Range(0.0, kMaxDuration));
   cmd_->add_option("--width", a_.view.width, "window width, px")->check(CLI::Range(64, 4096));
   cmd_->add_option("--height", a_.view.height, "window height, px")->check(CLI::Range(64, 4096));
   cmd_->add_option("--fps", a_.fps, "window frames per second (at most)")->check(kFinite & CLI::Range(1.0, 120.0));
@@ -245,7 +233,8 @@ std::optional<int> PlayCommand::run() const {
   a.style = s.walking.mann.generator.style;
   const auto script = a.input.empty() ? std::vector<walking::InputEvent>{} : walking::readInputScript(a.input);
   if (!script.empty() && cmd_->count("--duration") == 0) a.duration = script.back().t + 5;
-  const auto shots = parseTimes(a.screenshots, "--screenshots");
+  std::vector<double> shots = a.screenshots;
+  std::sort(shots.begin(), shots.end());
   s.walking.planner_kind = walking::PlannerKind::Mann;
   s.walking.adjust = walking::parseAdjustMode(a.adjust);
   s.walking.mann.joystick = "stop";  // standing until a key says otherwise

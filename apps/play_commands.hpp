@@ -18,7 +18,8 @@ class PlayCommand {
   std::optional<int> run() const;
 
   struct Args {
-    std::string out = "out/play", config, adjust = "mpc", style, model, input, screenshots;
+    std::string out = "out/play", config, adjust = "mpc", style, model, input;
+    std::vector<double> screenshots;  // s of simulated time
     double duration = 3600;  // s
     double fps = 30;         // window frames per second, at most
     bool lockstep = false;

@@ -187,7 +187,7 @@ struct RenderArgs {
 };
 
 struct ViewArgs {
-  std::string dir, model, screenshots, overlays = "all";
+  std::string dir, model, overlays = "all";
   sw::sim::ViewParams p;
   bool no_hud = false, no_effects = false;
 };
@@ -209,14 +209,6 @@ int view(ViewArgs& a) {
   a.p.hud = !a.no_hud;
   a.p.effects = !a.no_effects;
   a.p.overlays = sw::sim::parseOverlays(a.overlays);
-  std::stringstream list(a.screenshots);
-  for (std::string item; std::getline(list, item, ',');) {
-    try {
-      a.p.screenshots.push_back(std::stod(item));
-    } catch (const std::exception&) {
-      throw sw::io::InputError("--screenshots: '" + item + "' is not a time in seconds");
-    }
-  }
   a.p.screenshot_dir = std::filesystem::path(a.dir) / "view";
   sw::sim::ViewStats stats;
   try {
@@ -331,8 +323,10 @@ int main(int argc, char** argv) {
   view_cmd->add_option("--overlays", view_args.overlays,
                        "the overlays shown at the start (keys toggle them): all (default), none, or a list of push, "
                        "footsteps, com, zmp, forces, swing");
-  view_cmd->add_option("--screenshots", view_args.screenshots,
-                       "T1,T2,...: s into the log; render those frames to DIR/view/view_<ms>.png and exit");
+  view_cmd->add_option("--screenshots", view_args.p.screenshots,
+                       "T1,T2,...: s into the log; render those frames to DIR/view/view_<ms>.png and exit")
+      ->delimiter(',')
+      ->check(kFinite & CLI::Range(0.0, kMaxDuration));
 
   const sw::apps::LearnCommands learn_commands(app);
 

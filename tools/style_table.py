@@ -9,17 +9,11 @@ generate --joystick forward` (20 s), `stylewalk walk --planner mann --adjust mpc
 import argparse
 import json
 import os
-import subprocess
-import sys
 from concurrent.futures import ThreadPoolExecutor
 
+from tracking_table import run
+
 STYLES = "normal,active,elderly,exhausted,feminine,masculine,youthful"
-
-
-def run(cmd):
-    done = subprocess.run(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
-    if done.returncode != 0:
-        sys.exit(f"style_table: {' '.join(cmd)} failed:\n{done.stderr}")
 
 
 def one(a, style):

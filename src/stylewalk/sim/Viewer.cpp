@@ -12,6 +12,7 @@
 
 #include "stylewalk/io/Files.hpp"
 #include "stylewalk/io/Image.hpp"
+#include "stylewalk/io/Timing.hpp"
 
 namespace stylewalk::sim {
 
@@ -260,11 +261,9 @@ struct GamepadReader {
   std::array<unsigned char, GLFW_GAMEPAD_BUTTON_LAST + 1> buttons_{};
 };
 
-double percentile(std::vector<double> v, double q) {
-  if (v.empty()) return 0;
-  const auto k = v.begin() + static_cast<long>(q * (v.size() - 1));
-  std::nth_element(v.begin(), k, v.end());
-  return *k;
+ViewStats statsOf(const io::TimingStats& pass) {
+  const auto s = pass.summary();
+  return {s["calls"].get<long>(), s["median_ms"].get<double>(), s["p99_ms"].get<double>()};
 }
 
 }  // namespace
@@ -290,7 +289,7 @@ ViewStats viewRun(const robot::MjModelPtr& model, const std::filesystem::path& d
   glfwSetCursorPosCallback(window.get(), onMove);
   glfwSetScrollCallback(window.get(), onScroll);
 
-  std::vector<double> pass_ms;
+  io::TimingStats pass;  // the scene + overlay + render pass
   size_t next_shot = 0;
   auto wall = std::chrono::steady_clock::now();
   while (!glfwWindowShouldClose(window.get()) && !s.quit) {
@@ -311,7 +310,7 @@ ViewStats viewRun(const robot::MjModelPtr& model, const std::filesystem::path& d
       mjr_overlay(mjFONT_NORMAL, mjGRID_BOTTOMLEFT, vp, "keys", "space F C Z G W P H S, arrows, Q", &window.con);
     }
     glFinish();  // the pass's time includes the GL work, not only its submission
-    pass_ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - pass0).count());
+    pass.add(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - pass0).count());
     if (shooting) {
       char name[40];
       std::snprintf(name, sizeof name, "view_%06ld.png", std::lround(p.screenshots[next_shot] * 1000));
@@ -326,7 +325,7 @@ ViewStats viewRun(const robot::MjModelPtr& model, const std::filesystem::path& d
     if (s.t >= log.endTime()) s.paused = true;  // stays on the last frame
     wall = now;
   }
-  return {static_cast<long>(pass_ms.size()), percentile(pass_ms, 0.5), percentile(pass_ms, 0.99)};
+  return statsOf(pass);
 }
 
 
@@ -367,7 +366,7 @@ ViewStats PlayWindow::run(const LiveCallbacks& cb, double fps) {
   glfwSwapInterval(0);  // paced below, not by the display
   LiveFrame frame;
   GamepadReader gamepad;
-  std::vector<double> pass_ms;
+  io::TimingStats pass;  // the scene + overlay + render pass
   const auto period = std::chrono::duration<double>(1.0 / fps);
   auto next = std::chrono::steady_clock::now();
   while (!glfwWindowShouldClose(win) && !s.quit) {
@@ -387,7 +386,7 @@ ViewStats PlayWindow::run(const LiveCallbacks& cb, double fps) {
                   "WASD QE space, Ctrl+1-8 push, F C Z G X P H V, esc", &w.window.con);
     }
     glFinish();
-    pass_ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - pass0).count());
+    pass.add(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - pass0).count());
     if (frame.shot_t >= 0) {
       char name[40];
       std::snprintf(name, sizeof name, "play_%06ld.png", std::lround(frame.shot_t * 1000));
@@ -403,7 +402,7 @@ ViewStats PlayWindow::run(const LiveCallbacks& cb, double fps) {
     if (next < now) next = now;  // a slow frame is not caught up
     std::this_thread::sleep_until(next);
   }
-  return {static_cast<long>(pass_ms.size()), percentile(pass_ms, 0.5), percentile(pass_ms, 0.99)};
+  return statsOf(pass);
 }
 
 }  // namespace stylewalk::sim
