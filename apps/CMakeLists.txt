@@ -1,6 +1,6 @@
-add_executable(stylewalk stylewalk.cpp config_keys.cpp learn_commands.cpp generate_commands.cpp mocap_commands.cpp estimation_commands.cpp sweep_commands.cpp run_setup.cpp play_commands.cpp)
+add_executable(stylewalk stylewalk.cpp config_keys.cpp learn_commands.cpp generate_commands.cpp mocap_commands.cpp estimation_commands.cpp sweep_commands.cpp walk_process.cpp style_commands.cpp run_setup.cpp play_commands.cpp)
 target_compile_definitions(stylewalk PRIVATE STYLEWALK_VERSION="${PROJECT_VERSION}")
-target_link_libraries(stylewalk PRIVATE stylewalk_walking stylewalk_view stylewalk_learn stylewalk_mocap stylewalk_tuning CLI11::CLI11)
+target_link_libraries(stylewalk PRIVATE stylewalk_walking stylewalk_view stylewalk_learn stylewalk_mocap stylewalk_style stylewalk_tuning CLI11::CLI11)
 # `mpirun -np N stylewalk sweep`: OpenMPI (deps/debian-packages.txt); without it the sweep runs as one process
 find_package(MPI COMPONENTS C)
 if(MPI_C_FOUND)

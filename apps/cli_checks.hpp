@@ -18,3 +18,10 @@ inline const CLI::Validator kFinite(
 // output would fit on a disk).
 inline constexpr double kMaxDuration = 86400;
 inline const CLI::Validator kDuration = kFinite & CLI::Range(0.0, kMaxDuration);
+
+// The command as typed, for the provenance of what it writes.
+inline std::string commandLine(int argc, char** argv) {
+  std::string s;
+  for (int i = 0; i < argc; ++i) s += (i ? " " : "") + std::string(argv[i]);
+  return s;
+}

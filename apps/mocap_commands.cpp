@@ -1,6 +1,7 @@
 // `stylewalk retarget FILE.bvh --out DIR` and `stylewalk dataset MOCAP_DIR --out DIR` (docs/design/mocap-and-dataset.md).
 #include "mocap_commands.hpp"
 
+#include "cli_checks.hpp"
 #include "config_keys.hpp"
 
 #include <iostream>
@@ -141,12 +142,6 @@ int dataset(const MocapArgs& a) {
   return 0;
 }
 
-std::string joinArgs(int argc, char** argv) {
-  std::string s;
-  for (int i = 0; i < argc; ++i) s += (i ? " " : "") + std::string(argv[i]);
-  return s;
-}
-
 void addCommon(CLI::App* cmd, MocapArgs& a) {
   cmd->add_option("--out", a.out, "output folder")->required();
   cmd->add_option("--config", a.config, "TOML configuration ([mocap.*] keys in config/default.toml)");
@@ -158,7 +153,7 @@ void addCommon(CLI::App* cmd, MocapArgs& a) {
 
 MocapCommands::MocapCommands(CLI::App& app, int argc, char** argv) : args_(std::make_shared<MocapArgs>()) {
   auto& a = *args_;
-  a.command_line = joinArgs(argc, argv);
+  a.command_line = commandLine(argc, argv);
   retarget_ = app.add_subcommand("retarget", "retarget one BVH clip to the robot: DIR/log.csv, summary.json, render");
   retarget_->add_option("FILE", a.input, "BVH file")->required()->check(CLI::ExistingFile);
   addCommon(retarget_, a);

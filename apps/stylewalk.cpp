@@ -16,6 +16,7 @@
 #include "estimation_commands.hpp"
 #include "learn_commands.hpp"
 #include "mocap_commands.hpp"
+#include "style_commands.hpp"
 #include "sweep_commands.hpp"
 #include "stylewalk/generation/MannGenerator.hpp"
 #include "stylewalk/io/Config.hpp"
@@ -333,6 +334,7 @@ int main(int argc, char** argv) {
   MocapCommands mocap(app, argc, argv);
   EstimationCommands estimation(app);
   const sw::apps::SweepCommand sweep(app);
+  const sw::apps::StyleEvalCommand style_eval(app, argc, argv);
   const sw::apps::PlayCommand play(app);
 
   std::signal(SIGINT, onTerminate);
@@ -355,6 +357,7 @@ int main(int argc, char** argv) {
     if (estimation.parsed()) return estimation.run();
     if (const auto rc = learn_commands.run()) return *rc;
     if (const auto rc = sweep.run()) return *rc;
+    if (const auto rc = style_eval.run()) return *rc;
     if (const auto rc = play.run()) return *rc;
     if (stand_cmd->parsed()) return stand(stand_args);
     if (walk_cmd->parsed()) return walk(walk_args);

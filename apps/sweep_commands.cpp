@@ -1,9 +1,6 @@
 #include "sweep_commands.hpp"
 
 #include <dlfcn.h>
-#include <fcntl.h>
-#include <spawn.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -28,12 +25,12 @@
 #endif
 
 #include "cli_checks.hpp"
+#include "walk_process.hpp"
 #include "stylewalk/io/Config.hpp"
 #include "stylewalk/io/Files.hpp"
 #include "stylewalk/io/Plot.hpp"
 #include "stylewalk/walking/Walking.hpp"
 
-extern char** environ;
 
 namespace stylewalk::apps {
 
@@ -62,57 +59,6 @@ struct Cell {
   int phase = 0;
   double max_force = 0;
 };
-
-// The walk each job runs now (0: none), so that a signal that ends the sweep ends them too: an orphaned walk would
-// go on writing into a case folder that the rerun uses.
-constexpr int kMaxJobs = 1024;
-std::array<std::atomic<pid_t>, kMaxJobs> g_children{};
-
-extern "C" void onSweepSignal(int signal) {
-  for (auto& pid : g_children)
-    if (const pid_t p = pid.load(); p > 0) kill(p, signal);
-  io::removeTemporaryFiles();
-  std::signal(signal, SIG_DFL);
-  std::raise(signal);
-}
-
-std::string self() {
-  std::vector<char> buf(4096);
-  const ssize_t n = readlink("/proc/self/exe", buf.data(), buf.size() - 1);
-  if (n <= 0) throw std::runtime_error("sweep: cannot find its own executable");
-  return std::string(buf.data(), static_cast<size_t>(n));
-}
-
-std::string number(double v) {
-  std::ostringstream s;
-  s << std::setprecision(10) << v;
-  return s.str();
-}
-
-// Runs `EXE walk ARGS` (EXE: this program, self()) as a child process of job `slot` (its output to DIR/walk.txt)
-// and returns its exit status.
-int runWalk(const std::string& exe, const std::vector<std::string>& args, const fs::path& dir, int slot) {
-  fs::create_directories(dir);
-  std::vector<std::string> argv = {exe, "walk"};
-  argv.insert(argv.end(), args.begin(), args.end());
-  std::vector<char*> c;
-  for (auto& s : argv) c.push_back(s.data());
-  c.push_back(nullptr);
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  const std::string log = (dir / "walk.txt").string();
-  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
-  pid_t pid = 0;
-  const int rc = posix_spawn(&pid, c[0], &actions, nullptr, c.data(), environ);
-  posix_spawn_file_actions_destroy(&actions);
-  if (rc != 0) throw std::runtime_error("sweep: cannot start " + argv[0]);
-  g_children[slot] = pid;
-  int status = 0;
-  waitpid(pid, &status, 0);
-  g_children[slot] = 0;
-  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-}
 
 // MPI when the process is one rank of several (mpirun, srun), else one process alone. Its functions are taken
 // from libmpi itself (dlsym on the library found at build time): the sequential MUMPS that Ipopt links defines
@@ -253,8 +199,7 @@ class Sweep {
   // One process, or one MPI rank of several (`mpirun -np N stylewalk sweep ...`): rank 0 runs the reference walk
   // and writes the outputs; every rank's --jobs walk slots take cells from the shared queue (class Mpi).
   int run() {
-    std::signal(SIGINT, onSweepSignal);
-    std::signal(SIGTERM, onSweepSignal);
+    endWalksOnSignal();
     io::ensureDirectory(cases_);
     const auto wall0 = std::chrono::steady_clock::now();
     std::vector<double> times;
@@ -318,7 +263,7 @@ class Sweep {
 
  private:
   std::vector<std::string> walkArgs(const std::string& mode, double duration, const fs::path& dir) const {
-    std::vector<std::string> args = {"--adjust", mode, "--duration", number(duration), "--out", dir.string(),
+    std::vector<std::string> args = {"--adjust", mode, "--duration", argNumber(duration), "--out", dir.string(),
                                      "--log-rate", "1", "--quiet", "--no-report"};
     if (!a_.scenario.empty()) args.insert(args.begin(), {"--config", a_.scenario});
     return args;
@@ -344,7 +289,7 @@ class Sweep {
     std::sort(left.begin(), left.end());
     if (left.size() < 2 || s.at("fell").get<bool>()) {
       throw io::InputError("sweep: the reference walk (" + mode + ", " + ref.string() +
-                           ") has no whole gait cycle after --steady " + number(a_.steady) + " s");
+                           ") has no whole gait cycle after --steady " + argNumber(a_.steady) + " s");
     }
     cycle_ = {left[0], left[1]};
     std::vector<double> t;
@@ -361,8 +306,8 @@ class Sweep {
     const fs::path dir = cases_ / c.id();
     std::vector<std::string> args = walkArgs(c.mode, c.t + a_.push_duration + 10.0, dir);
     args.push_back("--push");
-    args.push_back("t=" + number(c.t) + ",f=" + number(c.force) + ",dur=" + number(a_.push_duration) +
-                   ",dir=" + number(c.direction) + ",body=" + a_.body);
+    args.push_back("t=" + argNumber(c.t) + ",f=" + argNumber(c.force) + ",dur=" + argNumber(a_.push_duration) +
+                   ",dir=" + argNumber(c.direction) + ",body=" + a_.body);
     const int rc = runWalk(exe_, args, dir, slot);
     if (rc != 0) throw std::runtime_error("sweep: case " + c.id() + " exited " + std::to_string(rc) +
                                           "; see " + (dir / "walk.txt").string());
@@ -388,8 +333,8 @@ class Sweep {
     std::ostringstream csv;
     csv << "mode,direction_deg,phase,t_s,max_force_n,impulse_ns\n";
     for (const auto& c : cells)
-      csv << c.mode << "," << number(c.direction) << "," << c.phase << "," << number(c.t) << ","
-          << number(c.max_force) << "," << number(c.max_force * a_.push_duration) << "\n";
+      csv << c.mode << "," << argNumber(c.direction) << "," << c.phase << "," << argNumber(c.t) << ","
+          << argNumber(c.max_force) << "," << argNumber(c.max_force * a_.push_duration) << "\n";
     io::writeFileAtomically(out_ / "sweep.csv", csv.str());
     writeMap(cells);
     writeReport(cells, wall);
@@ -427,7 +372,7 @@ class Sweep {
       series.push_back(lo), series.push_back(hi);
     }
     io::PlotOptions o;
-    o.title = "largest impulse survived, N s (" + number(a_.push_duration) + " s on " + a_.body + ")";
+    o.title = "largest impulse survived, N s (" + argNumber(a_.push_duration) + " s on " + a_.body + ")";
     o.x_label = "forward, N s", o.y_label = "left, N s";
     o.width = 800, o.height = 800;
     io::writeLinePlot(out_ / "map.png", series, o);
@@ -436,14 +381,14 @@ class Sweep {
   void writeReport(const std::vector<Cell>& cells, double wall) const {
     std::ostringstream r;
     r << "# Push-recovery map\n\n";
-    r << "Scenario `" << (a_.scenario.empty() ? "walk defaults" : a_.scenario) << "`; pushes of " << number(a_.push_duration)
-      << " s on `" << a_.body << "`; forces " << number(a_.force_step) << " to " << number(a_.max_force) << " N in steps of "
-      << number(a_.force_step) << " N; " << a_.phases << " phases of the gait cycle " << number(cycle_.first) << "–"
-      << number(cycle_.second) << " s. A cell's figure is the largest force below which every tested force was "
+    r << "Scenario `" << (a_.scenario.empty() ? "walk defaults" : a_.scenario) << "`; pushes of " << argNumber(a_.push_duration)
+      << " s on `" << a_.body << "`; forces " << argNumber(a_.force_step) << " to " << argNumber(a_.max_force) << " N in steps of "
+      << argNumber(a_.force_step) << " N; " << a_.phases << " phases of the gait cycle " << argNumber(cycle_.first) << "–"
+      << argNumber(cycle_.second) << " s. A cell's figure is the largest force below which every tested force was "
       << "survived (no fall within 10 s of the push's end). " << cells.size() << " cells, " << std::fixed
       << std::setprecision(0) << wall << " s wall.\n\n![map](map.png)\n\n";
     r << "Smallest / largest impulse over the phases, N s:\n\n| mode |";
-    for (double d : a_.directions) r << " " << number(d) << "° |";
+    for (double d : a_.directions) r << " " << argNumber(d) << "° |";
     r << " cells ≥ 68 N |\n|---|";
     for (size_t i = 0; i <= a_.directions.size(); ++i) r << "---|";
     r << "\n";
@@ -464,7 +409,7 @@ class Sweep {
 
   SweepCommand::Args a_;
   Mpi mpi_;
-  std::string exe_ = self();  // the walks' executable
+  std::string exe_ = selfExecutable();  // the walks' executable
   fs::path out_, cases_;
   std::pair<double, double> cycle_{0, 0};
   std::atomic<long> ran_{0}, reused_{0};
@@ -492,7 +437,7 @@ SweepCommand::SweepCommand(CLI::App& app) {
   c->add_option("--steady", a_.steady, "s: the gait cycle starts at the first left touchdown after this")
       ->check(kFinite & CLI::Range(0.0, 3600.0));
   c->add_option("--body", a_.body, "pushed body");
-  c->add_option("--jobs", a_.jobs, "walks run at once (0: the core count)")->check(CLI::Range(0, kMaxJobs));
+  c->add_option("--jobs", a_.jobs, "walks run at once (0: the core count)")->check(CLI::Range(0, kMaxWalkSlots));
 }
 
 std::optional<int> SweepCommand::run() const {

@@ -61,3 +61,7 @@ target_link_libraries(stylewalk_tuning PUBLIC stylewalk_estimation stylewalk_io 
 add_library(stylewalk_mocap mocap/Bvh.cpp mocap/SkeletonMap.cpp mocap/Retargeter.cpp mocap/Motion.cpp
   mocap/Features.cpp mocap/DatasetBuilder.cpp mocap/CommandReference.cpp)
 target_link_libraries(stylewalk_mocap PUBLIC stylewalk_robot stylewalk_math stylewalk_io)
+
+# Style fidelity (`stylewalk style-eval`): gait features of any robot motion and the style classifier.
+add_library(stylewalk_style style/GaitFeatures.cpp style/StyleClassifier.cpp)
+target_link_libraries(stylewalk_style PUBLIC stylewalk_mocap nlohmann_json::nlohmann_json)

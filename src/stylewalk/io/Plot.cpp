@@ -163,4 +163,39 @@ void writeLinePlot(const std::filesystem::path& png, const std::vector<PlotSerie
   writePng(png, plotLines(series, o));
 }
 
+Image plotMatrix(const MatrixPlot& m) {
+  if (m.rows.empty() || m.cols.empty() || m.values.size() != m.rows.size())
+    throw std::invalid_argument("plotMatrix: labels and values differ in size");
+  for (const auto& r : m.values)
+    if (r.size() != m.cols.size()) throw std::invalid_argument("plotMatrix: labels and values differ in size");
+  int label_w = Canvas::textWidth(m.row_label) + 10;
+  for (const auto& r : m.rows) label_w = std::max(label_w, Canvas::textWidth(r) + 16);
+  const int c = m.cell, top = 80, left = label_w + 24, n = static_cast<int>(m.cols.size());
+  const int width = std::max(left + n * c + 20, Canvas::textWidth(m.title) + 40);
+  Canvas cv{{width, top + static_cast<int>(m.rows.size()) * c + 50, {}}};
+  cv.img.rgb.assign(static_cast<size_t>(cv.img.width) * cv.img.height * 3, 255);
+  cv.text(20, 10, m.title, kBlack);
+  cv.text(left, 36, m.col_label, kBlack);
+  for (int j = 0; j < n; ++j) {  // column labels: as much of the name as fits the cell
+    std::string s = m.cols[static_cast<size_t>(j)];
+    while (s.size() > 1 && Canvas::textWidth(s) > c - 4) s.pop_back();
+    cv.text(left + j * c + (c - Canvas::textWidth(s)) / 2, top - 16, s, kBlack);
+  }
+  for (size_t i = 0; i < m.rows.size(); ++i) {
+    const int y = top + static_cast<int>(i) * c;
+    cv.text(10, y + c / 2 - 7, m.rows[i], kBlack);
+    double sum = 0;
+    for (double v : m.values[i]) sum += v;
+    for (int j = 0; j < n; ++j) {
+      const double v = m.values[i][static_cast<size_t>(j)], share = sum > 0 ? v / sum : 0;
+      const auto mix = [&](int white, int dark) { return static_cast<std::uint8_t>(std::lround(white + share * (dark - white))); };
+      cv.rect(left + j * c + 1, y + 1, left + (j + 1) * c, y + c, {mix(255, 8), mix(255, 48), mix(255, 107)});
+      const std::string t = format(v);
+      cv.text(left + j * c + (c - Canvas::textWidth(t)) / 2, y + c / 2 - 7, t, share > 0.5 ? Rgb{255, 255, 255} : kBlack);
+    }
+  }
+  cv.text(10, top + static_cast<int>(m.rows.size()) * c + 16, m.row_label, kBlack);
+  return cv.img;
+}
+
 }  // namespace stylewalk::io

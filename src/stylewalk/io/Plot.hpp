@@ -32,6 +32,17 @@ struct PlotOptions {
 Image plotLines(const std::vector<PlotSeries>& series, const PlotOptions& options);
 void writeLinePlot(const std::filesystem::path& png, const std::vector<PlotSeries>& series, const PlotOptions& options);
 
+// A matrix of counts as a table of shaded cells (a confusion matrix: rows the true classes, columns the
+// predicted): each cell shows its count, shaded by its share of its row (white 0 to dark blue 1). Throws
+// std::invalid_argument when the labels do not match the matrix.
+struct MatrixPlot {
+  std::string title, row_label, col_label;
+  std::vector<std::string> rows, cols;
+  std::vector<std::vector<double>> values;  // rows.size() x cols.size()
+  int cell = 56;                            // px
+};
+Image plotMatrix(const MatrixPlot& m);
+
 // The i-th colour of the palette the plots use.
 Rgb plotColor(int i);
 

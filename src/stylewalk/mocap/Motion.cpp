@@ -1,8 +1,10 @@
 #include "stylewalk/mocap/Motion.hpp"
 
 #include <algorithm>
+#include <fstream>
 #include <string>
 
+#include "stylewalk/io/Config.hpp"
 #include "stylewalk/io/TickLog.hpp"
 
 namespace stylewalk::mocap {
@@ -87,6 +89,33 @@ void writeMotionLog(const std::filesystem::path& file, const RobotMotion& m) {
     log.row(row);
   }
   log.commit();
+}
+
+RobotMotion readMotionLog(const std::filesystem::path& file, double rate, double start) {
+  std::vector<std::string> cols = {"t", "base_x", "base_y", "base_z", "base_qw", "base_qx", "base_qy", "base_qz"};
+  for (auto n : robot::kJointNames) cols.push_back("s_" + std::string(n));
+  std::ifstream in(file);
+  std::string header;
+  std::getline(in, header);
+  const bool has_fallen = (',' + header + ',').find(",fallen,") != std::string::npos;
+  if (has_fallen) cols.push_back("fallen");
+  const io::LogTable log = io::readLog(file, cols, 1.0 / rate - 1e-9);  // streamed: a long log stays small
+  std::vector<int> at;  // the file's column order may differ from ours
+  for (const auto& c : cols) at.push_back(log.column(c));
+  RobotMotion m;
+  m.rate = rate;
+  for (const auto& row : log.rows) {
+    const auto v = [&](int i) { return row[at[i]]; };
+    if (has_fallen && v(8 + robot::kJoints) > 0.5) break;
+    if (v(0) + 1e-9 < start) continue;
+    m.base_position.emplace_back(v(1), v(2), v(3));
+    m.base_orientation.push_back(Eigen::Quaterniond(v(4), v(5), v(6), v(7)).normalized());
+    robot::JointVector s;
+    for (int j = 0; j < robot::kJoints; ++j) s[j] = v(8 + j);
+    m.joints.push_back(s);
+  }
+  if (m.size() < 2) throw io::InputError(file.string() + ": fewer than two rows from t = " + std::to_string(start) + " s");
+  return m;
 }
 
 }  // namespace stylewalk::mocap

@@ -42,5 +42,9 @@ RobotMotion timeReversed(const RobotMotion& m);
 
 // The motion as the project's tick log (t, base_x .. base_qz, s_<joint>), readable by `stylewalk render`.
 void writeMotionLog(const std::filesystem::path& file, const RobotMotion& m);
+// Any such log (a retargeted motion, `generate`'s, a closed-loop run's measured joints) back as a motion sampled
+// at `rate` Hz (the nearest earlier row), from `start` s of column t; a run's motion ends where it fell (its
+// column `fallen`). Throws io::InputError for a missing column or fewer than two rows.
+RobotMotion readMotionLog(const std::filesystem::path& file, double rate, double start = 0);
 
 }  // namespace stylewalk::mocap
