@@ -47,6 +47,8 @@ stylewalk_test(test_config_keys SOURCES apps/test_config_keys.cpp ${PROJECT_SOUR
   LIBS stylewalk_walking stylewalk_learn stylewalk_mocap stylewalk_tuning LABEL unit)
 stylewalk_test(test_mocap SOURCES mocap/test_bvh.cpp mocap/test_retarget.cpp mocap/test_features.cpp LIBS stylewalk_mocap LABEL unit)
 stylewalk_test(test_style SOURCES style/test_gait_features.cpp style/test_style_classifier.cpp LIBS stylewalk_style LABEL unit)
+stylewalk_test(test_style_eval_cli SOURCES apps/test_style_eval.cpp LIBS nlohmann_json::nlohmann_json LABEL cli)
+add_dependencies(test_style_eval_cli stylewalk)
 stylewalk_test(test_mocap_cli SOURCES mocap/test_mocap_cli.cpp LIBS stylewalk_io LABEL cli)
 add_dependencies(test_mocap_cli stylewalk)
 # MANN autoregression, joystick, C1-C3 (random-weight model of the generation's layout; no libtorch)
