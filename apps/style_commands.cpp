@@ -1,6 +1,7 @@
 #include "style_commands.hpp"
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <cmath>
 #include <fstream>
@@ -25,6 +26,7 @@
 #include "stylewalk/mocap/CommandReference.hpp"
 #include "stylewalk/mocap/DatasetBuilder.hpp"
 #include "stylewalk/robot/MujocoModel.hpp"
+#include "stylewalk/sim/Renderer.hpp"
 #include "stylewalk/style/GaitFeatures.hpp"
 #include "stylewalk/style/StyleClassifier.hpp"
 
@@ -45,7 +47,12 @@ struct Source {
   Eigen::VectorXd log_prob;  // summed over the cycles (empty: no cycle)
   int predicted = -1;        // -1: no gait cycle to classify
   Json run;                  // a robot run's outcome (fell, fall time, folder)
+  std::string command;       // a robot run's --joystick
+  Eigen::MatrixXd posture, network;  // kPostureJoints against the gait phase: executed (or mocap), the network's
 };
+
+// The joints of the posture plots.
+constexpr std::array<const char*, 4> kPostureJoints = {"torso_pitch", "l_shoulder_pitch", "l_shoulder_roll", "l_elbow"};
 
 // The clips a style is judged on: walking forward and turning (the styles' folders hold nothing else).
 bool isWalkingClip(const std::string& name) {
@@ -187,6 +194,7 @@ class StyleEval {
       s.name = c.name;
       s.style = static_cast<int>(std::find(styles_.begin(), styles_.end(), c.style) - styles_.begin());
       s.cycles = style::gaitCycles(r->model(), m, {});
+      s.posture = style::phaseProfile(m, s.cycles, postureJoints());
       for (auto& cycle : style::gaitCycles(r->model(), mocap::Mirror(r->model())(m), {})) s.cycles.push_back(cycle);
     });
     return out;
@@ -232,9 +240,13 @@ class StyleEval {
       const double start = mann.at("start_time_s").get<double>() + a_.settle;
       src.run = {{"dir", dir.string()}, {"command", command}, {"fell", summary.at("fell")},
                  {"fall_time_s", summary.value("fall_time_s", Json())}};
+      src.command = command;
       std::lock_guard lock(model_mutex);  // one kinematic model for the features of every run
       try {
-        src.cycles = style::gaitCycles(model, mocap::readMotionLog(dir / "log.csv", kRate, start), scale);
+        const auto executed = mocap::readMotionLog(dir / "log.csv", kRate, start);
+        src.cycles = style::gaitCycles(model, executed, scale);
+        src.posture = style::phaseProfile(executed, src.cycles, postureJoints());
+        src.network = style::phaseProfile(mocap::readMotionLog(dir / "log.csv", kRate, start, "posture_"), src.cycles, postureJoints());
       } catch (const io::InputError&) {  // fell before the evaluated part began: no cycle
       }
       src.log_prob = Eigen::VectorXd::Zero(k());
@@ -242,6 +254,69 @@ class StyleEval {
       classify(src);
     });
     return out;
+  }
+
+  std::vector<int> postureJoints() const {
+    std::vector<int> j;
+    for (const char* name : kPostureJoints)
+      j.push_back(static_cast<int>(std::find(robot::kJointNames.begin(), robot::kJointNames.end(), name) - robot::kJointNames.begin()));
+    return j;
+  }
+
+  // Per style, OUT/posture/<style>.png: each posture joint against the gait phase, the mocap's mean over the
+  // style's clips, and the network's and the executed mean over the style's runs of the first command.
+  void writePostures(const std::vector<Source>& clips, const std::vector<Source>& runs) const {
+    const fs::path dir = fs::path(a_.out) / "posture";
+    io::ensureDirectory(dir);
+    const auto mean = [&](const std::vector<Source>& from, int style, bool network) {
+      Eigen::MatrixXd sum = Eigen::MatrixXd::Zero(0, 0);
+      double n = 0;
+      for (const auto& s : from) {
+        const auto& p = network ? s.network : s.posture;
+        if (s.style != style || s.cycles.empty() || p.size() == 0 || (!s.command.empty() && s.command != a_.commands.front())) continue;
+        sum = sum.size() ? Eigen::MatrixXd(sum + p) : p;
+        n += 1;
+      }
+      return n > 0 ? Eigen::MatrixXd(sum / n) : sum;
+    };
+    for (int s = 0; s < k(); ++s) {
+      const std::array<Eigen::MatrixXd, 3> curves = {mean(clips, s, false), mean(runs, s, true), mean(runs, s, false)};
+      const std::array<const char*, 3> labels = {"mocap", "network", "executed"};
+      std::vector<io::Image> tiles;
+      for (size_t j = 0; j < kPostureJoints.size(); ++j) {
+        std::vector<io::PlotSeries> series;
+        for (size_t c = 0; c < curves.size(); ++c) {
+          if (curves[c].size() == 0) continue;
+          io::PlotSeries ps{labels[c], {}, {}};
+          for (long b = 0; b < curves[c].rows(); ++b)
+            ps.x.push_back(100.0 * (b + 0.5) / curves[c].rows()), ps.y.push_back(curves[c](b, static_cast<long>(j)) * 180 / M_PI);
+          series.push_back(ps);
+        }
+        io::PlotOptions o;
+        o.title = styles_[static_cast<size_t>(s)] + ": " + kPostureJoints[j];
+        o.x_label = "% of the gait cycle (from the left foot's support)";
+        o.y_label = "deg";
+        o.width = 640, o.height = 400;
+        tiles.push_back(io::plotLines(series, o));
+      }
+      io::writePng(dir / (styles_[static_cast<size_t>(s)] + ".png"), io::contactSheet(tiles, 2));
+    }
+  }
+
+  // OUT/grid: the styles' runs of the first command side by side (video.mp4, contact_sheet.png).
+  void writeGrid(const std::vector<Source>& runs) const {
+    std::vector<sim::GridRun> grid;
+    for (const auto& r : runs)
+      if (r.command == a_.commands.front()) grid.push_back({styles_[static_cast<size_t>(r.style)], r.run["dir"].get<std::string>()});
+    if (grid.empty()) return;
+    const double start = Json::parse(std::ifstream(fs::path(grid.front().dir) / "summary.json"))["mann"]["start_time_s"].get<double>();
+    sim::RenderParams p;
+    p.width = 320, p.height = 240, p.fps = 15;
+    p.overlays = sim::parseOverlays("none");
+    std::cerr << "style-eval: rendering the grid of " << grid.size() << " runs\n";
+    const auto res = sim::renderGrid(model_, grid, fs::path(a_.out) / "grid", p, 4, 0.0, a_.duration,
+                                     {start + 0.5 * (a_.duration - start), a_.duration - 1.0});
+    std::cerr << "style-eval: " << res.contact_sheet.string() << (res.video.empty() ? "" : ", " + res.video.string()) << "\n";
   }
 
   static bool finished(const fs::path& dir) {
@@ -345,6 +420,8 @@ class StyleEval {
     writeCycles(out / "mocap_cycles.csv", clips);
     if (!runs.empty()) writeCycles(out / "robot_cycles.csv", runs);
     writeConfusion(out / "confusion.png", clips, runs);
+    writePostures(clips, runs);
+    if (a_.render && !runs.empty()) writeGrid(runs);
     io::writeFileAtomically(out / "report.md", report(j));
     io::writeFileAtomically(out / "style_eval.json", j.dump(2) + "\n");  // last: its presence says the rest is there
     std::cout << "style-eval: mocap accuracy " << fixed(j["mocap_accuracy"].get<double>(), 3) << " (held-out clips)";
@@ -435,6 +512,7 @@ StyleEvalCommand::StyleEvalCommand(CLI::App& app, int argc, char** argv) {
   c->add_option("--folds", a_.folds, "cross-validation folds (by clip)")->check(CLI::Range(2, 50));
   c->add_option("--jobs", a_.jobs, "clips retargeted and walks run at once (0: the core count)")->check(CLI::Range(0, kMaxWalkSlots));
   c->add_flag("--no-robot", a_.no_robot, "the mocap part only: features and the cross-validated classifier");
+  c->add_flag("--render", a_.render, "also OUT/grid: the styles' walks of the first command side by side (video, contact sheet)");
 }
 
 std::optional<int> StyleEvalCommand::run() const {

@@ -24,7 +24,7 @@ class StyleEvalCommand {
     double duration = 20, settle = 3;  // s walked; s after the network starts that are not evaluated
     double l2 = 1.0;
     int folds = 5, jobs = 0;
-    bool no_robot = false;
+    bool no_robot = false, render = false;
     std::string command_line;
   };
 

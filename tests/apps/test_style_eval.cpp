@@ -74,7 +74,9 @@ TEST(StyleEvalCli, ClassifiesTheMocapAndTheRobotsWalks) {
       EXPECT_GT(j["gait"][s][f].get<double>(), 0.67) << s << " " << f;
       EXPECT_LT(j["gait"][s][f].get<double>(), 1.5) << s << " " << f;
     }
-  for (const char* f : {"confusion.png", "report.md", "mocap_cycles.csv", "robot_cycles.csv"}) EXPECT_TRUE(fs::exists(out / f)) << f;
+  for (const char* f : {"confusion.png", "report.md", "mocap_cycles.csv", "robot_cycles.csv", "posture/normal.png",
+                        "posture/masculine.png"})
+    EXPECT_TRUE(fs::exists(out / f)) << f;
   std::stringstream report;
   report << std::ifstream(out / "report.md").rdbuf();
   EXPECT_NE(report.str().find("| normal forward |"), std::string::npos) << report.str();

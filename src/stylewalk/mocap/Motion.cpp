@@ -91,9 +91,9 @@ void writeMotionLog(const std::filesystem::path& file, const RobotMotion& m) {
   log.commit();
 }
 
-RobotMotion readMotionLog(const std::filesystem::path& file, double rate, double start) {
+RobotMotion readMotionLog(const std::filesystem::path& file, double rate, double start, const std::string& joints) {
   std::vector<std::string> cols = {"t", "base_x", "base_y", "base_z", "base_qw", "base_qx", "base_qy", "base_qz"};
-  for (auto n : robot::kJointNames) cols.push_back("s_" + std::string(n));
+  for (auto n : robot::kJointNames) cols.push_back(joints + std::string(n));
   std::ifstream in(file);
   std::string header;
   std::getline(in, header);

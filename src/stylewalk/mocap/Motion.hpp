@@ -2,6 +2,7 @@
 // A robot motion: base pose and joint positions at a fixed rate (the retargeting's output), with the operations
 // the dataset needs: mirroring and the robot motion log.
 #include <filesystem>
+#include <string>
 #include <vector>
 
 #include <Eigen/Geometry>
@@ -44,7 +45,8 @@ RobotMotion timeReversed(const RobotMotion& m);
 void writeMotionLog(const std::filesystem::path& file, const RobotMotion& m);
 // Any such log (a retargeted motion, `generate`'s, a closed-loop run's measured joints) back as a motion sampled
 // at `rate` Hz (the nearest earlier row), from `start` s of column t; a run's motion ends where it fell (its
-// column `fallen`). Throws io::InputError for a missing column or fewer than two rows.
-RobotMotion readMotionLog(const std::filesystem::path& file, double rate, double start = 0);
+// column `fallen`). `joints`: the joint columns' prefix (a run's log also has its references, sref_, and the
+// nominal posture, posture_). Throws io::InputError for a missing column or fewer than two rows.
+RobotMotion readMotionLog(const std::filesystem::path& file, double rate, double start = 0, const std::string& joints = "s_");
 
 }  // namespace stylewalk::mocap

@@ -64,6 +64,41 @@ class OffscreenContext {
 
 bool haveFfmpeg() { return std::system("command -v ffmpeg >/dev/null 2>&1") == 0; }
 
+// An MP4 written through ffmpeg's stdin, frame by frame, renamed into place only when ffmpeg succeeded.
+class VideoPipe {
+ public:
+  VideoPipe(const std::filesystem::path& out, int w, int h, double fps, bool wanted) : target_(out / "video.mp4"), tmp_(out / "video.tmp.mp4") {
+    if (!wanted || !haveFfmpeg()) return;
+    const std::string cmd = "ffmpeg -y -loglevel error -f rawvideo -pix_fmt rgb24 -s " + std::to_string(w) + "x" +
+                            std::to_string(h) + " -r " + std::to_string(fps) +
+                            " -i - -pix_fmt yuv420p -vcodec libx264 '" + tmp_.string() + "'";
+    pipe_ = popen(cmd.c_str(), "w");
+  }
+  void add(const io::Image& img) {
+    if (pipe_) std::fwrite(img.rgb.data(), 1, img.rgb.size(), pipe_);
+  }
+  // The video's path, or empty when none was written.
+  std::filesystem::path finish() {
+    if (pipe_ && pclose(pipe_) == 0) {
+      std::filesystem::rename(tmp_, target_);
+      return target_;
+    }
+    std::error_code ec;
+    std::filesystem::remove(tmp_, ec);
+    return {};
+  }
+
+ private:
+  std::filesystem::path target_, tmp_;
+  FILE* pipe_ = nullptr;
+};
+
+// Copies `tile` into `img` with its top-left corner at (x, y).
+void blit(io::Image& img, const io::Image& tile, int x, int y) {
+  for (int r = 0; r < tile.height; ++r)
+    std::copy_n(tile.rgb.begin() + 3L * r * tile.width, 3L * tile.width, img.rgb.begin() + 3L * ((y + r) * img.width + x));
+}
+
 }  // namespace
 
 RenderResult renderLog(const robot::MjModelPtr& model, io::LogTable log_table, const std::filesystem::path& out,
@@ -79,14 +114,7 @@ RenderResult renderLog(const robot::MjModelPtr& model, io::LogTable log_table, c
   OffscreenContext ctx(m, p.width, p.height);
   mjvCamera cam = followCamera();
 
-  FILE* ffmpeg = nullptr;
-  std::filesystem::path video_tmp = out / "video.tmp.mp4";
-  if (p.video && haveFfmpeg()) {
-    const std::string cmd = "ffmpeg -y -loglevel error -f rawvideo -pix_fmt rgb24 -s " + std::to_string(p.width) +
-                            "x" + std::to_string(p.height) + " -r " + std::to_string(p.fps) +
-                            " -i - -pix_fmt yuv420p -vcodec libx264 '" + video_tmp.string() + "'";
-    ffmpeg = popen(cmd.c_str(), "w");
-  }
+  VideoPipe video(out, p.width, p.height, p.fps, p.video);
 
   RenderResult res;
   std::vector<io::Image> sampled;
@@ -105,19 +133,48 @@ RenderResult renderLog(const robot::MjModelPtr& model, io::LogTable log_table, c
       std::snprintf(name, sizeof name, "frame_%05d.png", f);
       io::writePng(out / "frames" / name, img);
     }
-    if (ffmpeg) std::fwrite(img.rgb.data(), 1, img.rgb.size(), ffmpeg);
+    video.add(img);
     if (f % sheet_every == 0) sampled.push_back(io::downscale(img, 2));
     ++res.frames;
   }
-  if (ffmpeg && pclose(ffmpeg) == 0) {
-    res.video = out / "video.mp4";
-    std::filesystem::rename(video_tmp, res.video);
-  } else {
-    std::error_code ec;
-    std::filesystem::remove(video_tmp, ec);
-  }
+  res.video = video.finish();
   res.contact_sheet = out / "contact_sheet.png";
   io::writePng(res.contact_sheet, io::contactSheet(sampled, 4));
+  return res;
+}
+
+RenderResult renderGrid(const robot::MjModelPtr& model, const std::vector<GridRun>& runs, const std::filesystem::path& out,
+                        const RenderParams& p, int cols, double t0, double t1, const std::vector<double>& sheet_times) {
+  const mjModel* m = model.get();
+  std::vector<LogPlayback> logs;
+  for (const auto& r : runs) logs.push_back(LogPlayback::fromRun(m, r.dir, 0.5 / p.fps));
+  io::ensureDirectory(out);
+  robot::MjDataPtr d(mj_makeData(m));
+  OffscreenContext ctx(m, p.width, p.height);
+  std::vector<mjvCamera> cams(runs.size(), followCamera());
+  const int rows = (static_cast<int>(runs.size()) + cols - 1) / cols;
+  const auto grid = [&](double t) {
+    io::Image img{cols * p.width, rows * p.height, {}};
+    img.rgb.assign(3L * img.width * img.height, 255);
+    for (size_t k = 0; k < runs.size(); ++k) {
+      const size_t row = logs[k].rowAt(t);
+      logs[k].setState(row, d.get());
+      follow(cams[k], d.get());
+      char text[96];
+      std::snprintf(text, sizeof text, "%s   t = %.1f s", runs[k].label.c_str(), t);
+      const io::Image tile = ctx.render(m, d.get(), cams[k], logs[k], row, p.overlays, text, nullptr);
+      blit(img, tile, static_cast<int>(k) % cols * p.width, static_cast<int>(k) / cols * p.height);
+    }
+    return img;
+  };
+  VideoPipe video(out, cols * p.width, rows * p.height, p.fps, p.video);
+  RenderResult res;
+  for (double t = t0; t <= t1 + 1e-9; t = t0 + ++res.frames / p.fps) video.add(grid(t));
+  res.video = video.finish();
+  std::vector<io::Image> sheet;
+  for (double t : sheet_times) sheet.push_back(grid(t));
+  res.contact_sheet = out / "contact_sheet.png";
+  io::writePng(res.contact_sheet, io::contactSheet(sheet, 1));
   return res;
 }
 

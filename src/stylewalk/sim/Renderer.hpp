@@ -2,6 +2,7 @@
 // Offscreen rendering (OSMesa: no X needed) of a run's log into PNG frames, a contact sheet and, where
 // ffmpeg is installed, an MP4.
 #include <filesystem>
+#include <string>
 #include <vector>
 
 #include <Eigen/Core>
@@ -33,5 +34,16 @@ struct RenderResult {
 // optional ones; `footsteps` from the run's summary.json); throws io::InputError when the log lacks a column.
 RenderResult renderLog(const robot::MjModelPtr& model, io::LogTable log, const std::filesystem::path& out,
                        const RenderParams& p, std::vector<Footstep> footsteps = {});
+
+// Several runs side by side, in `cols` columns of tiles of p.width x p.height, each with the same camera
+// following its own robot and labelled: from t0 to t1 s at p.fps into OUT/video.mp4 (ffmpeg), and the grid at
+// each of `sheet_times` (one under the other) into OUT/contact_sheet.png. A run whose log ends earlier (a
+// fall) holds its last row. Throws io::InputError for a run folder without log.csv.
+struct GridRun {
+  std::string label;
+  std::filesystem::path dir;
+};
+RenderResult renderGrid(const robot::MjModelPtr& model, const std::vector<GridRun>& runs, const std::filesystem::path& out,
+                        const RenderParams& p, int cols, double t0, double t1, const std::vector<double>& sheet_times);
 
 }  // namespace stylewalk::sim

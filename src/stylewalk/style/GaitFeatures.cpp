@@ -179,4 +179,21 @@ std::vector<GaitCycle> gaitCycles(robot::RobotModel& model, const mocap::RobotMo
   return cycles;
 }
 
+Eigen::MatrixXd phaseProfile(const mocap::RobotMotion& m, const std::vector<GaitCycle>& cycles,
+                             const std::vector<int>& joints, int bins) {
+  Eigen::MatrixXd sum = Eigen::MatrixXd::Zero(bins, static_cast<long>(joints.size()));
+  Eigen::VectorXd count = Eigen::VectorXd::Zero(bins);
+  for (const auto& c : cycles) {
+    const int a = static_cast<int>(std::lround(c.start * m.rate)), n = static_cast<int>(std::lround(c.duration * m.rate));
+    for (int i = 0; i < n && a + i < m.size(); ++i) {
+      const int bin = std::min(bins - 1, i * bins / n);
+      for (size_t j = 0; j < joints.size(); ++j) sum(bin, static_cast<long>(j)) += m.joints[static_cast<size_t>(a + i)][joints[j]];
+      count[bin] += 1;
+    }
+  }
+  for (int b = 0; b < bins; ++b)
+    if (count[b] > 0) sum.row(b) /= count[b];
+  return sum;
+}
+
 }  // namespace stylewalk::style

@@ -42,4 +42,9 @@ const std::vector<std::string>& gaitFeatureNames();
 std::vector<GaitCycle> gaitCycles(robot::RobotModel& model, const mocap::RobotMotion& m, const GaitScale& scale,
                                   const GaitParams& p = {});
 
+// The mean of the joints `joints` (paper order indices) over the cycles of `m` against the gait phase, in `bins`
+// equal parts of a cycle: rows the bins, columns the joints. Zeros without cycles.
+Eigen::MatrixXd phaseProfile(const mocap::RobotMotion& m, const std::vector<GaitCycle>& cycles,
+                             const std::vector<int>& joints, int bins = 50);
+
 }  // namespace stylewalk::style
