@@ -499,6 +499,7 @@ StyleEvalCommand::StyleEvalCommand(CLI::App& app, int argc, char** argv) {
   auto* c = cmd_;
   a_.mocap = (fs::path(STYLEWALK_ROOT) / ".." / "shared" / "mocap").lexically_normal().string();
   a_.model = (fs::path(STYLEWALK_ROOT) / "models" / "mann" / "styles.mann").string();
+  a_.config = (fs::path(STYLEWALK_ROOT) / "config" / "scenarios" / "styles.toml").string();
   c->add_option("--out", a_.out, "output folder: style_eval.json, confusion.png, report.md, robot/ (reused by a rerun)")->required();
   c->add_option("--mocap", a_.mocap, "mocap folder (default ../shared/mocap beside the project)");
   c->add_option("--model", a_.model, "style-conditioned MANN model")->check(CLI::ExistingFile);
@@ -507,7 +508,8 @@ StyleEvalCommand::StyleEvalCommand(CLI::App& app, int argc, char** argv) {
   c->add_option("--duration", a_.duration, "s per robot walk")->check(kFinite & CLI::Range(2.0, 3600.0));
   c->add_option("--settle", a_.settle, "s after the network starts that are not evaluated")->check(kFinite & CLI::Range(0.0, 60.0));
   c->add_option("--adjust", a_.adjust, "trajectory adjustment of the walks")->check(CLI::IsMember({"mpc", "rhp", "timing"}));
-  c->add_option("--config", a_.config, "TOML configuration of the walks and the retargeting")->check(CLI::ExistingFile);
+  c->add_option("--config", a_.config, "TOML configuration of the walks and the retargeting (default config/scenarios/styles.toml)")
+      ->check(CLI::ExistingFile);
   c->add_option("--l2", a_.l2, "the classifier's L2 penalty")->check(kFinite & CLI::Range(1e-6, 1e6));
   c->add_option("--folds", a_.folds, "cross-validation folds (by clip)")->check(CLI::Range(2, 50));
   c->add_option("--jobs", a_.jobs, "clips retargeted and walks run at once (0: the core count)")->check(CLI::Range(0, kMaxWalkSlots));

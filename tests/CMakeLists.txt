@@ -14,7 +14,7 @@ endfunction()
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
 stylewalk_test(test_math SOURCES math/test_qp.cpp math/test_spline.cpp math/test_sparse_ldlt.cpp math/IpoptQp.cpp
   LIBS stylewalk_math stylewalk_kkt PkgConfig::IPOPT LABEL unit)
-stylewalk_test(test_control SOURCES control/test_plan.cpp control/test_contact_gate.cpp control/test_swing_foot.cpp control/test_com_zmp.cpp control/test_ik.cpp
+stylewalk_test(test_control SOURCES control/test_plan.cpp control/test_contact_gate.cpp control/test_swing_foot.cpp control/test_com_zmp.cpp control/test_ik.cpp control/test_trajectory_controller.cpp
   LIBS stylewalk_control LABEL unit)
 stylewalk_test(test_adjustment SOURCES adjustment/test_centroidal_mpc.cpp adjustment/test_step_timing.cpp LIBS stylewalk_adjustment stylewalk_generation
   LABEL unit)

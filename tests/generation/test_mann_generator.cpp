@@ -266,6 +266,42 @@ TEST(MannGenerator, ContactFootstepsAreScaledFromTheSameFoot) {
   }
 }
 
+// generation.min_step_width: every landing at least that far sideways from the other foot's contact, in the
+// feet's mean heading; landings already wider keep their place.
+TEST(MannGenerator, LandingsKeepTheMinimumStepWidth) {
+  auto p = params(1.0, 1);
+  p.footstep_scaling = gen::MannGeneratorParams::FootstepScaling::Relative;
+  gen::MannTrajectoryGenerator free(test::oscillatorMannWeights(), model(), p);
+  p.min_step_width = 0.3;  // wider than the standing feet (0.18 m)
+  gen::MannTrajectoryGenerator wide(test::oscillatorMannWeights(), model(), p);
+  gen::GeneratedTrajectory a, b;
+  free.generate(free.initialState(test::swingingPosture(), standingBase()), gen::joystickPreset("forward"), a);
+  wide.generate(wide.initialState(test::swingingPosture(), standingBase()), gen::joystickPreset("forward"), b);
+  int landings = 0;
+  for (int f = 0; f < 2; ++f) {
+    ASSERT_EQ(a.feet[f].steps.size(), b.feet[f].steps.size());
+    for (size_t i = 1; i < b.feet[f].steps.size(); ++i, ++landings) {
+      const auto& step = b.feet[f].steps[i];
+      const int other = b.feet[1 - f].activeAt(step.t_on);
+      ASSERT_GE(other, 0);
+      const auto& o = b.feet[1 - f].steps[static_cast<size_t>(other)];
+      const Eigen::Matrix3d R = stylewalk::math::rotZ(stylewalk::math::meanAngle(o.yaw, step.yaw));
+      const double side = (R.transpose() * (step.position - o.position)).y() * (f == 0 ? 1 : -1);
+      EXPECT_GE(side, 0.3 - 1e-9) << "foot " << f << " step " << i;
+      EXPECT_LT(std::abs(a.feet[f].steps[i].t_on - step.t_on), 1e-12);  // the timing is the network's
+    }
+  }
+  EXPECT_GE(landings, 4);
+  // a minimum below the network's width changes nothing
+  p.min_step_width = 0.05;
+  gen::MannTrajectoryGenerator narrow(test::oscillatorMannWeights(), model(), p);
+  gen::GeneratedTrajectory c;
+  narrow.generate(narrow.initialState(test::swingingPosture(), standingBase()), gen::joystickPreset("forward"), c);
+  for (int f = 0; f < 2; ++f)
+    for (size_t i = 0; i < c.feet[f].steps.size(); ++i)
+      EXPECT_LT((c.feet[f].steps[i].position - a.feet[f].steps[i].position).norm(), 1e-12);
+}
+
 TEST(MannGenerator, SwingsThatLandInPlaceAreNoStep) {
   // the oscillator lifts and lands its feet in place: with a 0.5 m minimum step no swing is a step
   auto p = params(1.0, 1);

@@ -95,3 +95,50 @@ TEST(Config, GroupsReadKeysRelativeToTheirPrefixAndErrorsNameTheWholeKey) {
   // what the groups read counts as read; the key nobody read is still named
   EXPECT_NE(messageOf([&] { c.rejectUnknown(); }).find("'control.stray'"), std::string::npos);
 }
+
+// `extends`: the base file's keys, then the extending file's over them; each key's relative paths from the file
+// that set it; unknown keys of either still named; a missing base or a cycle is bad input.
+TEST(Config, ExtendsLaysAFileOverAnother) {
+  namespace fs = std::filesystem;
+  const fs::path d = fs::temp_directory_path() / "stylewalk_config_extends";
+  fs::remove_all(d);
+  fs::create_directories(d / "base");
+  std::ofstream(d / "base" / "b.toml") << "[a]\nx = 1.0\ny = 2.0\nfile = \"data.txt\"\n[a.deep]\nz = 5.0\n"
+                                       << "[[pushes]]\nt = 1.0\n[[pushes]]\nt = 2.0\n";
+  std::ofstream(d / "top.toml") << "extends = \"base/b.toml\"\n[a]\ny = 3.0\nother = \"mine.txt\"\n[a.deep]\nw = 6.0\n";
+  Config c = Config::fromFile(d / "top.toml");
+  EXPECT_EQ(c.number("a.x", 0, -10, 10), 1.0);  // the base's
+  EXPECT_EQ(c.number("a.y", 0, -10, 10), 3.0);  // the top's over it
+  EXPECT_EQ(c.number("a.deep.z", 0, -10, 10), 5.0);
+  EXPECT_EQ(c.number("a.deep.w", 0, -10, 10), 6.0);
+  EXPECT_EQ(c.path("a.file", ""), fs::absolute(d / "base" / "data.txt"));
+  EXPECT_EQ(c.path("a.other", ""), fs::absolute(d / "mine.txt"));
+  EXPECT_EQ(c.tables("pushes"), 2);
+  for (int i = 0; i < 2; ++i) c.number("pushes[" + std::to_string(i) + "].t", 0, 0, 10);
+  EXPECT_NO_THROW(c.rejectUnknown());
+  std::ofstream(d / "typo.toml") << "extends = \"base/b.toml\"\n[a]\nyy = 3.0\n";
+  Config t = Config::fromFile(d / "typo.toml");
+  for (const char* k : {"a.x", "a.y", "a.deep.z"}) t.number(k, 0, -10, 10);
+  t.path("a.file", "");
+  t.tables("pushes");
+  for (int i = 0; i < 2; ++i) t.number("pushes[" + std::to_string(i) + "].t", 0, 0, 10);
+  EXPECT_NE(messageOf([&] { t.rejectUnknown(); }).find("'a.yy'"), std::string::npos);  // the extending file's typo
+  std::ofstream(d / "missing.toml") << "extends = \"nowhere.toml\"\n";
+  EXPECT_NE(messageOf([&] { Config::fromFile(d / "missing.toml"); }).find("nowhere.toml"), std::string::npos);
+  std::ofstream(d / "loop.toml") << "extends = \"loop.toml\"\n";
+  EXPECT_NE(messageOf([&] { Config::fromFile(d / "loop.toml"); }).find("extends"), std::string::npos);
+  // a list: each file over the ones before it
+  std::ofstream(d / "more.toml") << "[a]\nx = 7.0\nother = \"theirs.txt\"\n";
+  std::ofstream(d / "base" / "list.toml") << "extends = [\"b.toml\", \"../more.toml\"]\n[a.deep]\nz = 9.0\n";
+  Config l = Config::fromFile(d / "base" / "list.toml");
+  EXPECT_EQ(l.number("a.x", 0, -10, 10), 7.0);
+  EXPECT_EQ(l.number("a.y", 0, -10, 10), 2.0);
+  EXPECT_EQ(l.number("a.deep.z", 0, -10, 10), 9.0);
+  EXPECT_EQ(l.path("a.other", ""), fs::absolute(d / "theirs.txt"));
+  EXPECT_EQ(l.path("a.file", ""), fs::absolute(d / "base" / "data.txt"));
+  std::ofstream(d / "nopush.toml") << "extends = \"base/b.toml\"\npushes = []\n";
+  EXPECT_EQ(Config::fromFile(d / "nopush.toml").tables("pushes"), 0);  // an empty array drops the base's
+  std::ofstream(d / "bad.toml") << "extends = 3\n";
+  EXPECT_NE(messageOf([&] { Config::fromFile(d / "bad.toml"); }).find("'extends'"), std::string::npos);
+  fs::remove_all(d);
+}

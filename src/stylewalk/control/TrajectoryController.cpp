@@ -12,12 +12,21 @@ TrajectoryControlParams TrajectoryControlParams::fromConfig(io::Config& c) {
   p.ik = IkParams::fromConfig(c);
   p.admittance = FootAdmittanceParams::fromConfig(c);
   p.measured_tilt = g.boolean("measured_tilt", p.measured_tilt);
+  p.chest_tilt_from_posture = g.boolean("chest_tilt_from_posture", p.chest_tilt_from_posture);
   p.estimated_base = g.boolean("estimated_base", p.estimated_base);
   return p;
 }
 
+namespace {
+
+// An orientation without its yaw: roll and pitch about the heading.
+Eigen::Matrix3d tiltOf(const Eigen::Matrix3d& R) { return math::rotZ(-math::yawOf(R)) * R; }
+
+}  // namespace
+
 TrajectoryController::TrajectoryController(robot::MjModelPtr model, TrajectoryControlParams p)
-    : p_(p), swing_{SwingFootPlanner(p.swing), SwingFootPlanner(p.swing)}, com_zmp_(p.com_zmp), ik_(model, p.ik), admittance_(p.admittance) {}
+    : p_(p), swing_{SwingFootPlanner(p.swing), SwingFootPlanner(p.swing)}, com_zmp_(p.com_zmp), ik_(model, p.ik),
+      posture_model_(model), chest_(posture_model_.frame("chest")), admittance_(p.admittance) {}
 
 void TrajectoryController::reset(const Eigen::Isometry3d& base, const robot::JointVector& s) {
   ik_.reset(base, s);
@@ -26,9 +35,8 @@ void TrajectoryController::reset(const Eigen::Isometry3d& base, const robot::Joi
   m.setState(base.translation(), Eigen::Quaterniond(base.linear()), s);
   out_.com_des = m.comPosition().head<2>();
   root_minus_com_z_ = base.translation().z() - m.comPosition().z();
-  const Eigen::Matrix3d chest = m.framePose(m.frame("chest")).linear();
-  chest_tilt_ = math::rotZ(-math::yawOf(chest)) * chest;
-  root_tilt_ = math::rotZ(-math::yawOf(base.linear())) * base.linear();
+  chest_tilt_ = tiltOf(m.framePose(chest_).linear());
+  root_tilt_ = tiltOf(base.linear());
   out_.s_ref = s;
 }
 
@@ -47,10 +55,15 @@ const ControlOutput& TrajectoryController::step(const Plan& plan, double t, cons
   targets_.com_vel_xy = out_.com_vel_des;
   targets_.root_z = ref.com.z() + root_minus_com_z_;
   targets_.root_z_vel = ref.com_vel.z();
-  targets_.chest = math::rotZ(yaw) * chest_tilt_;
   targets_.root = math::rotZ(yaw) * root_tilt_;
   targets_.angular_momentum = ik_.model().totalMass() * ref.ang_mom;
   targets_.posture = plan.postureAt(t);
+  if (p_.chest_tilt_from_posture) {
+    posture_model_.setState(Eigen::Vector3d::Zero(), Eigen::Quaterniond(root_tilt_), targets_.posture);
+    targets_.chest = math::rotZ(yaw) * tiltOf(posture_model_.framePose(chest_).linear());
+  } else {
+    targets_.chest = math::rotZ(yaw) * chest_tilt_;
+  }
   targets_.posture_velocity = plan.postures.velocity(t);  // zero without samples
   if (p_.estimated_base && fb.base_valid)
     ik_.setBase(fb.base);

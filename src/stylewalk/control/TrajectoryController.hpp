@@ -20,6 +20,10 @@ struct TrajectoryControlParams {
   // motion the IK integrated but the robot did not make (the feet pin the base) is not kept. With its own
   // position the IK's CoM drifts 1-2 cm from the real one within a step (docs/design/trajectory-control.md).
   bool estimated_base = true;
+  // The chest's roll and pitch target: the nominal posture's (the torso joints of the plan's postural, on the
+  // upright root) instead of the initial posture's. The network's torso lean is part of its style; the fixed
+  // target holds every style's chest at the standing posture's tilt.
+  bool chest_tilt_from_posture = false;
   static TrajectoryControlParams fromConfig(io::Config& c);
 };
 
@@ -58,6 +62,8 @@ class TrajectoryController {
   SwingFootPlanner swing_[2];
   ComZmpController com_zmp_;
   QpInverseKinematics ik_;
+  robot::RobotModel posture_model_;  // the nominal posture's kinematics (chest_tilt_from_posture)
+  robot::Frame chest_;
   FootAdmittance admittance_;
   IkTargets targets_;
   ControlOutput out_;

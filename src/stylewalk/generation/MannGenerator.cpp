@@ -19,6 +19,7 @@ MannGeneratorParams MannGeneratorParams::fromConfig(io::Config& c) {
   MannGeneratorParams p;
   io::ConfigGroup g = c.group("generation");
   p.spatial_scaling = g.number("spatial_scaling", p.spatial_scaling, 0.05, 2);
+  p.min_step_width = g.number("min_step_width", p.min_step_width, 0, 0.5);
   p.time_scaling = g.number("time_scaling", p.time_scaling, 0.25, 10);
   p.horizon = g.number("horizon", p.horizon, 0.1, 10);
   p.mpc_period = g.number("mpc_period", p.mpc_period, 0.005, 1);
@@ -94,13 +95,20 @@ GenerationState MannTrajectoryGenerator::initialState(const robot::JointVector& 
 Eigen::Vector3d MannTrajectoryGenerator::scaledFootstep(const GenerationState& x, int foot, const Eigen::Vector3d& nominal,
                                                         double yaw) const {
   const double g = p_.spatial_scaling;
-  if (p_.footstep_scaling == MannGeneratorParams::FootstepScaling::PerFoot)
-    return x.contact[foot].position + g * (nominal - x.contact_nominal[foot]);  // eq. scaling, footsteps
   const int other = 1 - foot;
   // the walking direction: the feet's mean yaw (each is toed out); the nominal and scaled yaws are the same
   const Eigen::Matrix3d R = math::rotZ(math::meanAngle(x.contact[other].yaw, yaw));
-  Eigen::Vector3d local = R.transpose() * (nominal - x.contact_nominal[other]);
-  local.x() *= g;
+  Eigen::Vector3d local;  // the landing from the other foot's contact, in the walking direction
+  if (p_.footstep_scaling == MannGeneratorParams::FootstepScaling::PerFoot) {
+    local = R.transpose() * (x.contact[foot].position + g * (nominal - x.contact_nominal[foot]) - x.contact[other].position);
+  } else {
+    local = R.transpose() * (nominal - x.contact_nominal[other]);
+    local.x() *= g;
+  }
+  if (p_.min_step_width > 0) {
+    const double side = foot == 0 ? 1.0 : -1.0;  // the left foot lands left of the right one
+    local.y() = side * std::max(side * local.y(), p_.min_step_width);
+  }
   return x.contact[other].position + R * local;
 }
 

@@ -36,6 +36,10 @@ struct MannGeneratorParams {
   // together until they collide). Relative: the landing relative to the other foot's contact, in the two feet's
   // mean heading, with the forward part scaled and the sideways part (the feet's separation) kept.
   enum class FootstepScaling { PerFoot, Relative } footstep_scaling = FootstepScaling::Relative;
+  // Either scaling: the landing at least this far sideways (m, sole centres, in the two feet's mean heading)
+  // from the other foot's contact. A human walk can put the feet near one line (feminine: 6-8 cm apart at gamma
+  // 0.6); the robot's 10 cm wide feet then touch, and its lateral support is a strip. 0: the network's.
+  double min_step_width = 0;
   // A swing that lands within both of these of where it lifted off, or sooner than min_swing_time, is no step:
   // the foot stays in contact (the network shuffles in place while it shifts its weight, and snaps its feet in
   // its first steps from standing). 0, 0, 0: every swing is a step.

@@ -7,19 +7,81 @@
 
 namespace stylewalk::io {
 
-Config Config::fromFile(const std::filesystem::path& file) {
+namespace {
+
+constexpr int kMaxExtends = 8;  // a chain of files each extending the next; deeper is taken for a cycle
+
+// `top` laid over `base`: a table merges key by key, anything else (a value, an array of tables) replaces. Every
+// leaf taken from `top` is recorded in `from_top` by its dotted key (its relative paths are `top`'s file's).
+void overlay(toml::table& base, const toml::table& top, const std::string& prefix, std::set<std::string>& from_top) {
+  for (const auto& [k, v] : top) {
+    const std::string key = prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
+    if (const auto* t = v.as_table()) {
+      if (auto* b = base[k].as_table()) {
+        overlay(*b, *t, key, from_top);
+        continue;
+      }
+      base.insert_or_assign(k, toml::table{});
+      overlay(*base[k].as_table(), *t, key, from_top);
+      continue;
+    }
+    base.insert_or_assign(k, v);
+    from_top.insert(key);
+  }
+}
+
+}  // namespace
+
+Config Config::fromFile(const std::filesystem::path& file) { return fromFile(file, 0); }
+
+Config Config::fromFile(const std::filesystem::path& file, int depth) {
   if (!std::filesystem::is_regular_file(file)) throw InputError("config file not found: " + file.string());
-  Config c;
+  if (depth > kMaxExtends) throw InputError("config " + file.string() + ": 'extends' nested deeper than 8 files (a cycle?)");
+  toml::table table;
   try {
-    c.table_ = toml::parse_file(file.string());
+    table = toml::parse_file(file.string());
   } catch (const toml::parse_error& e) {
     std::ostringstream os;
     os << "config " << file.string() << ":" << e.source().begin.line << ": " << e.description();
     throw InputError(os.str());
   }
-  c.origin_ = file.string();
-  c.dir_ = std::filesystem::absolute(file).parent_path();
+  const auto dir = std::filesystem::absolute(file).parent_path();
+  const toml::node* extends = table.get("extends");
+  if (!extends) {
+    Config c;
+    c.table_ = std::move(table);
+    c.origin_ = file.string();
+    c.dir_ = dir;
+    return c;
+  }
+  std::vector<std::filesystem::path> bases;  // one file, or several laid over each other in order
+  const toml::array* list = extends->as_array();
+  if (extends->is_string()) bases.push_back((dir / *extends->value<std::string>()).lexically_normal());
+  for (size_t i = 0; list && i < list->size(); ++i)
+    if (const auto f = (*list)[i].value<std::string>()) bases.push_back((dir / *f).lexically_normal());
+  if (bases.empty() || (list && bases.size() != list->size()))
+    throw InputError("config " + file.string() + ": key 'extends': expected a file or a list of files");
+  Config c = fromFile(bases.front(), depth + 1);  // the base's keys, their paths relative to the base
+  std::string names = bases.front().string();
+  for (size_t i = 1; i < bases.size(); ++i) {
+    Config next = fromFile(bases[i], depth + 1);
+    c.layOver(next.table_, next.dir_, next.key_dir_);
+    names += ", " + bases[i].string();
+  }
+  table.erase("extends");
+  c.layOver(table, dir, {});
+  c.origin_ = file.string() + " (extends " + names + ")";
   return c;
+}
+
+void Config::layOver(const toml::table& top, const std::filesystem::path& top_dir,
+                     const std::map<std::string, std::filesystem::path>& top_key_dirs) {
+  std::set<std::string> from_top;
+  overlay(table_, top, "", from_top);
+  for (const auto& k : from_top) {
+    const auto own = top_key_dirs.find(k);
+    key_dir_[k] = own != top_key_dirs.end() ? own->second : top_dir;
+  }
 }
 
 Config Config::fromString(std::string_view text, std::string origin) {
@@ -114,7 +176,8 @@ std::filesystem::path Config::path(const std::string& key, const std::filesystem
   if (!n->is_string()) fail(key, "expected a string");
   const std::filesystem::path p = *n->value<std::string>();
   if (p.empty()) return p;  // "": none
-  const std::filesystem::path resolved = p.is_absolute() ? p : dir_ / p;
+  const auto own = key_dir_.find(key);  // a key of an extending file: relative to that file
+  const std::filesystem::path resolved = p.is_absolute() ? p : (own != key_dir_.end() ? own->second : dir_) / p;
   if (!def.empty() && resolved.lexically_normal() != def.lexically_normal()) differ(key, resolved.string(), def.string());
   return resolved;
 }
@@ -123,7 +186,8 @@ int Config::tables(const std::string& key) {
   const toml::node* n = find(key);
   if (!n) return 0;
   const toml::array* a = n->as_array();
-  if (!a || !a->is_array_of_tables()) fail(key, "expected an array of tables ([[" + key + "]])");
+  // `key = []`: none (a file that extends another drops the other's tables)
+  if (!a || (!a->empty() && !a->is_array_of_tables())) fail(key, "expected an array of tables ([[" + key + "]])");
   return static_cast<int>(a->size());
 }
 

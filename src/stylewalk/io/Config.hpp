@@ -3,6 +3,7 @@
 // own keys (with defaults and a valid range), and rejectUnknown() then fails on any key nobody asked for,
 // so a typo can never be silently ignored.
 #include <filesystem>
+#include <map>
 #include <set>
 #include <stdexcept>
 #include <string>
@@ -24,6 +25,9 @@ class ConfigGroup;
 class Config {
  public:
   Config() = default;  // empty: every getter returns its default
+  // A file may start with `extends = "OTHER.toml"` or `extends = ["A.toml", "B.toml"]` (relative to it): the
+  // other files' keys (B's over A's), then this file's over them (a table merges key by key; a value or an array
+  // of tables replaces). Each key's relative paths stay relative to the file that set it.
   static Config fromFile(const std::filesystem::path& file);
   static Config fromString(std::string_view toml_text, std::string origin = "<string>");
 
@@ -53,6 +57,10 @@ class Config {
   ConfigGroup group(const std::string& prefix);
 
  private:
+  static Config fromFile(const std::filesystem::path& file, int depth);
+  // `top` (a file's table, its folder, its own keys' folders) laid over this one's keys
+  void layOver(const toml::table& top, const std::filesystem::path& top_dir,
+               const std::map<std::string, std::filesystem::path>& top_key_dirs);
   const toml::node* find(const std::string& key);
   [[noreturn]] void fail(const std::string& key, const std::string& what) const;
   void differ(const std::string& key, const std::string& file, const std::string& code);
@@ -60,6 +68,7 @@ class Config {
   toml::table table_;
   std::string origin_ = "<defaults>";
   std::filesystem::path dir_;
+  std::map<std::string, std::filesystem::path> key_dir_;  // keys set by an extending file: that file's folder
   std::set<std::string> used_;
   std::vector<std::string> differing_;
 };
