@@ -452,7 +452,7 @@ class StyleEval {
       << " %** of " << j["mocap_clips"] << " clips (" << fixed(100 * j["mocap_cycle_accuracy"].get<double>(), 1)
       << " % of cycles).\n";
     if (j["robot_runs"].get<int>() > 0)
-      r << "* Robot, executed motion (`walk --planner mann --adjust " << a_.adjust << "`, " << a_.duration
+      r << "* Robot, executed motion (`walk --planner mann --adjust " << a_.adjust << " --config " << a_.config << "`, " << a_.duration
         << " s per style and command, the classifier fitted on all the mocap): **"
         << fixed(100 * j["robot_accuracy"].get<double>(), 1) << " %** of " << j["robot_runs"] << " runs ("
         << fixed(100 * j["robot_cycle_accuracy"].get<double>(), 1) << " % of cycles).\n";
