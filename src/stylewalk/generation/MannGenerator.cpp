@@ -98,17 +98,18 @@ Eigen::Vector3d MannTrajectoryGenerator::scaledFootstep(const GenerationState& x
   const int other = 1 - foot;
   // the walking direction: the feet's mean yaw (each is toed out); the nominal and scaled yaws are the same
   const Eigen::Matrix3d R = math::rotZ(math::meanAngle(x.contact[other].yaw, yaw));
-  Eigen::Vector3d local;  // the landing from the other foot's contact, in the walking direction
+  Eigen::Vector3d landing;
   if (p_.footstep_scaling == MannGeneratorParams::FootstepScaling::PerFoot) {
-    local = R.transpose() * (x.contact[foot].position + g * (nominal - x.contact_nominal[foot]) - x.contact[other].position);
+    landing = x.contact[foot].position + g * (nominal - x.contact_nominal[foot]);  // eq. scaling, footsteps
   } else {
-    local = R.transpose() * (nominal - x.contact_nominal[other]);
+    Eigen::Vector3d local = R.transpose() * (nominal - x.contact_nominal[other]);
     local.x() *= g;
+    landing = x.contact[other].position + R * local;
   }
-  if (p_.min_step_width > 0) {
-    const double side = foot == 0 ? 1.0 : -1.0;  // the left foot lands left of the right one
-    local.y() = side * std::max(side * local.y(), p_.min_step_width);
-  }
+  if (p_.min_step_width <= 0) return landing;
+  Eigen::Vector3d local = R.transpose() * (landing - x.contact[other].position);
+  const double side = foot == 0 ? 1.0 : -1.0;  // the left foot lands left of the right one
+  local.y() = side * std::max(side * local.y(), p_.min_step_width);
   return x.contact[other].position + R * local;
 }
 
