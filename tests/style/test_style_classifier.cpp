@@ -32,6 +32,17 @@ double accuracy(const style::StyleClassifier& c, const Eigen::MatrixXd& X, const
   return static_cast<double>(right) / X.rows();
 }
 
+// The share of rows whose most probable class is the label.
+double heldOutAccuracy(const Eigen::MatrixXd& log_prob, const std::vector<int>& y) {
+  int right = 0;
+  for (long i = 0; i < log_prob.rows(); ++i) {
+    Eigen::Index best;
+    log_prob.row(i).maxCoeff(&best);
+    right += best == y[i];
+  }
+  return static_cast<double>(right) / log_prob.rows();
+}
+
 }  // namespace
 
 TEST(StyleClassifier, SeparatesSeparableClassesOnNewSamples) {
@@ -84,27 +95,13 @@ TEST(StyleClassifier, CrossValidationHoldsOutWholeGroups) {
       y.push_back(g % 2), group.push_back(g);
     }
   }
-  const Eigen::MatrixXd held = style::crossValidated(X, y, group, 2, 5, {0.01, 100});
-  int right = 0;
-  for (long i = 0; i < X.rows(); ++i) {
-    Eigen::Index best;
-    held.row(i).maxCoeff(&best);
-    right += best == y[i];
-  }
-  EXPECT_LT(static_cast<double>(right) / X.rows(), 0.75);
+  EXPECT_LT(heldOutAccuracy(style::crossValidated(X, y, group, 2, 5, {0.01, 100}), y), 0.75);
   // and on data whose label the features carry, the held-out accuracy is high
   Eigen::MatrixXd B;
   std::vector<int> yb, gb;
   blobs(4, 50, 5, 4.0, 5, B, yb);
   for (size_t i = 0; i < yb.size(); ++i) gb.push_back(static_cast<int>(i / 5));
-  const Eigen::MatrixXd hb = style::crossValidated(B, yb, gb, 4, 5);
-  int rb = 0;
-  for (long i = 0; i < B.rows(); ++i) {
-    Eigen::Index best;
-    hb.row(i).maxCoeff(&best);
-    rb += best == yb[i];
-  }
-  EXPECT_GT(static_cast<double>(rb) / B.rows(), 0.95);
+  EXPECT_GT(heldOutAccuracy(style::crossValidated(B, yb, gb, 4, 5), yb), 0.95);
 }
 
 TEST(StyleClassifier, BadInputIsRefused) {
