@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <atomic>
+#include <cctype>
 #include <cmath>
 #include <fstream>
 #include <iomanip>
@@ -17,6 +18,7 @@
 #include "cli_checks.hpp"
 #include "config_keys.hpp"
 #include "walk_process.hpp"
+#include "stylewalk/generation/Joystick.hpp"
 #include "stylewalk/generation/Mann.hpp"
 #include "stylewalk/generation/MannFeatures.hpp"
 #include "stylewalk/io/Config.hpp"
@@ -58,6 +60,14 @@ constexpr std::array<const char*, 4> kPostureJoints = {"torso_pitch", "l_shoulde
 bool isWalkingClip(const std::string& name) {
   const std::string t = mocap::clipMotionType(name, false);
   return t == "forward" || t == "turn_left" || t == "turn_right";
+}
+
+// A command as part of a folder name: a preset as it is, random:1 as random_1, a schedule file by its stem.
+std::string folderName(const std::string& command) {
+  std::string n = fs::exists(command) ? fs::path(command).stem().string() : command;
+  for (char& ch : n)
+    if (!std::isalnum(static_cast<unsigned char>(ch)) && ch != '-') ch = '_';
+  return n;
 }
 
 double median(std::vector<double> v) {
@@ -113,6 +123,7 @@ class StyleEval {
         throw io::InputError("style-eval: style '" + s + "' is not one of the model's (" + join(known) + ")");
     if (styles_.size() < 2) throw io::InputError("style-eval: the model " + a.model + " has fewer than two styles");
     if (!fs::is_directory(a.mocap)) throw io::InputError("style-eval: no mocap folder " + a.mocap);
+    for (const auto& c : a.commands) generation::JoystickSchedule::parse(c);  // a bad command before any walk
     jobs_ = a.jobs > 0 ? a.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
     io::ensureDirectory(a.out);
   }
@@ -225,7 +236,7 @@ class StyleEval {
       const auto& [s, command] = cases[static_cast<size_t>(i)];
       Source& src = out[static_cast<size_t>(i)];
       src.style = s;
-      src.name = styles_[static_cast<size_t>(s)] + "_" + command;
+      src.name = styles_[static_cast<size_t>(s)] + "_" + folderName(command);
       const fs::path dir = fs::path(a_.out) / "robot" / src.name;
       if (!finished(dir)) {
         fs::remove_all(dir);

@@ -110,6 +110,9 @@ TEST(StyleEvalCli, BadInputIsNamed) {
                                                 " --styles normal,masculine --no-robot", d / "c.txt");
   EXPECT_EQ(rc3, 2) << log3;
   EXPECT_NE(log3.find("masculine"), std::string::npos) << log3;
+  const auto [rc4, log4] = mt::runStylewalk("style-eval --out " + (d / "o").string() + " --commands forward,sideways", d / "e.txt");
+  EXPECT_EQ(rc4, 2) << log4;  // before any clip is retargeted or any walk run
+  EXPECT_NE(log4.find("'sideways'"), std::string::npos) << log4;
   EXPECT_FALSE(fs::exists(d / "o" / "style_eval.json"));
   fs::remove_all(d);
 }
