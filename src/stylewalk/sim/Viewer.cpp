@@ -42,7 +42,7 @@ std::string glfwFailure() {
 // GLFW and one window with MuJoCo's scene and render context; freed in reverse order.
 class Window {
  public:
-  Window(const mjModel* m, int w, int h) {
+  Window(const mjModel* m, int w, int h) : model_(m) {
     if (!glfwInit()) {
       throw DisplayError("cannot open a window: " + glfwFailure() +
                          "; run it under X, or as `xvfb-run -a stylewalk view DIR`");
@@ -71,6 +71,7 @@ class Window {
   Window(const Window&) = delete;
   Window& operator=(const Window&) = delete;
   GLFWwindow* get() const { return win_; }
+  const mjModel* model() const { return model_; }
   mjrRect viewport() const {
     mjrRect r{0, 0, 0, 0};
     glfwGetFramebufferSize(win_, &r.width, &r.height);
@@ -82,6 +83,7 @@ class Window {
   mjvOption opt;
 
  private:
+  const mjModel* model_;
   GLFWwindow* win_ = nullptr;
 };
 
@@ -97,6 +99,27 @@ struct ViewState {
 };
 
 ViewState& stateOf(GLFWwindow* w) { return *static_cast<ViewState*>(glfwGetWindowUserPointer(w)); }
+
+// One frame into the window: the robot at `row` of `log`, the camera following it, the overlays, the text (when
+// the HUD is on: `top` at the top left, `keys_title` and `keys` at the bottom left), finished with glFinish so
+// that a timing of it includes the GL work. Returns the viewport drawn.
+mjrRect drawFrame(Window& w, mjData* d, ViewState& s, const LogPlayback& log, size_t row, const std::string& top,
+                  const std::string& keys_title, const char* keys) {
+  const mjModel* m = w.model();
+  log.setState(row, d);
+  follow(s.cam, d);
+  mjv_updateScene(m, d, &w.opt, nullptr, &s.cam, mjCAT_ALL, &w.scn);
+  w.scn.flags[mjRND_SHADOW] = w.scn.flags[mjRND_REFLECTION] = s.effects;
+  log.addOverlays(row, m, d, &w.scn, s.overlays);
+  const mjrRect vp = w.viewport();
+  mjr_render(vp, &w.scn, &w.con);
+  if (s.hud) {
+    mjr_overlay(mjFONT_NORMAL, mjGRID_TOPLEFT, vp, top.c_str(), nullptr, &w.con);
+    mjr_overlay(mjFONT_NORMAL, mjGRID_BOTTOMLEFT, vp, keys_title.c_str(), keys, &w.con);
+  }
+  glFinish();
+  return vp;
+}
 
 void onKey(GLFWwindow* w, int key, int, int action, int mods) {
   if (action == GLFW_RELEASE) return;
@@ -297,19 +320,8 @@ ViewStats viewRun(const robot::MjModelPtr& model, const std::filesystem::path& d
     if (shooting) s.t = log.startTime() + p.screenshots[next_shot];
     s.t = std::clamp(s.t, log.startTime(), log.endTime());
     const auto pass0 = std::chrono::steady_clock::now();
-    const size_t row = log.rowAt(s.t);
-    log.setState(row, d.get());
-    follow(s.cam, d.get());
-    mjv_updateScene(m, d.get(), &window.opt, nullptr, &s.cam, mjCAT_ALL, &window.scn);
-    window.scn.flags[mjRND_SHADOW] = window.scn.flags[mjRND_REFLECTION] = s.effects;
-    log.addOverlays(row, m, d.get(), &window.scn, s.overlays);
-    const mjrRect vp = window.viewport();
-    mjr_render(vp, &window.scn, &window.con);
-    if (s.hud) {
-      mjr_overlay(mjFONT_NORMAL, mjGRID_TOPLEFT, vp, hudText(s, log).c_str(), nullptr, &window.con);
-      mjr_overlay(mjFONT_NORMAL, mjGRID_BOTTOMLEFT, vp, "keys", "space F C Z G W P H S, arrows, Q", &window.con);
-    }
-    glFinish();  // the pass's time includes the GL work, not only its submission
+    const mjrRect vp = drawFrame(window, d.get(), s, log, log.rowAt(s.t), hudText(s, log), "keys",
+                                 "space F C Z G W P H S, arrows, Q");
     pass.add(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - pass0).count());
     if (shooting) {
       char name[40];
@@ -373,19 +385,8 @@ ViewStats PlayWindow::run(const LiveCallbacks& cb, double fps) {
     const std::string pad = gamepad.poll(cb);
     if (cb.frame(frame)) w.log.setLive(frame.row, frame.preview);
     const auto pass0 = std::chrono::steady_clock::now();
-    w.log.setState(0, w.d.get());
-    follow(s.cam, w.d.get());
-    mjv_updateScene(m, w.d.get(), &w.window.opt, nullptr, &s.cam, mjCAT_ALL, &w.window.scn);
-    w.window.scn.flags[mjRND_SHADOW] = w.window.scn.flags[mjRND_REFLECTION] = s.effects;
-    w.log.addOverlays(0, m, w.d.get(), &w.window.scn, s.overlays);
-    const mjrRect vp = w.window.viewport();
-    mjr_render(vp, &w.window.scn, &w.window.con);
-    if (s.hud) {
-      mjr_overlay(mjFONT_NORMAL, mjGRID_TOPLEFT, vp, frame.hud.c_str(), nullptr, &w.window.con);
-      mjr_overlay(mjFONT_NORMAL, mjGRID_BOTTOMLEFT, vp, pad.empty() ? "keys" : pad.c_str(),
-                  "WASD QE space, Ctrl+1-8 push, F C Z G X P H V, esc", &w.window.con);
-    }
-    glFinish();
+    const mjrRect vp = drawFrame(w.window, w.d.get(), s, w.log, 0, frame.hud, pad.empty() ? "keys" : pad,
+                                 "WASD QE space, Ctrl+1-8 push, F C Z G X P H V, esc");
     pass.add(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - pass0).count());
     if (frame.shot_t >= 0) {
       char name[40];
