@@ -40,6 +40,7 @@ namespace fs = std::filesystem;
 using Json = nlohmann::json;
 
 constexpr double kRate = 50.0;  // Hz: motions are compared at the network's rate
+constexpr const char* kWalkArgs = "walk_args.json";  // in a run folder: the arguments it was walked with
 
 // A source of gait cycles: one mocap clip (with its mirrored copy) or one robot run.
 struct Source {
@@ -238,12 +239,14 @@ class StyleEval {
       src.style = s;
       src.name = styles_[static_cast<size_t>(s)] + "_" + folderName(command);
       const fs::path dir = fs::path(a_.out) / "robot" / src.name;
-      if (!finished(dir)) {
+      const auto args = walkArgs(styles_[static_cast<size_t>(s)], command, dir);
+      if (!finished(dir, args)) {
         fs::remove_all(dir);
-        const int rc = runWalk(exe, walkArgs(styles_[static_cast<size_t>(s)], command, dir), dir, slot);
+        const int rc = runWalk(exe, args, dir, slot);
         if (rc != 0 || !finished(dir))
           throw std::runtime_error("style-eval: the walk in " + dir.string() + " failed (exit " + std::to_string(rc) +
                                    "; its output: " + (dir / "walk.txt").string() + ")");
+        io::writeFileAtomically(dir / kWalkArgs, Json(args).dump() + "\n");
       }
       const Json summary = Json::parse(std::ifstream(dir / "summary.json"));
       const Json& mann = summary.at("mann");
@@ -330,8 +333,11 @@ class StyleEval {
     std::cerr << "style-eval: " << res.contact_sheet.string() << (res.video.empty() ? "" : ", " + res.video.string()) << "\n";
   }
 
-  static bool finished(const fs::path& dir) {
+  // A walk that ran to its end; with `args`, one of these arguments (a rerun with other options walks again).
+  static bool finished(const fs::path& dir, const std::vector<std::string>& args = {}) {
     if (!fs::exists(dir / "summary.json") || !fs::exists(dir / "log.csv")) return false;
+    if (!args.empty() && (!fs::exists(dir / kWalkArgs) || Json::parse(std::ifstream(dir / kWalkArgs)) != Json(args)))
+      return false;
     return !Json::parse(std::ifstream(dir / "summary.json")).contains("interrupted");
   }
 

@@ -49,8 +49,9 @@ TEST(StyleEvalCli, ClassifiesTheMocapAndTheRobotsWalks) {
   const fs::path d = fs::temp_directory_path() / "stylewalk_style_eval";
   fs::remove_all(d);
   const fs::path mocap = subset(d / "mocap", kClips), out = d / "out";
-  const std::string args = "style-eval --out " + out.string() + " --mocap " + mocap.string() +
-                           " --styles normal,masculine --commands forward --duration 12 --settle 2 --folds 4 --jobs 2";
+  const std::string common = "style-eval --out " + out.string() + " --mocap " + mocap.string() +
+                             " --styles normal,masculine --commands forward --folds 4 --jobs 2";
+  const std::string args = common + " --duration 12 --settle 2";
   const auto [rc, log] = mt::runStylewalk(args, d / "run.txt");
   ASSERT_EQ(rc, 0) << log;
   const Json j = Json::parse(std::ifstream(out / "style_eval.json"));
@@ -90,6 +91,13 @@ TEST(StyleEvalCli, ClassifiesTheMocapAndTheRobotsWalks) {
   const Json again = Json::parse(std::ifstream(out / "style_eval.json"));
   EXPECT_EQ(again["robot_confusion"], j["robot_confusion"]);
   EXPECT_EQ(again["mocap_accuracy"], j["mocap_accuracy"]);
+  // with another walk option the walks are not reused: they walk again
+  const auto [rc3, log3] = mt::runStylewalk(common + " --duration 12 --settle 2.5", d / "settle.txt");
+  ASSERT_EQ(rc3, 0) << log3;
+  EXPECT_EQ(fs::last_write_time(walk_log), stamp);  // --settle is not a walk option: reused
+  const auto [rc4, log4] = mt::runStylewalk(common + " --duration 11 --settle 2", d / "duration.txt");
+  ASSERT_EQ(rc4, 0) << log4;
+  EXPECT_NE(fs::last_write_time(walk_log), stamp);  // --duration is: walked again
   fs::remove_all(d);
 }
 
