@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <array>
-#include <atomic>
 #include <cctype>
 #include <cmath>
 #include <fstream>
@@ -23,6 +22,7 @@
 #include "stylewalk/generation/MannFeatures.hpp"
 #include "stylewalk/io/Config.hpp"
 #include "stylewalk/io/Files.hpp"
+#include "stylewalk/io/Parallel.hpp"
 #include "stylewalk/io/Plot.hpp"
 #include "stylewalk/mocap/Bvh.hpp"
 #include "stylewalk/mocap/CommandReference.hpp"
@@ -81,30 +81,6 @@ std::string fixed(double v, int digits) {
   std::ostringstream s;
   s << std::fixed << std::setprecision(digits) << v;
   return s.str();
-}
-
-// Runs job(i, slot) for i in [0, n) on `threads` threads (slot: the thread's index); the first exception is
-// rethrown once every thread stopped.
-template <typename Job>
-void parallelFor(int n, int threads, const Job& job) {
-  std::atomic<int> next{0};
-  std::exception_ptr error;
-  std::mutex m;
-  std::vector<std::thread> pool;
-  for (int s = 0; s < std::max(1, std::min(threads, n)); ++s)
-    pool.emplace_back([&, s] {
-      for (int i; (i = next++) < n;) {
-        try {
-          job(i, s);
-        } catch (...) {
-          std::lock_guard lock(m);
-          if (!error) error = std::current_exception();
-          next = n;
-        }
-      }
-    });
-  for (auto& t : pool) t.join();
-  if (error) std::rethrow_exception(error);
 }
 
 class StyleEval {
@@ -195,7 +171,7 @@ class StyleEval {
     std::cerr << "style-eval: retargeting " << clips.size() << " clips\n";
     std::vector<Source> out(clips.size());
     std::vector<std::unique_ptr<mocap::Retargeter>> workers(static_cast<size_t>(jobs_));
-    parallelFor(static_cast<int>(clips.size()), jobs_, [&](int i, int slot) {
+    io::parallelFor(static_cast<int>(clips.size()), jobs_, [&](int i, int slot) {
       auto& r = workers[static_cast<size_t>(slot)];
       if (!r) r = std::make_unique<mocap::Retargeter>(model_, retarget_);
       const auto& c = clips[static_cast<size_t>(i)];
@@ -233,7 +209,7 @@ class StyleEval {
               << " at once)\n";
     robot::RobotModel model(model_);
     std::mutex model_mutex;
-    parallelFor(static_cast<int>(cases.size()), jobs_, [&](int i, int slot) {
+    io::parallelFor(static_cast<int>(cases.size()), jobs_, [&](int i, int slot) {
       const auto& [s, command] = cases[static_cast<size_t>(i)];
       Source& src = out[static_cast<size_t>(i)];
       src.style = s;
@@ -252,8 +228,7 @@ class StyleEval {
       const Json& mann = summary.at("mann");
       const style::GaitScale scale{mann.at("spatial_scaling").get<double>(), mann.at("time_scaling").get<double>()};
       const double start = mann.at("start_time_s").get<double>() + a_.settle;
-      src.run = {{"dir", dir.string()}, {"command", command}, {"fell", summary.at("fell")},
-                 {"fall_time_s", summary.value("fall_time_s", Json())}};
+      src.run = {{"dir", dir.string()}, {"fell", summary.at("fell")}, {"fall_time_s", summary.value("fall_time_s", Json())}};
       src.command = command;
       std::lock_guard lock(model_mutex);  // one kinematic model for the features of every run
       try {
@@ -429,6 +404,7 @@ class StyleEval {
     for (const auto& r : runs) {
       Json x = r.run;
       x["style"] = styles_[static_cast<size_t>(r.style)];
+      x["command"] = r.command;
       x["cycles"] = r.cycles.size();
       x["predicted"] = r.predicted < 0 ? Json() : Json(styles_[static_cast<size_t>(r.predicted)]);
       jr.push_back(x);

@@ -5,10 +5,11 @@
 #include <chrono>
 #include <cmath>
 #include <map>
+#include <memory>
 #include <set>
 #include <sstream>
-#include <thread>
 
+#include "stylewalk/io/Parallel.hpp"
 #include "stylewalk/io/Progress.hpp"
 #include "stylewalk/mocap/CommandReference.hpp"
 #include "stylewalk/mocap/Features.hpp"
@@ -206,28 +207,16 @@ DatasetBuild buildDataset(const std::vector<ClipSource>& all_clips, const robot:
   for (const auto& c : all_clips)
     if (dp.styles.empty() || std::count(dp.styles.begin(), dp.styles.end(), c.style)) clips.push_back(c);
   std::vector<ClipResult> results(clips.size());
-  std::atomic<int> next{0}, done{0};
-  std::exception_ptr error;
-  std::mutex error_mutex;
+  std::atomic<int> done{0};
   io::ProgressBar bar(progress, "dataset", static_cast<int>(clips.size()));
-  const auto worker = [&] {
-    Retargeter r(model, rp);
-    const Mirror mirror(r.model());
-    for (int i; (i = next++) < static_cast<int>(clips.size());) {
-      try {
-        results[i] = processClip(r, mirror, clips[i], dp);
-      } catch (...) {
-        std::lock_guard lock(error_mutex);
-        if (!error) error = std::current_exception();
-        next = static_cast<int>(clips.size());
-      }
-      bar.update(++done, clips[i].name);
-    }
-  };
-  std::vector<std::thread> pool;
-  for (int t = 0; t < std::min<int>(dp.threads, std::max<size_t>(clips.size(), 1)); ++t) pool.emplace_back(worker);
-  for (auto& t : pool) t.join();
-  if (error) std::rethrow_exception(error);
+  std::vector<std::unique_ptr<Retargeter>> retargeters(static_cast<size_t>(std::max(1, dp.threads)));
+  std::vector<std::unique_ptr<Mirror>> mirrors(retargeters.size());
+  io::parallelFor(static_cast<int>(clips.size()), dp.threads, [&](int i, int slot) {
+    auto& r = retargeters[static_cast<size_t>(slot)];
+    if (!r) r = std::make_unique<Retargeter>(model, rp), mirrors[static_cast<size_t>(slot)] = std::make_unique<Mirror>(r->model());
+    results[i] = processClip(*r, *mirrors[static_cast<size_t>(slot)], clips[i], dp);
+    bar.update(++done, clips[i].name);
+  });
   const double retarget_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
   DatasetBuild b;
