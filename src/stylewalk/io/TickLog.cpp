@@ -57,6 +57,13 @@ void parseRow(const std::string& line, std::vector<double>& r, const std::filesy
   }
 }
 
+std::vector<std::string> splitHeader(const std::string& line) {
+  std::vector<std::string> columns;
+  std::stringstream names(line);
+  for (std::string c; std::getline(names, c, ',');) columns.push_back(c);
+  return columns;
+}
+
 // Streams the log: `header(columns)` once, then `row(values)` for every row.
 template <typename Header, typename Row>
 void streamLog(const std::filesystem::path& file, Header header, Row row) {
@@ -64,9 +71,7 @@ void streamLog(const std::filesystem::path& file, Header header, Row row) {
   if (!in) throw InputError("cannot read log " + file.string());
   std::string line;
   if (!std::getline(in, line)) throw InputError("log " + file.string() + " is empty");
-  std::vector<std::string> columns;
-  std::stringstream names(line);
-  for (std::string c; std::getline(names, c, ',');) columns.push_back(c);
+  const std::vector<std::string> columns = splitHeader(line);
   header(columns);
   std::vector<double> r;
   r.reserve(columns.size());
@@ -112,6 +117,13 @@ LogTable readLog(const std::filesystem::path& file, const std::vector<std::strin
   };
   streamLog(file, header, row);
   return t;
+}
+
+std::vector<std::string> logColumns(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  std::string line;
+  if (!in || !std::getline(in, line)) throw InputError(file.string() + ": cannot read the log's header");
+  return splitHeader(line);
 }
 
 }  // namespace stylewalk::io

@@ -31,6 +31,8 @@ struct LogTable {
   int column(const std::string& name) const;  // throws InputError when absent
 };
 LogTable readLog(const std::filesystem::path& file);
+// The column names of a log (its header row); throws InputError when it cannot be read.
+std::vector<std::string> logColumns(const std::filesystem::path& file);
 // Streamed and thinned, for long logs: only `columns` (in the file's order; a missing one is an InputError) of
 // the rows at least `min_dt` seconds of column `t` apart (the first row always), so that memory stays small
 // whatever the log's length. Every row is still checked.

@@ -1,7 +1,6 @@
 #include "stylewalk/mocap/Motion.hpp"
 
 #include <algorithm>
-#include <fstream>
 #include <string>
 
 #include "stylewalk/io/Config.hpp"
@@ -94,10 +93,8 @@ void writeMotionLog(const std::filesystem::path& file, const RobotMotion& m) {
 RobotMotion readMotionLog(const std::filesystem::path& file, double rate, double start, const std::string& joints) {
   std::vector<std::string> cols = {"t", "base_x", "base_y", "base_z", "base_qw", "base_qx", "base_qy", "base_qz"};
   for (auto n : robot::kJointNames) cols.push_back(joints + std::string(n));
-  std::ifstream in(file);
-  std::string header;
-  std::getline(in, header);
-  const bool has_fallen = (',' + header + ',').find(",fallen,") != std::string::npos;
+  const auto header = io::logColumns(file);
+  const bool has_fallen = std::find(header.begin(), header.end(), "fallen") != header.end();
   if (has_fallen) cols.push_back("fallen");
   const io::LogTable log = io::readLog(file, cols, 1.0 / rate - 1e-9);  // streamed: a long log stays small
   std::vector<int> at;  // the file's column order may differ from ours

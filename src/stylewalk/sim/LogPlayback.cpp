@@ -20,16 +20,6 @@ constexpr double kStepsBehind = 0.5;     // s: and this long after they touched 
 constexpr double kForceScale = 0.4 / 560.0;  // m per N: the robot's weight on one foot is 0.4 m long
 constexpr double kPushScale = 0.6 / 68.0;    // m per N: the paper's 68 N push is 0.6 m long
 
-std::vector<std::string> header(const std::filesystem::path& file) {
-  std::ifstream in(file);
-  std::string line;
-  if (!in || !std::getline(in, line)) throw io::InputError(file.string() + ": cannot read the log's header");
-  std::vector<std::string> cols;
-  std::stringstream ss(line);
-  for (std::string c; std::getline(ss, c, ',');) cols.push_back(c);
-  return cols;
-}
-
 }  // namespace
 
 std::vector<Footstep> footstepsOf(const std::filesystem::path& summary) {
@@ -114,7 +104,7 @@ void addSphere(mjvScene* scn, const Eigen::Vector3d& at, const float rgba[4], do
 
 std::vector<std::string> LogPlayback::columnsOf(const std::filesystem::path& log_file) {
   std::vector<std::string> out;
-  for (const auto& c : header(log_file)) {
+  for (const auto& c : io::logColumns(log_file)) {
     bool want = c == "t" || c.rfind("base_", 0) == 0 || (c.rfind("s_", 0) == 0);
     for (const char* p : kOverlayPrefixes) want = want || c.rfind(p, 0) == 0;
     if (want) out.push_back(c);

@@ -18,7 +18,7 @@ enum Feature {
 
 // What one frame contributes: the soles' heights, the base on the ground, the upper body.
 struct Frame {
-  std::array<Eigen::Vector3d, 2> sole;  // left, right: the sole's centre, its lowest corner's height as z
+  std::array<double, 2> sole_z{};  // left, right: the height of the sole's lowest corner
   Eigen::Vector2d base = Eigen::Vector2d::Zero();
   double chest_pitch = 0, chest_roll = 0;
   std::array<double, 2> elbow_x{};  // left, right: fore-aft from the pelvis in the heading frame
@@ -49,10 +49,7 @@ Kinematics kinematics(robot::RobotModel& model) {
 Frame frameOf(robot::RobotModel& model, const Kinematics& k, const mocap::RobotMotion& m, int i) {
   model.setState(m.base_position[i], m.base_orientation[i], m.joints[i]);
   Frame f;
-  for (int side = 0; side < 2; ++side) {
-    const Eigen::Isometry3d sole = model.framePose(side == 0 ? k.l_sole : k.r_sole);
-    f.sole[side] << sole.translation().head<2>(), lowestCorner(sole, k.sole_half);
-  }
+  for (int side = 0; side < 2; ++side) f.sole_z[side] = lowestCorner(model.framePose(side == 0 ? k.l_sole : k.r_sole), k.sole_half);
   f.base = m.base_position[i].head<2>();
   const Eigen::Matrix3d heading = math::rotZ(-math::yawOf(m.base_orientation[i].toRotationMatrix()));
   const Eigen::Vector3d up = heading * model.framePose(k.chest).linear() * k.chest_zero.transpose() * Eigen::Vector3d::UnitZ();
@@ -75,15 +72,15 @@ struct Support {
 
 Support support(const std::vector<Frame>& frames, const GaitParams& p) {
   std::vector<double> low;
-  for (const auto& f : frames) low.push_back(std::min(f.sole[0].z(), f.sole[1].z()));
+  for (const auto& f : frames) low.push_back(std::min(f.sole_z[0], f.sole_z[1]));
   std::nth_element(low.begin(), low.begin() + static_cast<long>(low.size() / 2), low.end());
   const double ground = low[low.size() / 2];  // the support foot's usual height (retargeted feet penetrate at times)
   Support s;
-  int foot = frames.front().sole[0].z() <= frames.front().sole[1].z() ? 0 : 1;
+  int foot = frames.front().sole_z[0] <= frames.front().sole_z[1] ? 0 : 1;
   for (const auto& f : frames) {
-    if (f.sole[1 - foot].z() < f.sole[foot].z() - p.support_switch) foot = 1 - foot;
+    if (f.sole_z[1 - foot] < f.sole_z[foot] - p.support_switch) foot = 1 - foot;
     s.foot.push_back(foot);
-    s.both.push_back(std::max(f.sole[0].z(), f.sole[1].z()) - ground < p.contact_height);
+    s.both.push_back(std::max(f.sole_z[0], f.sole_z[1]) - ground < p.contact_height);
   }
   return s;
 }
