@@ -3,6 +3,9 @@
 // network's joints as the IK postural.
 #include <gtest/gtest.h>
 
+#include <filesystem>
+
+#include "stylewalk/io/Config.hpp"
 #include "walk_run.hpp"
 
 namespace sw = stylewalk;
@@ -74,4 +77,22 @@ TEST(WalkMann, RandomCommandsForAMinuteInBothModes) {
     EXPECT_LE(s["solver_failures"].get<double>(), 0.01 * solves) << name;
     EXPECT_GE(s["joystick_schedule"].size(), 5u) << name << ": the schedule has several commands";
   }
+}
+
+// config/scenarios/long_walks.toml (the style-conditioned network in its normal style, gamma 0.5, 14 cm step width,
+// early touchdowns, smaller NMPC vertices): a random schedule on which the defaults fall at 23.6 s (random:2, mpc)
+// walks a minute without a fall, an IK failure or a failed solve (600 s of it: 398 s, docs/results.md).
+TEST(WalkMann, TheLongWalksScenarioWalksARandomScheduleTheDefaultsFallOn) {
+  auto c = sw::io::Config::fromFile(std::filesystem::path(STYLEWALK_ROOT) / "config" / "scenarios" / "long_walks.toml");
+  sw::walking::WalkingParams params = sw::walking::WalkingParams::fromConfig(c);
+  params.planner_kind = sw::walking::PlannerKind::Mann;
+  params.adjust = sw::walking::AdjustMode::Mpc;
+  params.mann.joystick = "random:2";
+  params.mann.duration = 60;
+  const auto s = sw::testing::walk(params, "stylewalk_walk_mann_long_walks");
+  EXPECT_FALSE(s["fell"].get<bool>()) << "fell at " << s["fall_time_s"].dump();
+  EXPECT_EQ(s["ik_failures"], 0);
+  EXPECT_EQ(s["solver_failures"], 0);
+  EXPECT_GT(s["contact_gate"]["early_touchdowns"].get<int>(), 0) << s["contact_gate"].dump();  // the scenario's early touchdowns
+  EXPECT_GE(s["steps"].get<int>(), 20);
 }
