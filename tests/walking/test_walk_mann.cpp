@@ -79,20 +79,32 @@ TEST(WalkMann, RandomCommandsForAMinuteInBothModes) {
   }
 }
 
+namespace {
 // config/scenarios/long_walks.toml (the style-conditioned network in its normal style, gamma 0.5, 14 cm step width,
-// early touchdowns, smaller NMPC vertices): a random schedule on which the defaults fall at 23.6 s (random:2, mpc)
-// walks a minute without a fall, an IK failure or a failed solve (600 s of it: 398 s, docs/results.md).
-TEST(WalkMann, TheLongWalksScenarioWalksARandomScheduleTheDefaultsFallOn) {
+// early touchdowns, smaller NMPC vertices) on a random schedule: no fall, no IK failure, no failed solve
+void walkTheLongWalksScenario(sw::walking::AdjustMode mode, const char* joystick, double duration, const char* name) {
   auto c = sw::io::Config::fromFile(std::filesystem::path(STYLEWALK_ROOT) / "config" / "scenarios" / "long_walks.toml");
   sw::walking::WalkingParams params = sw::walking::WalkingParams::fromConfig(c);
   params.planner_kind = sw::walking::PlannerKind::Mann;
-  params.adjust = sw::walking::AdjustMode::Mpc;
-  params.mann.joystick = "random:2";
-  params.mann.duration = 60;
-  const auto s = sw::testing::walk(params, "stylewalk_walk_mann_long_walks");
+  params.adjust = mode;
+  params.mann.joystick = joystick;
+  params.mann.duration = duration;
+  const auto s = sw::testing::walk(params, name);
   EXPECT_FALSE(s["fell"].get<bool>()) << "fell at " << s["fall_time_s"].dump();
   EXPECT_EQ(s["ik_failures"], 0);
   EXPECT_EQ(s["solver_failures"], 0);
   EXPECT_GT(s["contact_gate"]["early_touchdowns"].get<int>(), 0) << s["contact_gate"].dump();  // the scenario's early touchdowns
-  EXPECT_GE(s["steps"].get<int>(), 20);
+  EXPECT_GE(s["steps"].get<double>(), duration / 3);
+}
+}  // namespace
+
+// The defaults fall on random:2 at 23.6 s in mpc (600 s of it with the scenario: no fall, docs/results.md).
+TEST(WalkMann, TheLongWalksScenarioWalksARandomScheduleTheDefaultsFallOn) {
+  walkTheLongWalksScenario(sw::walking::AdjustMode::Mpc, "random:2", 60, "stylewalk_walk_mann_long_walks");
+}
+
+// rhp on random:1 past 187.7 s, where the scenario fell with the NMPC's vertices at 0.09 x 0.035 m (a backward
+// command the network shuffles on; the defaults fall at 57.3 s).
+TEST(WalkMann, TheLongWalksScenarioWalksRhpPastWhereLargerNmpcVerticesFell) {
+  walkTheLongWalksScenario(sw::walking::AdjustMode::Rhp, "random:1", 200, "stylewalk_walk_mann_long_walks_rhp");
 }
