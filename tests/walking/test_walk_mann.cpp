@@ -98,13 +98,13 @@ void walkTheLongWalksScenario(sw::walking::AdjustMode mode, const char* joystick
 }
 }  // namespace
 
-// The defaults fall on random:2 at 23.6 s in mpc (600 s of it with the scenario: no fall, docs/results.md).
+// The defaults fall on random:2 at 23.6 s in mpc (600 s of it with the scenario: 554.6 s, docs/results.md).
 TEST(WalkMann, TheLongWalksScenarioWalksARandomScheduleTheDefaultsFallOn) {
   walkTheLongWalksScenario(sw::walking::AdjustMode::Mpc, "random:2", 60, "stylewalk_walk_mann_long_walks");
 }
 
-// rhp on random:1 past 187.7 s, where the scenario fell with the NMPC's vertices at 0.09 x 0.035 m (a backward
-// command the network shuffles on; the defaults fall at 57.3 s).
+// rhp on random:1 past 187.7 s, where the scenario fell with the NMPC's vertices at 0.09 x 0.035 m and the
+// default forward speed (a backward command the network shuffles on; the defaults fall at 57.3 s).
 TEST(WalkMann, TheLongWalksScenarioWalksRhpPastWhereLargerNmpcVerticesFell) {
   walkTheLongWalksScenario(sw::walking::AdjustMode::Rhp, "random:1", 200, "stylewalk_walk_mann_long_walks_rhp");
 }
