@@ -80,8 +80,8 @@ TEST(WalkMann, RandomCommandsForAMinuteInBothModes) {
 }
 
 namespace {
-// config/scenarios/long_walks.toml (the style-conditioned network in its normal style, gamma 0.5, 14 cm step width,
-// early touchdowns, smaller NMPC vertices) on a random schedule: no fall, no IK failure, no failed solve
+// config/scenarios/long_walks.toml (the style-conditioned network in its normal style and the keys the file
+// documents) on a random schedule: no fall, no IK failure, no failed solve
 void walkTheLongWalksScenario(sw::walking::AdjustMode mode, const char* joystick, double duration, const char* name) {
   auto c = sw::io::Config::fromFile(std::filesystem::path(STYLEWALK_ROOT) / "config" / "scenarios" / "long_walks.toml");
   sw::walking::WalkingParams params = sw::walking::WalkingParams::fromConfig(c);
