@@ -6,6 +6,8 @@
 #include <set>
 #include <fstream>
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -103,6 +105,26 @@ TEST(MocapCli, DatasetOfAFolder) {
   int elderly = 0;
   for (const auto& clip : b.clips) elderly += clip.style == "elderly";
   EXPECT_GE(elderly, 2) << "repeated";
+  // reverse_styles: time-reversed copies of one style's forward clips only (the elderly walk, not the normal ones)
+  std::ofstream(in.string() + "_reverse.toml") << "[mocap.dataset]\nstyles = \"normal,elderly\"\nmirror = false\n"
+                                               << "reverse_forward = true\nreverse_styles = \"elderly\"\n";
+  const auto [st5, text5] = runStylewalk("dataset " + in.string() + " --config " + in.string() + "_reverse.toml --out " +
+                                             out.string() + "_reverse",
+                                         in.string() + ".log");
+  ASSERT_EQ(st5, 0) << text5;
+  std::vector<std::string> reversed;
+  for (const auto& clip : io::readDataset(out.string() + "_reverse").clips)
+    if (clip.name.find("_reversed") != std::string::npos) reversed.push_back(clip.name);
+  EXPECT_EQ(reversed, std::vector<std::string>{"bandai_namco_CC-BY-NC-4.0/styles/elderly/dataset-2_walk_elderly_002_reversed"});
+  // a style to reverse that the dataset does not have fails early, naming the key
+  std::ofstream(in.string() + "_reverse_bad.toml") << "[mocap.dataset]\nstyles = \"normal\"\nreverse_forward = true\n"
+                                                   << "reverse_styles = \"elderly\"\n";
+  const auto [st6, text6] = runStylewalk("dataset " + in.string() + " --config " + in.string() + "_reverse_bad.toml --out " +
+                                             out.string() + "_reverse_bad",
+                                         in.string() + ".log");
+  EXPECT_NE(st6, 0);
+  EXPECT_NE(text6.find("mocap.dataset.reverse_styles"), std::string::npos) << text6;
+  EXPECT_FALSE(fs::exists(out.string() + "_reverse_bad"));
 }
 
 // Must-show: a malformed BVH in the folder: non-zero exit, the file and the line, no dataset left behind.

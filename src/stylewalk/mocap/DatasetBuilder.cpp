@@ -18,6 +18,18 @@ namespace stylewalk::mocap {
 
 namespace fs = std::filesystem;
 
+namespace {
+
+std::vector<std::string> names(const std::string& comma_separated) {
+  std::vector<std::string> out;
+  std::stringstream in(comma_separated);
+  for (std::string s; std::getline(in, s, ',');)
+    if (!s.empty()) out.push_back(s);
+  return out;
+}
+
+}  // namespace
+
 DatasetParams DatasetParams::fromConfig(io::Config& c) {
   io::ConfigGroup g = c.group("mocap.dataset");
   DatasetParams p;
@@ -26,9 +38,11 @@ DatasetParams DatasetParams::fromConfig(io::Config& c) {
   p.mirror = g.boolean("mirror", p.mirror);
   p.reverse_forward = g.boolean("reverse_forward", p.reverse_forward);
   p.balance_styles = g.boolean("balance_styles", p.balance_styles);
-  std::stringstream styles(g.string("styles", ""));  // comma-separated
-  for (std::string s; std::getline(styles, s, ',');)
-    if (!s.empty()) p.styles.push_back(s);
+  p.styles = names(g.string("styles", ""));
+  p.reverse_styles = names(g.string("reverse_styles", ""));
+  for (const auto& s : p.reverse_styles)
+    if (!p.styles.empty() && !std::count(p.styles.begin(), p.styles.end(), s))
+      throw io::InputError("mocap.dataset.reverse_styles: \"" + s + "\" is not one of mocap.dataset.styles");
   p.threads = g.integer("threads", p.threads, 1, 64);
   return p;
 }
@@ -124,9 +138,11 @@ struct ClipResult {
 
 // Played backwards, a forward walk is a backward walk with the same gait, and a walk that ends standing gives a
 // start from standing: the transitions the backward clips lack (most start mid-walk).
-bool isReversible(const ClipSource& c) {
+bool isReversible(const ClipSource& c, const DatasetParams& dp) {
   const std::string type = clipMotionType(c.name, false);
-  return type == "forward" || type == "idle";
+  const auto& rs = dp.reverse_styles;
+  return dp.reverse_forward && (type == "forward" || type == "idle") &&
+         (rs.empty() || std::count(rs.begin(), rs.end(), c.style));
 }
 
 ClipResult processClip(Retargeter& r, const Mirror& mirror, const ClipSource& c, const DatasetParams& dp) {
@@ -138,7 +154,7 @@ ClipResult processClip(Retargeter& r, const Mirror& mirror, const ClipSource& c,
   res.motion = retargetClip(r, bvh, c.map, first, count);
   res.quality = assess(r, res.motion, dp.contact_height);
   if (dp.mirror) res.mirrored = mirror(res.motion);
-  if (dp.reverse_forward && isReversible(c)) {
+  if (isReversible(c, dp)) {
     res.reversed = timeReversed(res.motion);
     if (dp.mirror) res.reversed_mirrored = mirror(res.reversed);
   }
@@ -189,6 +205,7 @@ nlohmann::json provenance(const std::vector<ClipSource>& clips, const DatasetPar
           {"window_offsets_s", {-1.0, -0.8, -0.6, -0.4, -0.2, 0.0, 0.2, 0.4, 0.6, 0.8, 1.0, 1.2}},
           {"mirrored", dp.mirror},
           {"reverse_forward", dp.reverse_forward},
+          {"reverse_styles", dp.reverse_styles},
           {"styles", dp.styles},
           {"validation_fraction", dp.validation_fraction},
           {"licences", licences},

@@ -17,6 +17,8 @@ struct DatasetParams {
   double contact_height = 0.005;     // m, a sole corner this close to the ground touches it (slip metric)
   bool mirror = true;                // add the mirrored copy of every clip
   bool reverse_forward = false;      // add a time-reversed copy (and its mirror) of every forward and idle clip
+  // With reverse_forward, only the clips of these styles (key `reverse_styles`, comma-separated); empty: all.
+  std::vector<std::string> reverse_styles;
   // A style-conditioned dataset (key `styles`, comma-separated names): one input per style (style_<name>, 1 for
   // the clip's style, else 0) after the 124 features; clips of another style are left out. Empty: no style
   // input, every clip.
