@@ -3,6 +3,7 @@
 // network's joints as the IK postural.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 
 #include "stylewalk/io/Config.hpp"
@@ -82,25 +83,30 @@ TEST(WalkMann, RandomCommandsForAMinuteInBothModes) {
 namespace {
 // config/scenarios/long_walks.toml (the style-conditioned network in its normal style and the keys the file
 // documents) on a random schedule: no fall, no IK failure, no failed solve
-void walkTheLongWalksScenario(sw::walking::AdjustMode mode, const char* joystick, double duration, const char* name) {
+nlohmann::json walkTheLongWalksScenario(sw::walking::AdjustMode mode, const char* joystick, double duration,
+                                        const char* name) {
   auto c = sw::io::Config::fromFile(std::filesystem::path(STYLEWALK_ROOT) / "config" / "scenarios" / "long_walks.toml");
   sw::walking::WalkingParams params = sw::walking::WalkingParams::fromConfig(c);
   params.planner_kind = sw::walking::PlannerKind::Mann;
   params.adjust = mode;
   params.mann.joystick = joystick;
   params.mann.duration = duration;
-  const auto s = sw::testing::walk(params, name);
+  const auto s = sw::testing::walk(params, name, 50);
   EXPECT_FALSE(s["fell"].get<bool>()) << "fell at " << s["fall_time_s"].dump();
   EXPECT_EQ(s["ik_failures"], 0);
   EXPECT_EQ(s["solver_failures"], 0);
   EXPECT_GT(s["contact_gate"]["early_touchdowns"].get<int>(), 0) << s["contact_gate"].dump();  // the scenario's early touchdowns
   EXPECT_GE(s["steps"].get<double>(), duration / 3);
+  return s;
 }
 }  // namespace
 
-// The defaults fall on random:2 at 23.6 s in mpc (600 s of it with the scenario: 554.6 s, docs/results.md).
+// The defaults fall on random:2 at 23.6 s in mpc; the scenario with the authors' step-adjustment box (+-1 cm along
+// the foot) fell at 554.6 s, where its +-5 cm box moves a landing to the box's corner (docs/results.md).
 TEST(WalkMann, TheLongWalksScenarioWalksARandomScheduleTheDefaultsFallOn) {
-  walkTheLongWalksScenario(sw::walking::AdjustMode::Mpc, "random:2", 60, "stylewalk_walk_mann_long_walks");
+  const auto s = walkTheLongWalksScenario(sw::walking::AdjustMode::Mpc, "random:2", 570, "stylewalk_walk_mann_long_walks");
+  // further than the default box lets a landing move (5 cm outward, 1 cm along the foot)
+  EXPECT_GT(s["max_step_adjustment_m"].get<double>(), std::hypot(0.05, 0.01)) << s["max_step_adjustment_at"].dump();
 }
 
 // rhp on random:1 past 187.7 s, where the scenario fell with the NMPC's vertices at 0.09 x 0.035 m and the
