@@ -7,6 +7,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -35,6 +36,15 @@ fs::path smallFolder(const std::string& name) {
     fs::create_symlink(mt::clip(rel), d / rel);
   }
   return d;
+}
+
+// `stylewalk dataset IN --config IN_<name>.toml --out OUT_<name>` with `toml` as the [mocap.dataset] keys.
+std::pair<int, std::string> datasetWith(const fs::path& in, const fs::path& out, const std::string& name,
+                                        const std::string& toml) {
+  const std::string cfg = in.string() + "_" + name + ".toml";
+  std::ofstream(cfg) << "[mocap.dataset]\n" << toml;
+  return runStylewalk("dataset " + in.string() + " --config " + cfg + " --out " + out.string() + "_" + name,
+                      in.string() + ".log");
 }
 
 }  // namespace
@@ -81,10 +91,7 @@ TEST(MocapCli, DatasetOfAFolder) {
   ASSERT_EQ(e.clips.size(), 1u);
   EXPECT_EQ(e.clips[0].style, "elderly");
   // A style-conditioned dataset: one style_<name> input per style, 1 on its own clips; other styles left out.
-  std::ofstream(in.string() + "_styles.toml") << "[mocap.dataset]\nstyles = \"elderly,active\"\nmirror = false\n";
-  const auto [st3, text3] = runStylewalk("dataset " + in.string() + " --config " + in.string() + "_styles.toml --out " +
-                                             out.string() + "_styles",
-                                         in.string() + ".log");
+  const auto [st3, text3] = datasetWith(in, out, "styles", "styles = \"elderly,active\"\nmirror = false\n");
   ASSERT_EQ(st3, 0) << text3;
   const auto c = io::readDataset(out.string() + "_styles");
   ASSERT_EQ(c.inputSize(), 126);
@@ -95,33 +102,24 @@ TEST(MocapCli, DatasetOfAFolder) {
   EXPECT_EQ(c.X(c.clips[0].first, 125), 0.0f);
   EXPECT_EQ(readJson(fs::path(out.string() + "_styles") / "summary.json")["clips_of_other_styles"], 3);
   // balance_styles repeats the smaller style's training clips: the one elderly clip against three normal ones
-  std::ofstream(in.string() + "_balance.toml") << "[mocap.dataset]\nstyles = \"normal,elderly\"\nmirror = false\n"
-                                               << "validation_fraction = 0.0\nbalance_styles = true\n";
-  const auto [st4, text4] = runStylewalk("dataset " + in.string() + " --config " + in.string() + "_balance.toml --out " +
-                                             out.string() + "_balance",
-                                         in.string() + ".log");
+  const auto [st4, text4] = datasetWith(in, out, "balance", "styles = \"normal,elderly\"\nmirror = false\n"
+                                                            "validation_fraction = 0.0\nbalance_styles = true\n");
   ASSERT_EQ(st4, 0) << text4;
   const auto b = io::readDataset(out.string() + "_balance");
   int elderly = 0;
   for (const auto& clip : b.clips) elderly += clip.style == "elderly";
   EXPECT_GE(elderly, 2) << "repeated";
   // reverse_styles: time-reversed copies of one style's forward clips only (the elderly walk, not the normal ones)
-  std::ofstream(in.string() + "_reverse.toml") << "[mocap.dataset]\nstyles = \"normal,elderly\"\nmirror = false\n"
-                                               << "reverse_forward = true\nreverse_styles = \"elderly\"\n";
-  const auto [st5, text5] = runStylewalk("dataset " + in.string() + " --config " + in.string() + "_reverse.toml --out " +
-                                             out.string() + "_reverse",
-                                         in.string() + ".log");
+  const auto [st5, text5] = datasetWith(in, out, "reverse", "styles = \"normal,elderly\"\nmirror = false\n"
+                                                            "reverse_forward = true\nreverse_styles = \"elderly\"\n");
   ASSERT_EQ(st5, 0) << text5;
   std::vector<std::string> reversed;
   for (const auto& clip : io::readDataset(out.string() + "_reverse").clips)
     if (clip.name.find("_reversed") != std::string::npos) reversed.push_back(clip.name);
   EXPECT_EQ(reversed, std::vector<std::string>{"bandai_namco_CC-BY-NC-4.0/styles/elderly/dataset-2_walk_elderly_002_reversed"});
   // a style to reverse that the dataset does not have fails early, naming the key
-  std::ofstream(in.string() + "_reverse_bad.toml") << "[mocap.dataset]\nstyles = \"normal\"\nreverse_forward = true\n"
-                                                   << "reverse_styles = \"elderly\"\n";
-  const auto [st6, text6] = runStylewalk("dataset " + in.string() + " --config " + in.string() + "_reverse_bad.toml --out " +
-                                             out.string() + "_reverse_bad",
-                                         in.string() + ".log");
+  const auto [st6, text6] =
+      datasetWith(in, out, "reverse_bad", "styles = \"normal\"\nreverse_forward = true\nreverse_styles = \"elderly\"\n");
   EXPECT_NE(st6, 0);
   EXPECT_NE(text6.find("mocap.dataset.reverse_styles"), std::string::npos) << text6;
   EXPECT_FALSE(fs::exists(out.string() + "_reverse_bad"));
