@@ -104,6 +104,12 @@ TEST(Joystick, TheDataBuilderWalksAnArcAtTheDataSpeedAndYawRate) {
   const auto h = gen::desiredTrajectory(p, half);
   EXPECT_NEAR(h.velocity[0].norm(), 0.5 * p.forward_speed, 1e-12);
   EXPECT_NEAR(std::atan2(h.facing[0].y(), h.facing[0].x()), 0.5 * p.turn_yaw_rate * 0.2, 1e-12);
+  // turn_speed: the walk + turn's own speed with the facing 90 deg aside, halfway at 45 deg; forward keeps its own
+  gen::JoystickParams turning = p;
+  turning.turn_speed = 0.4;
+  EXPECT_NEAR(gen::desiredTrajectory(turning, gen::joystickPreset("left")).velocity[0].norm(), 0.4, 1e-12);
+  EXPECT_NEAR(gen::desiredTrajectory(turning, half).velocity[0].norm(), 0.5 * (p.forward_speed + 0.4) / 2, 1e-12);
+  EXPECT_NEAR(gen::desiredTrajectory(turning, gen::joystickPreset("forward")).velocity[0].norm(), p.forward_speed, 1e-12);
 }
 
 TEST(Joystick, MotionTypes) {

@@ -13,6 +13,7 @@ JoystickParams JoystickParams::fromConfig(io::Config& c) {
   if (builder == "authors") p.builder = JoystickBuilder::Authors;
   else if (builder != "data") throw io::InputError(g.full("builder") + ": '" + builder + "' is neither \"data\" nor \"authors\"");
   p.forward_speed = g.number("forward_speed", p.forward_speed, 0, 3);
+  p.turn_speed = g.number("turn_speed", p.turn_speed, 0, 3);
   p.backward_speed = g.number("backward_speed", p.backward_speed, 0, 3);
   p.lateral_speed = g.number("lateral_speed", p.lateral_speed, 0, 3);
   p.turn_yaw_rate = g.number("turn_yaw_rate", p.turn_yaw_rate, 0, 3);
@@ -107,12 +108,14 @@ Eigen::Vector2d rotated(const Eigen::Vector2d& v, double a) {
 
 DesiredTrajectory dataTrajectory(const JoystickParams& p, const JoystickInput& in) {
   const double deflection = std::min(in.motion.norm(), 1.0);
+  const double share = std::clamp(facingAngle(in.facing) / (M_PI / 2), -1.0, 1.0);
   Eigen::Vector2d v = Eigen::Vector2d::Zero();  // m/s in the facing frame of now
   if (!none(in.motion)) {
     const Eigen::Vector2d u = in.motion.normalized() * deflection;
-    v = {u.x() * (u.x() >= 0 ? p.forward_speed : p.backward_speed), u.y() * p.lateral_speed};
+    const double turn = p.turn_speed > 0 ? p.turn_speed : p.forward_speed;
+    const double forward = p.forward_speed + std::abs(share) * (turn - p.forward_speed);
+    v = {u.x() * (u.x() >= 0 ? forward : p.backward_speed), u.y() * p.lateral_speed};
   }
-  const double share = std::clamp(facingAngle(in.facing) / (M_PI / 2), -1.0, 1.0);
   if (none(in.motion)) v.x() = std::abs(share) * p.spot_speed;
   const double w = share * (none(in.motion) ? p.spot_yaw_rate : p.turn_yaw_rate);
   DesiredTrajectory d;

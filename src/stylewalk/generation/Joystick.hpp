@@ -27,7 +27,9 @@ struct JoystickParams {
   JoystickBuilder builder = JoystickBuilder::Data;  // generation.joystick.builder: "data" | "authors"
   // data: network time, robot scale; the training set's medians (models/mann/command_reference.json, which
   // `stylewalk dataset` writes) unless noted
-  double forward_speed = 0.66;   // m/s, walking forward (and turning)
+  double forward_speed = 0.66;   // m/s, walking forward (and turning, unless turn_speed)
+  // m/s, walking forward with the facing held 90 deg aside, a share of it in between (0: forward_speed)
+  double turn_speed = 0;
   double backward_speed = 0.34;  // m/s, walking backward
   double lateral_speed = 0.30;   // m/s, sideways component of the motion (no clip of the set walks sideways)
   // rad/s, walking with the facing held 90 deg aside. The walk + turn clips' median is 0.46; asked for that the
