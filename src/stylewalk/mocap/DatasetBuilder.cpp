@@ -42,7 +42,7 @@ DatasetParams DatasetParams::fromConfig(io::Config& c) {
   p.reverse_styles = names(g.string("reverse_styles", ""));
   for (const auto& s : p.reverse_styles)
     if (!p.styles.empty() && !std::count(p.styles.begin(), p.styles.end(), s))
-      throw io::InputError("mocap.dataset.reverse_styles: \"" + s + "\" is not one of mocap.dataset.styles");
+      throw io::InputError(g.full("reverse_styles") + ": \"" + s + "\" is not one of " + g.full("styles"));
   p.threads = g.integer("threads", p.threads, 1, 64);
   return p;
 }
