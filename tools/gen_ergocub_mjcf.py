@@ -187,7 +187,10 @@ def main():
         '  <compiler angle="radian" inertiafromgeom="auto"/>',
         '  <option timestep="0.001" integrator="Euler" cone="pyramidal" noslip_iterations="4"/>',
         '  <size njmax="600" nconmax="150"/>',
-        '  <visual><global offwidth="1280" offheight="960"/><quality shadowsize="2048"/></visual>',
+        # 12 x 6 facets per round surface instead of MuJoCo's 28 x 16: the same picture at this size, and half the
+        # render time of the overlays' trails on a software renderer (docs/benchmarks.md, "Viewer")
+        '  <visual><global offwidth="1280" offheight="960"/><quality shadowsize="2048" numslices="12" numstacks="6"/>'
+        '</visual>',
         "  <asset>",
         '    <texture name="grid" type="2d" builtin="checker" rgb1="0.32 0.35 0.38" rgb2="0.42 0.45 0.48" '
         'width="512" height="512"/>',

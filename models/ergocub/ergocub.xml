@@ -4,7 +4,7 @@
   <compiler angle="radian" inertiafromgeom="auto"/>
   <option timestep="0.001" integrator="Euler" cone="pyramidal" noslip_iterations="4"/>
   <size njmax="600" nconmax="150"/>
-  <visual><global offwidth="1280" offheight="960"/><quality shadowsize="2048"/></visual>
+  <visual><global offwidth="1280" offheight="960"/><quality shadowsize="2048" numslices="12" numstacks="6"/></visual>
   <asset>
     <texture name="grid" type="2d" builtin="checker" rgb1="0.32 0.35 0.38" rgb2="0.42 0.45 0.48" width="512" height="512"/>
     <material name="grid" texture="grid" texrepeat="20 20" reflectance="0.05"/>

@@ -1,5 +1,11 @@
 #include <gtest/gtest.h>
 
+#include <sched.h>
+#include <sys/resource.h>
+#include <sys/syscall.h>
+#include <unistd.h>
+
+#include <algorithm>
 #include <atomic>
 #include <stdexcept>
 #include <thread>
@@ -25,6 +31,21 @@ TEST(Worker, EachSubmitRunsTheJobOnceOnTheOwnersInputs) {
   EXPECT_NE(job_thread, std::this_thread::get_id());
   EXPECT_EQ(job_thread, start_thread);
   EXPECT_GE(w.lastMs(), 0.0);
+}
+
+// The job runs kWorkerNice below its owner (or at the system's lowest priority, 19) as a batch thread; the
+// owner keeps its own priority and policy.
+TEST(Worker, TheJobRunsBelowItsOwnersPriority) {
+  const auto nice = [] { return getpriority(PRIO_PROCESS, static_cast<id_t>(syscall(SYS_gettid))); };
+  const int owner = nice(), owner_policy = sched_getscheduler(0);
+  int job = 0, job_policy = -1;
+  Worker w([&] { job = nice(), job_policy = sched_getscheduler(0); });
+  w.submit();
+  w.wait();
+  EXPECT_EQ(job, std::min(owner + stylewalk::io::kWorkerNice, 19));
+  EXPECT_EQ(job_policy, SCHED_BATCH);
+  EXPECT_EQ(nice(), owner);
+  EXPECT_EQ(sched_getscheduler(0), owner_policy);
 }
 
 // idle() is false while a job runs and true once it is done; submitting into a running job is a logic error.

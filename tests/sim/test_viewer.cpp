@@ -1,6 +1,7 @@
 // `stylewalk view` under Xvfb (Mesa's software renderer), through the CLI: a run folder's frames as `render`
 // draws them, the overlays and the text drawn on top, and a clear exit 2 without a display.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <cstdlib>
@@ -17,7 +18,11 @@ namespace io = stylewalk::io;
 
 namespace {
 
-const fs::path kTmp = fs::temp_directory_path() / "stylewalk_view";
+// one folder per test process: ctest runs each test in its own, two at a time, and each makes its own stand run
+const fs::path kTmp = fs::temp_directory_path() / ("stylewalk_view_" + std::to_string(::getpid()));
+const struct RemovedAtExit {
+  ~RemovedAtExit() { fs::remove_all(kTmp); }
+} kRemovedAtExit;
 
 int sh(const std::string& cmd) { return std::system(cmd.c_str()); }
 

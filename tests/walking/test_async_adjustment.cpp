@@ -7,6 +7,7 @@
 #include <thread>
 
 #include "stylewalk/generation/SimplePlanner.hpp"
+#include "stylewalk/walking/Adjustment.hpp"
 #include "stylewalk/walking/AsyncAdjustment.hpp"
 #include "stylewalk/walking/Runner.hpp"
 #include "stylewalk/walking/Walking.hpp"
@@ -57,6 +58,26 @@ TEST(AsyncAdjustment, SolvesInItsThreadAsInTheCaller) {
   async.request(1.8, referenceState(plan, 1.8), 30, plan, adjusted);
   async.wait();
   EXPECT_NE(async.ready(), nullptr);
+}
+
+// A threaded Adjustment solves once on the plan's start when it is made (Ipopt's first solve, before a paced run's
+// clock): that solve is neither timed nor applied, and the run's first solve is the first one counted.
+TEST(AsyncAdjustment, TheWarmUpSolveIsNeitherTimedNorApplied) {
+  const auto simple = sw::generation::planFromStandingPosture({}, sw::robot::loadModel(sw::robot::defaultModelPath()));
+  const sw::control::Plan nominal = simple.plan;
+  sw::control::Plan control = nominal;
+  sw::walking::AdjustmentParams p;
+  p.threaded = true;
+  sw::walking::Adjustment adjustment(p, 0.002, nominal);
+  EXPECT_EQ(adjustment.timing().summary()["calls"].get<long>(), 0);
+  EXPECT_EQ(adjustment.failedSolves(), 0);
+  const auto r = nominal.centroidal.at(0.0);
+  const sw::walking::AdjustmentFeedback fb{r.com, r.com_vel, r.ang_mom, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
+  adjustment.step(0.0, fb, nominal, control);  // hands the run's first solve over; no solution is there to apply
+  EXPECT_EQ(control.centroidal.samples.size(), nominal.centroidal.samples.size());
+  EXPECT_EQ(control.centroidal.t0, nominal.centroidal.t0);
+  adjustment.finish();
+  EXPECT_EQ(adjustment.timing().summary()["calls"].get<long>(), 1);
 }
 
 TEST(RealtimeWalk, TheLayersRunInTheirThreadsPacedToTheWallClock) {

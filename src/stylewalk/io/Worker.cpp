@@ -1,10 +1,28 @@
 #include "stylewalk/io/Worker.hpp"
 
+#include <pthread.h>
+#include <sched.h>
+#include <sys/resource.h>
+#include <sys/syscall.h>
+#include <unistd.h>
+
+#include <cerrno>
 #include <chrono>
 #include <stdexcept>
 #include <utility>
 
 namespace stylewalk::io {
+
+bool lowerThreadPriority(int by) {
+  const auto tid = static_cast<id_t>(syscall(SYS_gettid));
+  errno = 0;
+  const int nice = getpriority(PRIO_PROCESS, tid);  // -1 is a valid value: errno tells an error
+  // SCHED_BATCH keeps the nice value and never preempts the running thread when woken: the control loop that
+  // hands a solve over is not put aside on its core by the solve it has just woken
+  const sched_param none{};
+  const bool batch = pthread_setschedparam(pthread_self(), SCHED_BATCH, &none) == 0;
+  return batch && errno == 0 && setpriority(PRIO_PROCESS, tid, nice + by) == 0;
+}
 
 Worker::Worker(std::function<void()> job, std::function<void()> on_start)
     : job_(std::move(job)), thread_([this, on_start = std::move(on_start)] { loop(on_start); }) {}
@@ -43,6 +61,7 @@ double Worker::lastMs() {
 }
 
 void Worker::loop(const std::function<void()>& on_start) {
+  lowerThreadPriority(kWorkerNice);  // refused (a sandbox): the worker runs at its owner's priority, as it would anyway
   if (on_start) on_start();
   std::unique_lock lock(mutex_);
   while (true) {

@@ -10,10 +10,19 @@
 
 namespace stylewalk::io {
 
+// The calling thread's nice value raised by `by` and its policy SCHED_BATCH (Linux: per thread; the threads it
+// starts later inherit both), so that on a busy machine it runs after the threads that kept theirs and does not
+// preempt them when it wakes. False when the system refused either.
+bool lowerThreadPriority(int by);
+
+// A worker's thread runs this much below its owner: the owner is the 500 Hz control loop, which must not wait
+// behind a solve or a trajectory that shares its core.
+inline constexpr int kWorkerNice = 5;
+
 class Worker {
  public:
-  // `job` runs in the worker's thread once per submit(); `on_start` once, first, in that thread (thread-local
-  // settings such as a library's thread count).
+  // `job` runs in the worker's thread once per submit(), at kWorkerNice below the owner; `on_start` once, first,
+  // in that thread (thread-local settings such as a library's thread count).
   explicit Worker(std::function<void()> job, std::function<void()> on_start = nullptr);
   ~Worker();  // lets a running job finish, then stops the thread
   Worker(const Worker&) = delete;

@@ -13,6 +13,7 @@
 #include "stylewalk/io/Files.hpp"
 #include "stylewalk/io/Image.hpp"
 #include "stylewalk/io/Timing.hpp"
+#include "stylewalk/io/Worker.hpp"
 
 namespace stylewalk::sim {
 
@@ -352,17 +353,26 @@ struct PlayWindow::Impl {
   LogPlayback log;
 };
 
-// Mesa's software renderer draws with one thread per core by default: one is left to the walking stack.
-bool oneRenderThread() { return setenv("LP_NUM_THREADS", "1", 0) == 0; }
+// Mesa's software renderer draws with one thread per core by default; with none it draws in the thread that
+// renders, the window's, which run() then puts below the walking stack's threads.
+bool renderInTheCallingThread() { return setenv("LP_NUM_THREADS", "0", 0) == 0; }
+
+// The window's thread below the stack's (the control loop's, and its workers' at io::kWorkerNice): on a busy
+// machine the control, NMPC and network threads run first.
+void yieldToTheStack() {
+  constexpr int kWindowNice = 19;
+  if (!io::lowerThreadPriority(kWindowNice)) std::fprintf(stderr, "play: the window's thread keeps its priority\n");
+}
 
 PlayWindow::PlayWindow(const robot::MjModelPtr& model, const std::vector<std::string>& columns, const ViewParams& p)
-    : impl_((oneRenderThread(), std::make_unique<Impl>(model, columns, p))) {
+    : impl_((renderInTheCallingThread(), std::make_unique<Impl>(model, columns, p))) {
   if (!p.screenshots.empty() || !p.screenshot_dir.empty()) io::ensureDirectory(p.screenshot_dir);
 }
 
 PlayWindow::~PlayWindow() = default;
 
 ViewStats PlayWindow::run(const LiveCallbacks& cb, double fps) {
+  yieldToTheStack();  // the run's thread, started before, keeps its own
   Impl& w = *impl_;
   const mjModel* m = w.model.get();
   PlayState s;

@@ -70,7 +70,8 @@ class PlayWindow {
   ~PlayWindow();
   PlayWindow(const PlayWindow&) = delete;
   PlayWindow& operator=(const PlayWindow&) = delete;
-  // Draws at up to p.fps (default 30) until the frame says finished or the window is closed.
+  // Draws at up to p.fps (default 30) until the frame says finished or the window is closed. Call it on the
+  // thread that opened the window, after the run's thread has started: it lowers the calling thread's priority.
   ViewStats run(const LiveCallbacks& cb, double fps = 30);
 
  private:

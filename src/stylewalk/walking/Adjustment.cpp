@@ -17,7 +17,20 @@ Adjustment::Adjustment(const AdjustmentParams& p, double control_dt, const contr
   if (ticks_per_solve_ < 1 || std::abs(ticks_per_solve_ * control_dt - p.mpc.sampling_time) > 1e-9) {
     throw io::InputError("adjustment.sampling_time must be a multiple of plant.control_dt");
   }
-  if (p.threaded) async_ = std::make_unique<AsyncAdjustment>(mpc_, nominal);
+  if (p.threaded) {
+    async_ = std::make_unique<AsyncAdjustment>(mpc_, nominal);
+    warmUp(nominal);
+  }
+}
+
+void Adjustment::warmUp(const control::Plan& nominal) {
+  const double t0 = nominal.centroidal.t0;
+  const control::CentroidalSample s = nominal.centroidal.at(t0);
+  adjustment::MpcState state;
+  state.com = s.com, state.com_vel = s.com_vel, state.ang_mom = s.ang_mom;
+  async_->request(t0, state, p_.mpc.max_iterations, nominal, nominal.feet);
+  async_->wait();
+  async_->ready();  // neither applied nor timed: the run's first solve starts warm from it
 }
 
 void Adjustment::filterInnovation(double t, const AdjustmentFeedback& fb, const control::Plan& control) {

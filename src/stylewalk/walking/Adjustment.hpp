@@ -53,6 +53,9 @@ class Adjustment {
 
  private:
   adjustment::MpcState initialState(double t, const AdjustmentFeedback& fb, const control::Plan& control);
+  // Threaded: one solve on the plan's start before the run (Ipopt's first solve sets up its structures: 60-90 ms
+  // on 2 cores, past T_MPC), so that a run paced to the wall clock does not begin with a missed period.
+  void warmUp(const control::Plan& nominal);
   // the innovation of this tick (measured - predicted, per quantity) into its low-pass
   void filterInnovation(double t, const AdjustmentFeedback& fb, const control::Plan& control);
   int iterations(double t) const;  // the iteration limit of the solve at t (fault injection)
