@@ -14,14 +14,15 @@
 namespace stylewalk::io {
 
 bool lowerThreadPriority(int by) {
-  const auto tid = static_cast<id_t>(syscall(SYS_gettid));
-  errno = 0;
-  const int nice = getpriority(PRIO_PROCESS, tid);  // -1 is a valid value: errno tells an error
   // SCHED_BATCH keeps the nice value and never preempts the running thread when woken: the control loop that
   // hands a solve over is not put aside on its core by the solve it has just woken
   const sched_param none{};
   const bool batch = pthread_setschedparam(pthread_self(), SCHED_BATCH, &none) == 0;
-  return batch && errno == 0 && setpriority(PRIO_PROCESS, tid, nice + by) == 0;
+  const auto tid = static_cast<id_t>(syscall(SYS_gettid));
+  errno = 0;
+  const int nice = getpriority(PRIO_PROCESS, tid);  // -1 is a valid value: errno tells an error
+  const bool niced = errno == 0 && setpriority(PRIO_PROCESS, tid, nice + by) == 0;
+  return batch && niced;
 }
 
 Worker::Worker(std::function<void()> job, std::function<void()> on_start)
