@@ -38,8 +38,8 @@ int countPixels(const io::Image& img, int x0, int y0, int w, int h, Keep keep) {
 }  // namespace
 
 // 20 s: forward from 2 s, turn left from 8 s, a Ctrl+drag on the chest at 12 s (100 px: 68 N for 0.2 s), stop
-// at 15 s. Measured: forward 1.01 of the reference speed, the turn 0.89 of its yaw rate, the push survived with
-// the next landing 0.7 cm towards it, standing 3.0 s after the stop.
+// at 15 s. Measured: forward 1.10 of the reference speed, the turn 0.86 of its yaw rate, the push survived,
+// standing 1.64 s after the stop (2.96 s before the network's stops were sped up: generation.stop_speedup).
 TEST(Play, ScriptedInputWalksTurnsTakesADragPushAndStops) {
   fs::remove_all(kTmp);
   fs::create_directories(kTmp);
@@ -69,7 +69,7 @@ TEST(Play, ScriptedInputWalksTurnsTakesADragPushAndStops) {
   EXPECT_LE(segs[2]["yaw_rate_ratio"].get<double>(), 1.25);
   EXPECT_EQ(segs[3]["type"], "stop");
   ASSERT_FALSE(segs[3]["stop_latency_s"].is_null()) << "standing at the end";
-  EXPECT_LE(segs[3]["stop_latency_s"].get<double>(), 4.0);
+  EXPECT_LE(segs[3]["stop_latency_s"].get<double>(), 2.0);  // the steerable walk's "every stop stands within 2 s"
   EXPECT_EQ(s["play"]["events"].size(), 5u);  // w, q, the drag, space pressed and let go
   EXPECT_TRUE(fs::exists(out / "report.md"));
   for (const char* shot : {"play_005000.png", "play_012100.png", "play_019500.png"}) {

@@ -72,6 +72,21 @@ TEST(CommandTracking, AStopThatNeverStandsHasNoStopLatency) {
   EXPECT_FALSE(seg.contains("velocity_ratio"));  // no reference given
 }
 
+// A standing robot's lightly loaded foot crosses the force threshold every few samples: no lift-off and no step
+// until it stays off the ground for min_lift_s (0.1 s).
+TEST(CommandTracking, AFlickeringFootTakesNoStep) {
+  const gen::JoystickSchedule stop(gen::joystickPreset("stop"));
+  gen::CommandTracker tracker(stop, 0.0, {});
+  for (double t = 0; t < 5; t += 0.002) {
+    const bool flicker = t >= 2.5 && std::fmod(t, 0.03) < 0.015;  // 15 ms off, 15 ms on
+    const bool swing = t >= 1.0 && t < 1.4;
+    tracker.add(t, Eigen::Vector2d::Zero(), 0, !swing, !flicker);
+  }
+  const auto seg = tracker.summary()["segments"][0];
+  EXPECT_EQ(seg["steps"].get<int>(), 1);
+  EXPECT_NEAR(seg["stop_latency_s"].get<double>(), 1.4, 0.003);
+}
+
 TEST(CommandTracking, AMissingReferenceIsAnInputError) {
   EXPECT_THROW(gen::readCommandReference("/nonexistent/reference.json"), stylewalk::io::InputError);
   EXPECT_NO_THROW(gen::readCommandReference(gen::defaultCommandReferencePath()));

@@ -114,6 +114,27 @@ TEST(MannDefaultTracking, ForwardAndTurnsFollowTheDataReference) {
   }
 }
 
+// A stop after walking forward ends standing within 2 s, at every moment of the gait cycle (stop commands 0.25 s
+// apart over 1.5 s of steady walking). The shipped default's closing steps are sped up (generation.stop_speedup
+// 2): measured 0.57-1.80 s over 12 moments; without the speed-up 6 of those 12 took 2.2-2.8 s.
+TEST(MannDefaultTracking, AStopAfterWalkingStandsWithinTwoSeconds) {
+  for (int k = 0; k < 6; ++k) {
+    const double t_stop = 6.0 + 0.25 * k;
+    const auto out = kTmp / "stop" / std::to_string(k);
+    fs::create_directories(out);
+    std::ofstream(out / "schedule.toml") << "[[command]]\nt = 0\npreset = \"forward\"\n[[command]]\nt = " << t_stop
+                                         << "\npreset = \"stop\"\n";
+    const std::string cmd = std::string(STYLEWALK_BINARY) + " generate --joystick " + (out / "schedule.toml").string() +
+                            " --duration " + std::to_string(t_stop + 5) + " --no-render --out " + out.string() + " > " +
+                            (out / "output.txt").string() + " 2>&1";
+    ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+    const Json seg = Json::parse(std::ifstream(out / "summary.json"))["tracking"]["segments"][1];
+    ASSERT_EQ(seg["type"], "stop");
+    ASSERT_FALSE(seg["stop_latency_s"].is_null()) << "stop at " << t_stop << ": standing at the end";
+    EXPECT_LE(seg["stop_latency_s"].get<double>(), 2.0) << "stop at " << t_stop;
+  }
+}
+
 // In a turn each foot's path is an arc of its own radius: footsteps scaled by gamma relative to the other foot
 // keep the feet apart (the paper's per-foot scaling draws them to 5 cm, where they collide).
 TEST(MannDefaultTracking, TurningFeetKeepTheirSeparation) {

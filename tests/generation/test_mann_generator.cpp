@@ -336,6 +336,52 @@ TEST(MannGenerator, RegenerationContinuesFromTheMergeIndex) {
   for (size_t k = 0; k + 5 < first.knots.size(); ++k) EXPECT_EQ(second.knots[k].base_position, first.knots[k + 5].base_position);
 }
 
+// Stopping, the knots of eta 3 with a stop speed-up of 2 are every second knot of eta 1.5: the same network
+// steps, twice as many per knot, their velocities scaled by the rate. A robot standing has no stop to speed up,
+// and a walking command ends it: the knots are eta 3's again.
+TEST(MannGenerator, AStopRunsStopSpeedupNetworkStepsPerKnot) {
+  auto fast = params(0.6, 3), eta15 = params(0.6, 1.5), eta3 = params(0.6, 3);
+  fast.stop_speedup = 2;
+  fast.stop_speed = 100;  // m/s: from the first knot of a stop
+  eta15.stop_speedup = eta3.stop_speedup = 1;
+  gen::MannTrajectoryGenerator g2(test::oscillatorMannWeights(), model(), fast);  // it lifts and lands its feet
+  gen::MannTrajectoryGenerator g15(test::oscillatorMannWeights(), model(), eta15);
+  gen::MannTrajectoryGenerator g3(test::oscillatorMannWeights(), model(), eta3);
+  gen::GeneratedTrajectory walk, a, b;
+  g3.generate(g3.initialState(test::swingingPosture(), standingBase()), gen::joystickPreset("forward"), walk);
+  size_t j = 1;
+  while (j < walk.states.size() && walk.states[j].inContact(0) && walk.states[j].inContact(1)) ++j;
+  ASSERT_LT(j, walk.states.size()) << "a foot in the air";
+  const auto stop = gen::joystickPreset("stop");
+  g2.generate(walk.states[j], stop, a);
+  g15.generate(walk.states[j], stop, b);
+  ASSERT_EQ(a.knots.size(), 41u);
+  ASSERT_EQ(b.knots.size(), 81u);
+  size_t fast_knots = 0;
+  for (size_t k = 1; k < a.knots.size() && a.states[k].rate == 2; ++k, ++fast_knots) {  // until it stands
+    const auto &x = a.knots[k], &y = b.knots[2 * k];
+    EXPECT_NEAR(x.t - a.knots[0].t, 0.06 * double(k), 1e-9);
+    EXPECT_NEAR(x.t, y.t, 1e-9);
+    EXPECT_NEAR((x.com - y.com).norm(), 0, 1e-9);
+    EXPECT_NEAR((x.com_velocity - y.com_velocity).norm(), 0, 1e-9);
+    EXPECT_NEAR((x.angular_momentum - y.angular_momentum).norm(), 0, 1e-9);
+    EXPECT_EQ(x.s, y.s);
+  }
+  EXPECT_EQ(fast_knots, 40u);  // the oscillator never stands
+  gen::MannTrajectoryGenerator still(test::testMannWeights(), model(), fast);  // standing from the start
+  gen::GeneratedTrajectory e;
+  still.generate(still.initialState(robot::initialPosture(), standingBase()), stop, e);
+  for (const auto& x : e.states) EXPECT_EQ(x.rate, 1) << "standing: no stop to speed up";
+  gen::GeneratedTrajectory c, d;
+  const auto forward = gen::joystickPreset("forward");
+  g2.generate(a.states.back(), forward, c);
+  g3.generate(a.states.back(), forward, d);
+  for (size_t k = 1; k < c.knots.size(); ++k) {
+    EXPECT_EQ(c.states[k].rate, 1);
+    EXPECT_EQ(c.knots[k].com, d.knots[k].com);
+  }
+}
+
 // The generation in its own thread, with its inferences split over two threads, against one thread in lockstep.
 TEST(MannGenerator, ThreadedGenerationEqualsLockstep) {
   gen::MannTrajectoryGenerator lockstep(test::testMannWeights(), model(), params());

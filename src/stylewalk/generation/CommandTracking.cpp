@@ -58,12 +58,16 @@ void CommandTracker::add(double t, const Eigen::Vector2d& xy, double yaw, bool l
       s.measured_s += dt;
     }
     for (int f = 0; f < 2; ++f) {
-      if (last_down_[f] && !down[f] && s.first_lift_off < 0) s.first_lift_off = t;
-      if (!last_down_[f] && down[f]) s.last_touchdown = t, ++s.touchdowns;
+      if (last_down_[f] && !down[f]) off_since_[f] = t;
+      if (!down[f] && !lifted_[f] && t - off_since_[f] >= p_.min_lift_s - 1e-9) {
+        lifted_[f] = true;
+        if (s.first_lift_off < 0) s.first_lift_off = off_since_[f];
+      }
+      if (down[f] && lifted_[f]) s.last_touchdown = t, ++s.touchdowns, lifted_[f] = false;
     }
   }
   s.t_end = t;
-  s.ends_down = left_down && right_down;
+  s.ends_down = !lifted_[0] && !lifted_[1];
   has_last_ = true;
   last_t_ = t, last_yaw_ = yaw, last_xy_ = xy;
   last_down_[0] = left_down, last_down_[1] = right_down;
@@ -109,7 +113,7 @@ nlohmann::json CommandTracker::segmentJson(const Segment& s) const {
 nlohmann::json CommandTracker::summary() const {
   nlohmann::json a = nlohmann::json::array();
   for (const auto& s : segments_) a.push_back(segmentJson(s));
-  return {{"settle_s", p_.settle_s}, {"segments", a}};
+  return {{"settle_s", p_.settle_s}, {"min_lift_s", p_.min_lift_s}, {"segments", a}};
 }
 
 }  // namespace stylewalk::generation

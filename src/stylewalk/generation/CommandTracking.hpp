@@ -3,7 +3,7 @@
 // the schedule with the commanded motion and facing, the achieved mean velocity in the heading frame (the
 // heading the caller gives: generate the network's base yaw, walk the true feet's mean yaw; forward, lateral)
 // and the heading's rate, over the segment after its first `settle_s`; the start latency (command to the first
-// lift-off), the steps (touchdowns), the stop latency (a stop command to the last touchdown after which both
+// lift-off), the steps (touchdowns after at least min_lift_s off the ground), the stop latency (a stop command to the last touchdown after which both
 // feet stay down); and the same against the training set's reference for that motion type
 // (mocap/CommandReference, scaled by the run's gamma and eta).
 #include <filesystem>
@@ -23,6 +23,9 @@ struct TrackingParams {
   double settle_s = 2.0;          // s after a command's start left out of its mean velocities (the transition)
   double spatial_scaling = 0.6;   // gamma of the run
   double time_scaling = 3.0;      // eta of the run
+  // s a foot must stay off the ground for a lift-off (and its next landing a step): a lightly loaded foot of a
+  // standing robot flickers across the force threshold, which is no step (the shortest swing: 0.3 s at eta 3)
+  double min_lift_s = 0.1;
   nlohmann::json reference;       // readCommandReference(); null: no ratios
 };
 
@@ -54,7 +57,9 @@ class CommandTracker {
   bool has_last_ = false;
   double last_t_ = 0, last_yaw_ = 0;
   Eigen::Vector2d last_xy_ = Eigen::Vector2d::Zero();
-  bool last_down_[2] = {true, true};
+  bool last_down_[2] = {true, true};  // the sample's
+  bool lifted_[2] = {false, false};    // off the ground for min_lift_s at least
+  double off_since_[2] = {0, 0};       // robot time of the first sample off the ground
 };
 
 }  // namespace stylewalk::generation

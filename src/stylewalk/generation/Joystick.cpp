@@ -290,6 +290,7 @@ JoystickInput JoystickSchedule::at(double t) const {
     const double angle = fa + a * (fb - fa);
     in.motion = (1 - a) * from.motion + a * c.input.motion;
     in.facing = {std::cos(angle), std::sin(angle)};
+    in.to_stop = motionType(c.input) == "stop";
   }
   if (from.style != c.input.style && t < c.t + kStyleBlendTime)
     in.style_from = from.style, in.style_blend = (t - c.t) / kStyleBlendTime;

@@ -66,6 +66,7 @@ struct JoystickInput {
   // network's style inputs blend from `style_from` ((1 - style_blend) of it) to `style`.
   std::string style, style_from;
   double style_blend = 1.0;
+  bool to_stop = false;  // ramping towards a stop (the motion still shrinking to none)
   bool operator==(const JoystickInput&) const = default;
 };
 inline constexpr double kStyleBlendTime = 1.0;  // s of robot time over which a style change blends in

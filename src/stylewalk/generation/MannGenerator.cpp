@@ -13,6 +13,7 @@ namespace stylewalk::generation {
 
 namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kStandingTime = 0.3;  // s of network time with both feet down: the stop is over
 }
 
 MannGeneratorParams MannGeneratorParams::fromConfig(io::Config& c) {
@@ -36,6 +37,8 @@ MannGeneratorParams MannGeneratorParams::fromConfig(io::Config& c) {
   p.min_step_length = g.number("min_step_length", p.min_step_length, 0, 1);
   p.min_step_yaw = g.number("min_step_yaw", p.min_step_yaw, 0, M_PI);
   p.min_swing_time = g.number("min_swing_time", p.min_swing_time, 0, 1);
+  p.stop_speedup = g.integer("stop_speedup", p.stop_speedup, 1, 4);
+  p.stop_speed = g.number("stop_speed", p.stop_speed, 0, 10);
   p.joystick = JoystickParams::fromConfig(c);
   p.command_reference = g.path("command_reference", p.command_reference);  // "": none
   p.style = g.string("style", p.style);
@@ -113,14 +116,25 @@ Eigen::Vector3d MannTrajectoryGenerator::scaledFootstep(const GenerationState& x
   return x.contact[other].position + R * local;
 }
 
-void MannTrajectoryGenerator::advance(GenerationState& x, const DesiredTrajectory& d,
+void MannTrajectoryGenerator::advance(GenerationState& x, const DesiredTrajectory& d, bool stop,
                                       std::array<control::ContactSequence, 2>& feet) {
+  // a stop sped up once the network has slowed down, until it stands (both feet down for kStandingTime) or walks
+  const double speed = x.net.posture.com_velocity.head<2>().norm();
+  const bool standing = x.inContact(0) && x.inContact(1) &&
+                        x.t - std::max(x.contact[0].t_on, x.contact[1].t_on) >= kStandingTime * p_.time_scaling;
+  x.stopping = stop && !standing && (x.stopping || speed < p_.stop_speed);
+  x.rate = x.stopping ? p_.stop_speedup : 1;
+  for (int i = 0; i < x.rate; ++i) networkStep(x, d, feet, p_.knotPeriod() / x.rate);
+}
+
+void MannTrajectoryGenerator::networkStep(GenerationState& x, const DesiredTrajectory& d,
+                                          std::array<control::ContactSequence, 2>& feet, double dt) {
   const MannPosture& P = x.net.posture;
   const Eigen::Vector3d com_before = P.com, base_before = P.base_position;
   const std::array<Eigen::Vector2d, 2> sole_before{P.sole[0].translation().head<2>(), P.sole[1].translation().head<2>()};
   net_.step(x.net, d);
   const double g = p_.spatial_scaling;
-  x.t += p_.knotPeriod();
+  x.t += dt;
   x.com += g * (P.com - com_before);  // eq. scaling, CoM: step to step
   x.base += g * (P.base_position - base_before);
   for (int f = 0; f < 2; ++f) {
@@ -138,7 +152,7 @@ void MannTrajectoryGenerator::advance(GenerationState& x, const DesiredTrajector
       const double yaw = math::yawOf(P.sole[f].linear());
       const bool in_place = (nominal - x.contact_nominal[f]).norm() < p_.min_step_length &&
                             std::abs(math::wrapAngle(yaw - x.contact[f].yaw)) < p_.min_step_yaw;
-      if (in_place || x.t - x.contact[f].t_off < p_.min_swing_time * p_.time_scaling - 1e-9) {  // no step
+      if (in_place || x.t - x.contact[f].t_off < p_.min_swing_time * dt / kNetworkPeriod - 1e-9) {  // no step
         x.contact[f].t_off = kInf;
         feet[f].steps.back().t_off = kInf;
         continue;
@@ -165,8 +179,8 @@ GeneratedKnot knotOf(const GenerationState& x, const MannGeneratorParams& p) {
   k.base_orientation = P.base_orientation;
   k.s = P.s;
   k.com = x.com;
-  k.com_velocity = P.com_velocity * (p.spatial_scaling / p.time_scaling);
-  k.angular_momentum = P.angular_momentum / p.time_scaling;
+  k.com_velocity = P.com_velocity * (p.spatial_scaling * x.rate / p.time_scaling);
+  k.angular_momentum = P.angular_momentum * (x.rate / p.time_scaling);
   k.contact = {x.inContact(0), x.inContact(1)};
   k.joint_limit_excess = P.joint_limit_excess;
   return k;
@@ -190,10 +204,11 @@ void MannTrajectoryGenerator::generate(const GenerationState& x0, const Joystick
     out.feet[f].steps.push_back(x0.contact[f]);
   }
   out.states.push_back(x0);
+  const bool stop = joystick.to_stop || motionType(joystick) == "stop";
   out.knots.push_back(knotOf(x0, p_));
   for (int k = 0; k < p_.steps(); ++k) {
     out.states.push_back(out.states.back());
-    advance(out.states.back(), d, out.feet);
+    advance(out.states.back(), d, stop, out.feet);
     out.knots.push_back(knotOf(out.states.back(), p_));
     for (int f = 0; f < 2; ++f) {  // a swing that was no step: its knots were on the ground after all
       for (size_t i = out.knots.size() - 1; i > 0 && !out.knots[i - 1].contact[f] && out.knots[i].contact[f] &&

@@ -46,6 +46,11 @@ struct MannGeneratorParams {
   double min_step_length = 0.05;  // m, sole origin, the network's kinematics
   double min_step_yaw = 0.15;     // rad
   double min_swing_time = 0.1;    // s of network time
+  // Stops: network steps per knot once a stop command's network is slower than stop_speed (m/s, network time),
+  // until it stands or walks again (1: none). The mocap holds almost no stops, and the network's are slow: its
+  // closing step takes up to 0.8 s of network time, 2.5 s of robot time at eta 3.
+  int stop_speedup = 2;
+  double stop_speed = 0.5;
   JoystickParams joystick;
   // the style walked: one of a style-conditioned model's (mannStyles), or "normal" for a model of one style
   std::string style = kDefaultStyle;
@@ -69,6 +74,8 @@ struct GenerationState {
   std::array<Eigen::Vector3d, 2> contact_nominal{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
   Eigen::Vector3d com = Eigen::Vector3d::Zero(), base = Eigen::Vector3d::Zero();  // scaled, world
   double t = 0;  // s, robot time
+  bool stopping = false;   // a stop sped up: MannGeneratorParams::stop_speedup network steps per knot
+  int rate = 1;            // network steps in the knot that ended here
   bool inContact(int foot) const { return trigger[foot].inContact(); }
 };
 
@@ -104,7 +111,9 @@ class MannTrajectoryGenerator {
   void checkStyle(const std::string& name) const { net_.styleWeights(name); }
 
  private:
-  void advance(GenerationState& x, const DesiredTrajectory& d, std::array<control::ContactSequence, 2>& feet);
+  // one knot: x.rate network steps
+  void advance(GenerationState& x, const DesiredTrajectory& d, bool stop, std::array<control::ContactSequence, 2>& feet);
+  void networkStep(GenerationState& x, const DesiredTrajectory& d, std::array<control::ContactSequence, 2>& feet, double dt);
   Eigen::Vector3d scaledFootstep(const GenerationState& x, int foot, const Eigen::Vector3d& nominal, double yaw) const;
 
   MannGeneratorParams p_;

@@ -168,7 +168,8 @@ std::string trackingTable(const Json& s) {
      << "yaw) and the heading's rate after "
      << "the first " << number(s["tracking"].at("settle_s"), 1) << " s, against the training set's reference for the "
      << "motion type (scaled by gamma and eta); start latency: command to the first lift-off; stop latency: stop "
-     << "command to the last touchdown, both feet down from then on.\n\n| t (s) | command | duration (s) | forward "
+     << "command to the last touchdown, both feet down from then on (a foot counts as lifted once off the ground for "
+     << number(s["tracking"].value("min_lift_s", 0.0), 2) << " s).\n\n| t (s) | command | duration (s) | forward "
      << "(m/s) | reference | ratio | yaw rate (deg/s) | reference | ratio | start latency (s) | stop latency (s) |\n"
      << "|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& g : s["tracking"].at("segments")) {
