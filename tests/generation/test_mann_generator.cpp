@@ -358,7 +358,7 @@ TEST(MannGenerator, AStopRunsStopSpeedupNetworkStepsPerKnot) {
   ASSERT_EQ(a.knots.size(), 41u);
   ASSERT_EQ(b.knots.size(), 81u);
   size_t fast_knots = 0;
-  for (size_t k = 1; k < a.knots.size() && a.states[k].rate == 2; ++k, ++fast_knots) {  // until it stands
+  for (size_t k = 1; k < a.knots.size() && a.states[k].stopping; ++k, ++fast_knots) {  // until it stands
     const auto &x = a.knots[k], &y = b.knots[2 * k];
     EXPECT_NEAR(x.t - a.knots[0].t, 0.06 * double(k), 1e-9);
     EXPECT_NEAR(x.t, y.t, 1e-9);
@@ -371,13 +371,13 @@ TEST(MannGenerator, AStopRunsStopSpeedupNetworkStepsPerKnot) {
   gen::MannTrajectoryGenerator still(test::testMannWeights(), model(), fast);  // standing from the start
   gen::GeneratedTrajectory e;
   still.generate(still.initialState(robot::initialPosture(), standingBase()), stop, e);
-  for (const auto& x : e.states) EXPECT_EQ(x.rate, 1) << "standing: no stop to speed up";
+  for (const auto& x : e.states) EXPECT_FALSE(x.stopping) << "standing: no stop to speed up";
   gen::GeneratedTrajectory c, d;
   const auto forward = gen::joystickPreset("forward");
   g2.generate(a.states.back(), forward, c);
   g3.generate(a.states.back(), forward, d);
   for (size_t k = 1; k < c.knots.size(); ++k) {
-    EXPECT_EQ(c.states[k].rate, 1);
+    EXPECT_FALSE(c.states[k].stopping);
     EXPECT_EQ(c.knots[k].com, d.knots[k].com);
   }
 }

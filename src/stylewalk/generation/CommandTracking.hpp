@@ -3,9 +3,9 @@
 // the schedule with the commanded motion and facing, the achieved mean velocity in the heading frame (the
 // heading the caller gives: generate the network's base yaw, walk the true feet's mean yaw; forward, lateral)
 // and the heading's rate, over the segment after its first `settle_s`; the start latency (command to the first
-// lift-off), the steps (touchdowns after at least min_lift_s off the ground), the stop latency (a stop command to the last touchdown after which both
-// feet stay down); and the same against the training set's reference for that motion type
-// (mocap/CommandReference, scaled by the run's gamma and eta).
+// lift-off), the steps (touchdowns after at least min_lift_s off the ground), the stop latency (a stop command
+// to the last touchdown after which both feet stay down); and the same against the training set's reference for
+// that motion type (mocap/CommandReference, scaled by the run's gamma and eta).
 #include <filesystem>
 #include <vector>
 

@@ -14,6 +14,11 @@ namespace stylewalk::generation {
 namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kStandingTime = 0.3;  // s of network time with both feet down: the stop is over
+
+// the network steps of the knot that ended in x
+int networkStepsPerKnot(const GenerationState& x, const MannGeneratorParams& p) {
+  return x.stopping ? p.stop_speedup : 1;
+}
 }
 
 MannGeneratorParams MannGeneratorParams::fromConfig(io::Config& c) {
@@ -123,8 +128,8 @@ void MannTrajectoryGenerator::advance(GenerationState& x, const DesiredTrajector
   const bool standing = x.inContact(0) && x.inContact(1) &&
                         x.t - std::max(x.contact[0].t_on, x.contact[1].t_on) >= kStandingTime * p_.time_scaling;
   x.stopping = stop && !standing && (x.stopping || speed < p_.stop_speed);
-  x.rate = x.stopping ? p_.stop_speedup : 1;
-  for (int i = 0; i < x.rate; ++i) networkStep(x, d, feet, p_.knotPeriod() / x.rate);
+  const int n = networkStepsPerKnot(x, p_);
+  for (int i = 0; i < n; ++i) networkStep(x, d, feet, p_.knotPeriod() / n);
 }
 
 void MannTrajectoryGenerator::networkStep(GenerationState& x, const DesiredTrajectory& d,
@@ -179,8 +184,9 @@ GeneratedKnot knotOf(const GenerationState& x, const MannGeneratorParams& p) {
   k.base_orientation = P.base_orientation;
   k.s = P.s;
   k.com = x.com;
-  k.com_velocity = P.com_velocity * (p.spatial_scaling * x.rate / p.time_scaling);
-  k.angular_momentum = P.angular_momentum * (x.rate / p.time_scaling);
+  const double rate = networkStepsPerKnot(x, p);
+  k.com_velocity = P.com_velocity * (p.spatial_scaling * rate / p.time_scaling);
+  k.angular_momentum = P.angular_momentum * (rate / p.time_scaling);
   k.contact = {x.inContact(0), x.inContact(1)};
   k.joint_limit_excess = P.joint_limit_excess;
   return k;

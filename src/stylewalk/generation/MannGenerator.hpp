@@ -74,8 +74,7 @@ struct GenerationState {
   std::array<Eigen::Vector3d, 2> contact_nominal{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
   Eigen::Vector3d com = Eigen::Vector3d::Zero(), base = Eigen::Vector3d::Zero();  // scaled, world
   double t = 0;  // s, robot time
-  bool stopping = false;   // a stop sped up: MannGeneratorParams::stop_speedup network steps per knot
-  int rate = 1;            // network steps in the knot that ended here
+  bool stopping = false;  // the knot that ended here was a sped-up stop's (MannGeneratorParams::stop_speedup)
   bool inContact(int foot) const { return trigger[foot].inContact(); }
 };
 
@@ -111,9 +110,11 @@ class MannTrajectoryGenerator {
   void checkStyle(const std::string& name) const { net_.styleWeights(name); }
 
  private:
-  // one knot: x.rate network steps
-  void advance(GenerationState& x, const DesiredTrajectory& d, bool stop, std::array<control::ContactSequence, 2>& feet);
-  void networkStep(GenerationState& x, const DesiredTrajectory& d, std::array<control::ContactSequence, 2>& feet, double dt);
+  // one knot: stop_speedup network steps while x is stopping, else one
+  void advance(GenerationState& x, const DesiredTrajectory& d, bool stop,
+               std::array<control::ContactSequence, 2>& feet);
+  void networkStep(GenerationState& x, const DesiredTrajectory& d, std::array<control::ContactSequence, 2>& feet,
+                   double dt);
   Eigen::Vector3d scaledFootstep(const GenerationState& x, int foot, const Eigen::Vector3d& nominal, double yaw) const;
 
   MannGeneratorParams p_;
