@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <pthread.h>
 #include <sched.h>
 #include <sys/resource.h>
 #include <sys/syscall.h>
@@ -9,6 +10,7 @@
 #include <atomic>
 #include <stdexcept>
 #include <thread>
+#include <utility>
 
 #include "stylewalk/io/Worker.hpp"
 
@@ -46,6 +48,34 @@ TEST(Worker, TheJobRunsBelowItsOwnersPriority) {
   EXPECT_EQ(job_policy, SCHED_BATCH);
   EXPECT_EQ(nice(), owner);
   EXPECT_EQ(sched_getscheduler(0), owner_policy);
+}
+
+// A RealtimePriority puts its thread under SCHED_FIFO where the system allows it and restores the old policy
+// when it ends. A worker's jobs follow their owner as submit() finds it: one SCHED_FIFO priority below it, and
+// back to SCHED_BATCH once the owner is ordinary again.
+TEST(RealtimePriority, RaisesTheThreadWhileItLivesAndWorkersFollowOneBelow) {
+  const auto policy = [] {
+    sched_param p{};
+    int policy = -1;
+    EXPECT_EQ(pthread_getschedparam(pthread_self(), &policy, &p), 0);
+    return std::pair{policy, p.sched_priority};
+  };
+  const int before = sched_getscheduler(0);
+  std::pair<int, int> job{-1, -1};
+  Worker w([&] { job = policy(); });
+  {
+    const stylewalk::io::RealtimePriority rt(40);
+    EXPECT_EQ(policy(), (rt.granted() ? std::pair{SCHED_FIFO, 40} : std::pair{before, 0}));
+    w.submit();
+    w.wait();
+    EXPECT_EQ(job, (rt.granted() ? std::pair{SCHED_FIFO, 39} : std::pair{SCHED_BATCH, 0}));
+  }
+  EXPECT_EQ(sched_getscheduler(0), before);
+  w.submit();
+  w.wait();
+  EXPECT_EQ(job, (std::pair{SCHED_BATCH, 0}));
+  EXPECT_THROW(stylewalk::io::RealtimePriority(0), std::invalid_argument);
+  EXPECT_THROW(stylewalk::io::RealtimePriority(100), std::invalid_argument);
 }
 
 // idle() is false while a job runs and true once it is done; submitting into a running job is a logic error.

@@ -3,6 +3,8 @@
 // NMPC's solves, the network's trajectories). The owner writes the job's inputs while the worker is idle, hands
 // them over with submit(), and reads the job's outputs once idle() is true again. The mutex orders each hand-over
 // both ways, so the two threads never touch the job's data at once; a job allocates only what it allocates itself.
+#include <sched.h>
+
 #include <condition_variable>
 #include <functional>
 #include <mutex>
@@ -15,13 +17,32 @@ namespace stylewalk::io {
 // preempt them when it wakes. False when the system refused either.
 bool lowerThreadPriority(int by);
 
+// While it lives, the thread that made it runs under SCHED_FIFO at `priority` (1-99): woken, it preempts every
+// ordinary thread at once, as a robot's control loop does, so that a solve, a trajectory or a frame sharing its
+// core never delays a tick. Where the system refuses (no CAP_SYS_NICE and RLIMIT_RTPRIO below `priority`) the
+// thread keeps its policy and granted() is false. The destructor restores the policy the thread had.
+class RealtimePriority {
+ public:
+  explicit RealtimePriority(int priority);
+  ~RealtimePriority();
+  RealtimePriority(const RealtimePriority&) = delete;
+  RealtimePriority& operator=(const RealtimePriority&) = delete;
+  bool granted() const { return granted_; }
+
+ private:
+  int old_policy_ = SCHED_OTHER;
+  sched_param old_param_{};
+  bool granted_ = false;
+};
+
 // A worker's thread runs this much below its owner: the owner is the 500 Hz control loop, which must not wait
-// behind a solve or a trajectory that shares its core.
+// behind a solve or a trajectory that shares its core. An owner under SCHED_FIFO (a RealtimePriority) has its
+// jobs run under SCHED_FIFO one priority below its own: after every tick, before every ordinary thread (the window's).
 inline constexpr int kWorkerNice = 5;
 
 class Worker {
  public:
-  // `job` runs in the worker's thread once per submit(), at kWorkerNice below the owner; `on_start` once, first,
+  // `job` runs in the worker's thread once per submit(), below the owner as submit() finds it (kWorkerNice); `on_start` once, first,
   // in that thread (thread-local settings such as a library's thread count).
   explicit Worker(std::function<void()> job, std::function<void()> on_start = nullptr);
   ~Worker();  // lets a running job finish, then stops the thread
@@ -40,6 +61,7 @@ class Worker {
   std::mutex mutex_;
   std::condition_variable cv_;
   bool pending_ = false, stop_ = false;  // guarded by mutex_
+  int owner_fifo_ = 0;                   // guarded by mutex_: the owner's SCHED_FIFO priority at submit(), 0 if none
   double last_ms_ = 0;                   // guarded by mutex_
   std::thread thread_;                   // last: starts once the rest is constructed
 };

@@ -5,12 +5,14 @@
 #include <cmath>
 #include <initializer_list>
 #include <iomanip>
+#include <optional>
 #include <sstream>
 #include <thread>
 
 #include "stylewalk/io/Files.hpp"
 #include "stylewalk/io/Progress.hpp"
 #include "stylewalk/io/TickLog.hpp"
+#include "stylewalk/io/Worker.hpp"
 #include "stylewalk/walking/LogColumns.hpp"
 #include "stylewalk/math/SO3.hpp"
 
@@ -200,6 +202,10 @@ class RunMetrics {
   long velocity_samples_ = 0;
 };
 
+// The control loop's SCHED_FIFO priority in realtime runs: above every ordinary thread, below the kernel's
+// threaded interrupt handlers (50), which must keep serving the machine.
+constexpr int kControlFifoPriority = 40;
+
 // Realtime runs: each tick starts at its wall-clock slot; a late tick is followed by the next one at once.
 class Pacer {
  public:
@@ -290,6 +296,8 @@ nlohmann::json run(sim::Plant& plant, Controller& controller, const RunOptions& 
   timing.emplace("control", io::TimingStats(dt * 1e3));
   robot::JointVector ref = plant.truth().s, ref_vel = robot::JointVector::Zero();
 
+  std::optional<io::RealtimePriority> fifo;  // paced runs: no other thread of the stack delays a tick
+  if (o.realtime) fifo.emplace(kControlFifoPriority);
   const double t0 = plant.time();
   const auto wall0 = std::chrono::steady_clock::now();
   Pacer pacer(dt);
@@ -348,7 +356,10 @@ nlohmann::json run(sim::Plant& plant, Controller& controller, const RunOptions& 
   metrics.addTo(s, end);
   controller.addTimings(timing);
   addTimings(s, timing);
-  if (o.realtime) s["realtime_lag"] = pacer.summary();
+  if (o.realtime) {
+    s["realtime_lag"] = pacer.summary();
+    s["realtime_lag"]["control_thread_fifo_priority"] = fifo->granted() ? nlohmann::json(kControlFifoPriority) : nlohmann::json(nullptr);
+  }
   if (interrupted) s["interrupted"] = {{"signal", interrupted}, {"at_s", plant.time()}};
   controller.addSummary(s, end);
   for (size_t i = 0; i < pushes.size() && s.contains("footsteps"); ++i)
