@@ -1,5 +1,7 @@
 // The command line as a user meets it: bad input fails early, names the culprit, writes nothing.
 #include <gtest/gtest.h>
+#include <pthread.h>
+#include <sched.h>
 
 #include <algorithm>
 #include <cmath>
@@ -332,6 +334,19 @@ TEST(Cli, RealtimeWalkReportsItsPacingAndDeadlines) {
   EXPECT_TRUE(s["realtime"].get<bool>());
   EXPECT_TRUE(s["realtime_factor"].is_number());
   EXPECT_TRUE(s["realtime_lag"].contains("late_ticks"));
+  // the control loop's SCHED_FIFO priority, or null where the system refused it (not root, RLIMIT_RTPRIO 0)
+  const auto& fifo = s["realtime_lag"]["control_thread_fifo_priority"];
+  EXPECT_TRUE(fifo.is_null() || fifo.get<int>() == 40) << fifo;
+  const bool allowed = [] {  // may this process take SCHED_FIFO 40? (then the run's thread got it too)
+    int policy = SCHED_OTHER;
+    sched_param old{};
+    pthread_getschedparam(pthread_self(), &policy, &old);
+    const sched_param p{40};
+    const bool ok = pthread_setschedparam(pthread_self(), SCHED_FIFO, &p) == 0;
+    if (ok) pthread_setschedparam(pthread_self(), policy, &old);
+    return ok;
+  }();
+  EXPECT_EQ(fifo.is_null(), !allowed) << fifo;
   for (const char* layer : {"control", "adjustment", "generation"})
     EXPECT_TRUE(s["deadline_misses"][layer].is_number_integer()) << layer;
   EXPECT_GT(s["timing"]["adjustment"]["calls"].get<int>(), 0);  // solves came back from the NMPC's thread
