@@ -28,7 +28,8 @@ bool lowerThreadPriority(int by) {
 
 RealtimePriority::RealtimePriority(int priority) {
   if (priority < sched_get_priority_min(SCHED_FIFO) || priority > sched_get_priority_max(SCHED_FIFO))
-    throw std::invalid_argument("RealtimePriority: priority " + std::to_string(priority) + " outside SCHED_FIFO's range");
+    throw std::invalid_argument("RealtimePriority: priority " + std::to_string(priority) +
+                                " outside SCHED_FIFO's range");
   if (pthread_getschedparam(pthread_self(), &old_policy_, &old_param_) != 0) return;
   const sched_param fifo{priority};
   granted_ = pthread_setschedparam(pthread_self(), SCHED_FIFO, &fifo) == 0;
@@ -70,11 +71,12 @@ Worker::~Worker() {
 }
 
 void Worker::submit() {
+  const int owner_fifo = callersFifoPriority();  // a system call: outside the lock the worker waits on
   {
     std::lock_guard lock(mutex_);
     if (pending_) throw std::logic_error("Worker::submit while a job runs");
     pending_ = true;
-    owner_fifo_ = callersFifoPriority();
+    owner_fifo_ = owner_fifo;
   }
   cv_.notify_all();
 }

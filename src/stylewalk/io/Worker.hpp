@@ -37,13 +37,14 @@ class RealtimePriority {
 
 // A worker's thread runs this much below its owner: the owner is the 500 Hz control loop, which must not wait
 // behind a solve or a trajectory that shares its core. An owner under SCHED_FIFO (a RealtimePriority) has its
-// jobs run under SCHED_FIFO one priority below its own: after every tick, before every ordinary thread (the window's).
+// jobs run under SCHED_FIFO one priority below its own: after every tick, before every ordinary thread (the
+// window's).
 inline constexpr int kWorkerNice = 5;
 
 class Worker {
  public:
-  // `job` runs in the worker's thread once per submit(), below the owner as submit() finds it (kWorkerNice); `on_start` once, first,
-  // in that thread (thread-local settings such as a library's thread count).
+  // `job` runs in the worker's thread once per submit(), below the owner as submit() finds it (kWorkerNice);
+  // `on_start` once, first, in that thread (thread-local settings such as a library's thread count).
   explicit Worker(std::function<void()> job, std::function<void()> on_start = nullptr);
   ~Worker();  // lets a running job finish, then stops the thread
   Worker(const Worker&) = delete;

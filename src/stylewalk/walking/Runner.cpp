@@ -358,7 +358,8 @@ nlohmann::json run(sim::Plant& plant, Controller& controller, const RunOptions& 
   addTimings(s, timing);
   if (o.realtime) {
     s["realtime_lag"] = pacer.summary();
-    s["realtime_lag"]["control_thread_fifo_priority"] = fifo->granted() ? nlohmann::json(kControlFifoPriority) : nlohmann::json(nullptr);
+    s["realtime_lag"]["control_thread_fifo_priority"] =
+        fifo->granted() ? nlohmann::json(kControlFifoPriority) : nlohmann::json(nullptr);
   }
   if (interrupted) s["interrupted"] = {{"signal", interrupted}, {"at_s", plant.time()}};
   controller.addSummary(s, end);
